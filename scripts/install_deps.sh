@@ -14,6 +14,7 @@ required=(
   libyaml-cpp-dev      # config files
   nlohmann-json3-dev   # JSON outputs
   libnanoflann-dev     # kd-tree for reconstruction error
+  libceres-dev         # bundle adjustment (backend)
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

@@ -1,0 +1,1 @@
+fdslam_module(backend PUBLIC fdslam::core Ceres::ceres)

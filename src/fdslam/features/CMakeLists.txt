@@ -1,0 +1,1 @@
+fdslam_module(features PUBLIC fdslam::core opencv_features2d)

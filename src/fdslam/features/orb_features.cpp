@@ -1,0 +1,78 @@
+#include "fdslam/features/orb_features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fdslam/core/error.hpp"
+
+namespace fdslam::features {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void check_inputs(const cv::Mat& rgb, const cv::Mat& points) {
+  if (rgb.type() != CV_8UC3) throw InputError("extract_features: the colour image must be CV_8UC3 (RGB)");
+  if (points.type() != CV_32FC3) throw InputError("extract_features: the point image must be CV_32FC3");
+  if (rgb.size() != points.size())
+    throw InputError("extract_features: colour is " + std::to_string(rgb.cols) + "x" +
+                     std::to_string(rgb.rows) + " but the point image is " + std::to_string(points.cols) +
+                     "x" + std::to_string(points.rows));
+}
+
+/// The point at pixel (u, v) when its 3x3 neighbourhood is valid and flat enough in depth, else NaN.
+Vec3 reliable_point(const cv::Mat& points, int u, int v, double max_spread) {
+  const Vec3 invalid(kNaN, kNaN, kNaN);
+  if (u < 1 || v < 1 || u >= points.cols - 1 || v >= points.rows - 1) return invalid;
+  float z_min = std::numeric_limits<float>::infinity(), z_max = -z_min;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du) {
+      const float z = points.at<cv::Vec3f>(v + dv, u + du)[2];
+      if (!(z > 0.0f)) return invalid;  // NaN or non-positive
+      z_min = std::min(z_min, z);
+      z_max = std::max(z_max, z);
+    }
+  const cv::Vec3f p = points.at<cv::Vec3f>(v, u);
+  if (z_max - z_min > max_spread * p[2]) return invalid;
+  return {p[0], p[1], p[2]};
+}
+
+}  // namespace
+
+std::size_t KeyframeFeatures::count_with_depth() const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < size(); ++i) n += has_depth(i);
+  return n;
+}
+
+double keypoint_sigma(int octave, float scale_factor) {
+  return std::pow(static_cast<double>(scale_factor), std::max(octave, 0));
+}
+
+int hamming(const cv::Mat& a, const cv::Mat& b) {
+  return static_cast<int>(cv::norm(a, b, cv::NORM_HAMMING));
+}
+
+KeyframeFeatures extract_features(const cv::Mat& rgb, const cv::Mat& points, const OrbConfig& config) {
+  check_inputs(rgb, points);
+  cv::Mat grey;
+  cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
+  const auto orb = cv::ORB::create(config.num_features, config.scale_factor, config.levels,
+                                   config.edge_threshold, 0, 2, cv::ORB::HARRIS_SCORE, 31,
+                                   config.fast_threshold);
+  KeyframeFeatures out;
+  out.scale_factor = config.scale_factor;
+  orb->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
+  out.p_camera.reserve(out.keypoints.size());
+  for (const cv::KeyPoint& kp : out.keypoints) {
+    const int u = static_cast<int>(std::lround(kp.pt.x)), v = static_cast<int>(std::lround(kp.pt.y));
+    out.p_camera.push_back(reliable_point(points, u, v, config.max_depth_spread));
+  }
+  return out;
+}
+
+}  // namespace fdslam::features
