@@ -38,6 +38,23 @@ pipeline:
     max_condition_number: 100000
     max_translation_from_guess: 0.3
     max_rotation_from_guess_deg: 30
+  use_backend: true
+  backend:
+    local_window: 5
+    odometry_sigma_translation: 0.005
+    odometry_sigma_rotation: 0.002
+    orb:
+      num_features: 1000
+      fast_threshold: 20
+      max_depth_spread: 0.03
+    association:
+      coarse_radius_px: 15
+      fine_radius_px: 4
+      max_point_distance: 0.08
+      max_neighbours: 8
+    ba:
+      max_iterations: 20
+      depth_sigma_factor: 0.0029
 synth:
   frames: 600
   first_frames: 0

@@ -217,6 +217,28 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
 }
 
 template <class Io>
+void visit_backend(Io& io, backend::SparseBackendConfig& c) {
+  io.field("local_window", c.local_window);
+  io.field("odometry_sigma_translation", c.odometry_sigma_translation);
+  io.field("odometry_sigma_rotation", c.odometry_sigma_rotation);
+  io.section("orb", [&](auto& s) {
+    s.field("num_features", c.orb.num_features);
+    s.field("fast_threshold", c.orb.fast_threshold);
+    s.field("max_depth_spread", c.orb.max_depth_spread);
+  });
+  io.section("association", [&](auto& s) {
+    s.field("coarse_radius_px", c.map.association.coarse.radius_px);
+    s.field("fine_radius_px", c.map.association.fine.radius_px);
+    s.field("max_point_distance", c.map.association.max_point_distance);
+    s.field("max_neighbours", c.map.association.max_neighbours);
+  });
+  io.section("ba", [&](auto& s) {
+    s.field("max_iterations", c.ba.max_iterations);
+    s.field("depth_sigma_factor", c.ba.depth_sigma_factor);
+  });
+}
+
+template <class Io>
 void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.field("model_downscale", c.model_downscale);
   io.section("submaps", [&](auto& s) {
@@ -227,6 +249,8 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   });
   io.section("tsdf", [&](auto& s) { visit_tsdf(s, c.tsdf); });
   io.section("tracker", [&](auto& s) { visit_tracker(s, c.tracker); });
+  io.field("use_backend", c.use_backend);
+  io.section("backend", [&](auto& s) { visit_backend(s, c.backend); });
 }
 
 template <class Io>

@@ -75,6 +75,8 @@ class RunCommand : public Command {
     sub_->add_option("--max-frames", max_frames_, "Process at most this many frames (default all)")
         ->check(CLI::PositiveNumber);
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
+    sub_->add_flag("--no-backend", no_backend_,
+                   "Dense odometry and sub-maps only: no feature map, no bundle adjustment");
     flags_.add_to(*sub_);
   }
   CLI::App* subcommand() const override { return sub_; }
@@ -84,14 +86,20 @@ class RunCommand : public Command {
     const auto dataset = io::open_dataset(folder_, config.dataset);
     std::filesystem::create_directories(out_dir_);
     const std::size_t n = std::min(dataset->size(), max_frames_ > 0 ? max_frames_ : dataset->size());
-    pipeline::System system(config.pipeline, dataset->camera());
+    pipeline::PipelineConfig pipeline_config = config.pipeline;
+    if (no_backend_) pipeline_config.use_backend = false;
+    pipeline::System system(pipeline_config, dataset->camera());
     track_all(*dataset, n, system);
+    const Stopwatch wait;
+    system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
+    const double backend_wait_s = wait.elapsed_ms() / 1000.0;
 
     const auto trajectory = system.trajectory();
     io::write_tum_trajectory(out_dir_ + "/trajectory.txt", trajectory);
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     io::write_text_file(out_dir_ + "/timing.csv", timing_csv(system.frames()));
     nlohmann::json stats = summary(system);
+    if (pipeline_config.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
     evaluate(*dataset, trajectory, mesh, config, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
@@ -139,6 +147,48 @@ class RunCommand : public Command {
               {"total_first_100", eval::median(first)},
               {"total_last_100", eval::median(last)}}},
             {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)}};
+  }
+
+  /// The back-end's figures: per keyframe and medians (BA time, features, matches, inlier ratio).
+  static nlohmann::json backend_json(const pipeline::System& system, double wait_s) {
+    nlohmann::json per_keyframe = nlohmann::json::array();
+    std::vector<double> ba_ms, keypoints, matches, inlier_ratio, total_ms;
+    for (const auto& r : system.backend_reports()) {
+      per_keyframe.push_back({{"keyframe", r.keyframe},
+                              {"keypoints", r.stats.keypoints},
+                              {"with_depth", r.stats.with_depth},
+                              {"candidates", r.stats.candidates},
+                              {"matches", r.stats.matches},
+                              {"inliers", r.stats.inliers},
+                              {"new_points", r.stats.new_points},
+                              {"refined", r.stats.refined},
+                              {"ba_keyframes", r.ba_keyframes},
+                              {"ba_points", r.ba_points},
+                              {"ba_observations", r.ba_observations},
+                              {"ba_outliers", r.ba_outliers},
+                              {"ba_usable", r.ba_usable},
+                              {"raycast_ms", r.points_ms},
+                              {"features_ms", r.features_ms},
+                              {"association_ms", r.association_ms},
+                              {"ba_ms", r.ba_ms}});
+      ba_ms.push_back(r.ba_ms);
+      keypoints.push_back(r.stats.keypoints);
+      if (r.keyframe > 0) {
+        matches.push_back(r.stats.matches);
+        inlier_ratio.push_back(r.stats.inlier_ratio());
+      }
+      total_ms.push_back(r.points_ms + r.features_ms + r.association_ms + r.ba_ms);
+    }
+    const auto med = [](const std::vector<double>& v) { return v.empty() ? 0.0 : eval::median(v); };
+    return {{"keyframes", per_keyframe.size()},
+            {"median_ba_ms", med(ba_ms)},
+            {"median_keyframe_ms", med(total_ms)},
+            {"median_keypoints", med(keypoints)},
+            {"median_matches", med(matches)},
+            {"median_inlier_ratio", med(inlier_ratio)},
+            {"final_wait_s", wait_s},
+            {"errors", system.backend_errors()},
+            {"per_keyframe", per_keyframe}};
   }
 
   io::TriangleMesh export_mesh(const pipeline::System& system, nlohmann::json& stats) const {
@@ -198,6 +248,7 @@ class RunCommand : public Command {
   std::string folder_, out_dir_ = "out/run";
   std::size_t max_frames_ = 0;
   bool no_mesh_ = false;
+  bool no_backend_ = false;
   DatasetFlags flags_;
 };
 

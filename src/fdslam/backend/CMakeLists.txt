@@ -1,1 +1,1 @@
-fdslam_module(backend PUBLIC fdslam::core Ceres::ceres)
+fdslam_module(backend PUBLIC fdslam::core fdslam::features Ceres::ceres)

@@ -55,11 +55,12 @@ KeyframeStats FeatureMap::add_keyframe(const Pose& T_world_keyframe, KeyframeFea
   stats.with_depth = static_cast<int>(kf.features.count_with_depth());
 
   const std::vector<int> candidates = points_of(neighbours(T_world_keyframe));
-  std::vector<Match> matches =
-      associate(kf, T_world_keyframe, config_.association.coarse, candidates, nullptr);
-  PoseRefinement refinement = refine(kf, matches, T_world_keyframe);
   std::vector<int> in_view;
+  std::vector<Match> matches =
+      associate(kf, T_world_keyframe, config_.association.coarse, candidates, &in_view);
+  PoseRefinement refinement = refine(kf, matches, T_world_keyframe);
   if (refinement.ok) {  // fine pass from the refined pose
+    in_view.clear();
     matches = associate(kf, refinement.T_world_camera, config_.association.fine, candidates, &in_view);
     refinement = refine(kf, matches, refinement.T_world_camera);
   }

@@ -1,5 +1,6 @@
 #include "fdslam/pipeline/system.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fdslam/core/error.hpp"
@@ -28,6 +29,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
                      " is not divisible by pipeline.model_downscale " +
                      std::to_string(config_.model_downscale));
   model_camera_ = camera_.scaled(1.0 / config_.model_downscale);
+  if (config_.use_backend) backend_ = std::make_unique<backend::SparseBackend>(camera_, config_.backend);
 }
 
 const FrameRecord& System::process(const RgbdFrame& frame) {
@@ -36,6 +38,7 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
                      std::to_string(frame.depth.rows) + ", the camera is " + std::to_string(camera_.width) +
                      "x" + std::to_string(camera_.height));
   const Stopwatch total;
+  apply_backend_poses();
   FrameRecord record;
   record.index = frame.index;
   record.timestamp = frame.timestamp;
@@ -91,6 +94,7 @@ void System::place(const RgbdFrame& frame, const Pose& T_world_camera, FrameReco
 }
 
 void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost) {
+  if (!submaps_.empty()) submit_keyframe(submaps_.size() - 1);  // the active sub-map is closed
   Submap s;
   s.id = static_cast<int>(submaps_.size());
   s.T_world_submap = T_world_camera;
@@ -122,6 +126,53 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   record.timing.raycast = stage.elapsed_ms();
   record.T_submap_camera = T_submap_camera;
   active.last_frame = frame.index;
+}
+
+void System::submit_keyframe(std::size_t index) {
+  if (!backend_ || index < submitted_keyframes_) return;
+  const Submap& s = submaps_[index];
+  backend::KeyframeJob job;
+  job.keyframe = static_cast<int>(index);
+  if (index > 0) job.T_previous_keyframe = submaps_[index - 1].T_world_submap.inverse() * s.T_world_submap;
+  job.odometry_lost = s.started_lost;
+  job.colour = s.keyframe.colour;
+  // The sub-map is closed: nothing integrates into it any more, so its const ray-cast may run on the
+  // back-end's thread while tracking still ray-casts it during the hand-over.
+  job.points = [volume = s.volume.get(), camera = camera_] {
+    return volume->raycast(camera, Pose::Identity()).points;
+  };
+  backend_->submit(std::move(job));
+  submitted_keyframes_ = index + 1;
+}
+
+/// Optimised sub-maps take their new poses; later ones (not yet optimised) move rigidly with the newest
+/// optimised one, so the active sub-map stays consistent with the frames tracked in it.
+void System::apply_backend_poses() {
+  std::vector<Pose> poses;
+  if (!backend_ || !backend_->latest_poses(poses, backend_version_) || poses.empty()) return;
+  const std::size_t m = std::min(poses.size(), submaps_.size());
+  Pose correction = poses[m - 1] * submaps_[m - 1].T_world_submap.inverse();
+  correction.linear() = orthonormalize(correction.linear());
+  for (std::size_t i = 0; i < submaps_.size(); ++i) {
+    Pose T = i < m ? poses[i] : correction * submaps_[i].T_world_submap;
+    T.linear() = orthonormalize(T.linear());
+    submaps_[i].T_world_submap = T;
+  }
+}
+
+void System::finish() {
+  if (!backend_ || submaps_.empty()) return;
+  submit_keyframe(submaps_.size() - 1);
+  backend_->finish();
+  apply_backend_poses();
+}
+
+std::vector<backend::KeyframeReport> System::backend_reports() const {
+  return backend_ ? backend_->reports() : std::vector<backend::KeyframeReport>{};
+}
+
+std::vector<std::string> System::backend_errors() const {
+  return backend_ ? backend_->errors() : std::vector<std::string>{};
 }
 
 std::size_t System::model_submap() const {

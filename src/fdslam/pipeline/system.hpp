@@ -6,8 +6,11 @@
 // sub-map (with its keyframe) starts when the camera moves or turns past a threshold from the sub-map's
 // keyframe, or when tracking is lost. Frames store T_submap_camera, so moving a sub-map moves its frames.
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "fdslam/backend/sparse_backend.hpp"
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/rgbd_frame.hpp"
 #include "fdslam/core/surface_image.hpp"
@@ -36,6 +39,9 @@ struct PipelineConfig {
   map::TsdfConfig tsdf;
   odometry::TrackerConfig tracker;
   SubmapConfig submaps;
+  /// Sparse feature map + bundle adjustment over sub-map poses in a background thread (issue 4).
+  bool use_backend = true;
+  backend::SparseBackendConfig backend;
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;
@@ -61,7 +67,9 @@ struct FrameRecord {
   FrameTiming timing;
 };
 
-/// Not thread-safe: one thread calls process(); the accessors read the state it leaves.
+/// Not thread-safe: one thread calls process() and finish(); the accessors read the state they leave. The
+/// back-end's worker thread reads closed sub-maps only (const ray-casts), and its optimised sub-map poses
+/// are applied by process() and finish() on the caller's thread.
 class System {
  public:
   /// `camera`: the input frames' camera. Throws InputError for a bad config or camera.
@@ -69,6 +77,11 @@ class System {
 
   /// Processes the next frame (images of the camera's size; throws InputError otherwise).
   const FrameRecord& process(const RgbdFrame& frame);
+  /// End of the sequence: hands the last sub-map to the back-end, waits for it and applies its poses.
+  void finish();
+  /// The back-end's per-keyframe reports and errors (empty without a back-end).
+  std::vector<backend::KeyframeReport> backend_reports() const;
+  std::vector<std::string> backend_errors() const;
 
   const std::vector<FrameRecord>& frames() const { return frames_; }
   const std::vector<Submap>& submaps() const { return submaps_; }
@@ -87,6 +100,8 @@ class System {
   /// Puts a tracked frame into the active sub-map, or starts a new one (keyframe threshold or loss).
   void place(const RgbdFrame& frame, const Pose& T_world_camera, FrameRecord& record);
   void start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost);
+  void submit_keyframe(std::size_t submap);
+  void apply_backend_poses();
   Pose predict_T_world_camera() const;
   bool needs_new_submap(const Pose& T_submap_camera) const;
   void integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_camera, FrameRecord& record);
@@ -103,6 +118,10 @@ class System {
   SurfaceImage model_;  ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
+
+  std::size_t submitted_keyframes_ = 0;
+  std::uint64_t backend_version_ = 0;
+  std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
 };
 
 }  // namespace fdslam::pipeline

@@ -1,0 +1,139 @@
+#include "fdslam/backend/sparse_backend.hpp"
+
+#include <exception>
+
+#include "fdslam/backend/local_problem.hpp"
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/timer.hpp"
+
+namespace fdslam::backend {
+
+void SparseBackendConfig::validate() const {
+  ba.validate();
+  if (local_window < 1) throw InputError("backend.local_window must be at least 1");
+  if (!(odometry_sigma_translation > 0.0) || !(odometry_sigma_rotation > 0.0))
+    throw InputError("backend.odometry_sigma_translation and odometry_sigma_rotation must be positive");
+}
+
+SparseBackend::SparseBackend(const PinholeCamera& camera, const SparseBackendConfig& config)
+    : camera_(camera), config_(config), map_(camera, config.map) {
+  config_.validate();
+  worker_ = std::thread([this] { run(); });
+}
+
+SparseBackend::~SparseBackend() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    queue_.clear();
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+void SparseBackend::submit(KeyframeJob job) {
+  {
+    std::lock_guard lock(mutex_);
+    if (job.keyframe != next_keyframe_)
+      throw InputError("SparseBackend::submit: keyframe " + std::to_string(job.keyframe) + " but expected " +
+                       std::to_string(next_keyframe_));
+    ++next_keyframe_;
+    queue_.push_back(std::move(job));
+  }
+  wake_.notify_one();
+}
+
+void SparseBackend::finish() {
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [this] { return queue_.empty() && !busy_; });
+}
+
+bool SparseBackend::latest_poses(std::vector<Pose>& poses, std::uint64_t& version) const {
+  std::lock_guard lock(mutex_);
+  if (version_ <= version) return false;
+  poses = published_;
+  version = version_;
+  return true;
+}
+
+std::vector<KeyframeReport> SparseBackend::reports() const {
+  std::lock_guard lock(mutex_);
+  return reports_;
+}
+
+std::vector<std::string> SparseBackend::errors() const {
+  std::lock_guard lock(mutex_);
+  return errors_;
+}
+
+void SparseBackend::run() {
+  for (;;) {
+    KeyframeJob job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+    }
+    std::string error;
+    try {
+      process(job);
+    } catch (const std::exception& e) {
+      error = "keyframe " + std::to_string(job.keyframe) + ": " + e.what();
+    }
+    {
+      std::lock_guard lock(mutex_);
+      if (!error.empty()) errors_.push_back(error);
+      busy_ = false;
+    }
+    idle_.notify_all();
+  }
+}
+
+void SparseBackend::process(KeyframeJob& job) {
+  KeyframeReport report;
+  report.keyframe = job.keyframe;
+  Stopwatch clock;
+  const cv::Mat points = job.points();
+  report.points_ms = clock.elapsed_ms();
+  clock.reset();
+  features::KeyframeFeatures features = features::extract_features(job.colour, points, config_.orb);
+  report.features_ms = clock.elapsed_ms();
+
+  // The keyframe starts where the odometry puts it relative to the (optimised) previous keyframe.
+  Pose T_world_keyframe = job.T_previous_keyframe;
+  if (job.keyframe > 0) {
+    T_world_keyframe = map_.keyframes().back().T_world_keyframe * job.T_previous_keyframe;
+    const double st = job.odometry_lost ? 1.0 : config_.odometry_sigma_translation;
+    const double sr = job.odometry_lost ? 1.0 : config_.odometry_sigma_rotation;
+    odometry_.push_back({job.keyframe - 1, job.keyframe, job.T_previous_keyframe, st, sr});
+  }
+  clock.reset();
+  report.stats = map_.add_keyframe(T_world_keyframe, std::move(features));
+  report.association_ms = clock.elapsed_ms();
+
+  clock.reset();
+  const int n = static_cast<int>(map_.keyframes().size());
+  MapProblem local = make_problem(map_, odometry_, n - config_.local_window);
+  report.ba_keyframes = static_cast<int>(local.keyframe_ids.size());
+  report.ba_points = static_cast<int>(local.point_ids.size());
+  report.ba_observations = static_cast<int>(local.problem.observations.size());
+  if (n > 1) {
+    const BaSummary summary = solve(local.problem, config_.ba);
+    apply_solution(local, summary, map_);
+    report.ba_usable = summary.usable;
+    report.ba_outliers = summary.outliers;
+  }
+  report.ba_ms = clock.elapsed_ms();
+
+  std::vector<Pose> poses;
+  for (const auto& kf : map_.keyframes()) poses.push_back(kf.T_world_keyframe);
+  std::lock_guard lock(mutex_);
+  published_ = std::move(poses);
+  ++version_;
+  reports_.push_back(report);
+}
+
+}  // namespace fdslam::backend

@@ -1,0 +1,104 @@
+#pragma once
+// The sparse back-end: a worker thread that, for each closed sub-map's keyframe, extracts ORB features
+// with depth from a ray-cast of the sub-map, associates them with the feature map, runs local bundle
+// adjustment over the recent keyframes with the dense odometry's relative poses, and publishes the
+// optimised keyframe (= sub-map) poses. The front-end never waits for it: submit() queues a job and
+// latest_poses() copies what was last published.
+//
+// Thread-safety: all public members may be called from any thread; the feature map is touched only by the
+// worker. The job's `points` callable runs on the worker thread and must be safe to run concurrently with
+// the caller (fdslam: a const ray-cast of a sub-map nobody writes to any more).
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "fdslam/backend/bundle_adjustment.hpp"
+#include "fdslam/features/feature_map.hpp"
+
+namespace fdslam::backend {
+
+struct SparseBackendConfig {
+  features::OrbConfig orb;
+  features::FeatureMapConfig map;
+  BaConfig ba;
+  int local_window = 5;  ///< free keyframes in local BA (the newest ones); keyframe 0 is always fixed
+  /// Sigmas of the dense odometry's relative pose between consecutive keyframes (sub-maps ~1 m apart).
+  /// Dense odometry is far better conditioned than ~100-400 ORB matches between keyframes 1 m apart, so
+  /// the sigmas are tight: measured ATE with the back-end, 0.02 m / 0.005 rad vs these: synthetic loop
+  /// 3.3 vs 2.3 mm (2.1 without back-end), RedKitchen 0.0532 vs 0.0505 m (0.0490 without).
+  double odometry_sigma_translation = 0.005;  ///< m
+  double odometry_sigma_rotation = 0.002;     ///< rad (0.11 deg)
+
+  void validate() const;
+};
+
+/// One closed sub-map's keyframe.
+struct KeyframeJob {
+  int keyframe = 0;  ///< 0, 1, 2, ... in submission order (the sub-map id)
+  /// Dense odometry from the previous keyframe: T_previous_keyframe. Keyframe 0 is placed at this pose
+  /// (the world origin: identity).
+  Pose T_previous_keyframe = Pose::Identity();
+  /// The keyframe started because tracking was lost: its relative pose is a guess and enters bundle
+  /// adjustment with sigmas of 1 m / 1 rad.
+  bool odometry_lost = false;
+  cv::Mat colour;                  ///< CV_8UC3 RGB keyframe image
+  std::function<cv::Mat()> points;  ///< CV_32FC3 p_camera of the keyframe's pixels (run on the worker)
+};
+
+/// What the back-end did for one keyframe (milliseconds on the worker thread).
+struct KeyframeReport {
+  int keyframe = 0;
+  features::KeyframeStats stats;
+  int ba_keyframes = 0, ba_points = 0, ba_observations = 0, ba_outliers = 0;
+  bool ba_usable = false;
+  double points_ms = 0.0, features_ms = 0.0, association_ms = 0.0, ba_ms = 0.0;
+};
+
+class SparseBackend {
+ public:
+  SparseBackend(const PinholeCamera& camera, const SparseBackendConfig& config = {});
+  /// Stops after the running job; pending jobs are dropped.
+  ~SparseBackend();
+  SparseBackend(const SparseBackend&) = delete;
+  SparseBackend& operator=(const SparseBackend&) = delete;
+
+  /// Queues a job (keyframes must come in order 0, 1, 2, ...; throws InputError otherwise). Never waits.
+  void submit(KeyframeJob job);
+  /// Blocks until every submitted job is done (end of a sequence).
+  void finish();
+  /// Copies the published T_world_keyframe of keyframes 0..n-1 into `poses` when their version is newer
+  /// than `version` (then updates it) and returns true; else returns false and leaves both alone.
+  bool latest_poses(std::vector<Pose>& poses, std::uint64_t& version) const;
+  std::vector<KeyframeReport> reports() const;
+  /// Messages of jobs that failed (an exception on the worker); the back-end goes on with the next job.
+  std::vector<std::string> errors() const;
+
+ private:
+  void run();
+  void process(KeyframeJob& job);
+
+  PinholeCamera camera_;
+  SparseBackendConfig config_;
+  features::FeatureMap map_;                    // worker only
+  std::vector<RelativePoseConstraint> odometry_;  // worker only
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::deque<KeyframeJob> queue_;
+  bool busy_ = false, stop_ = false;
+  int next_keyframe_ = 0;
+  std::vector<Pose> published_;
+  std::uint64_t version_ = 0;
+  std::vector<KeyframeReport> reports_;
+  std::vector<std::string> errors_;
+  std::thread worker_;  // last: starts after everything it uses
+};
+
+}  // namespace fdslam::backend
