@@ -2,7 +2,9 @@
 # make bench: speed and accuracy figures on the real data (Release). Run on an otherwise idle machine.
 #  1. fdslam run on 7-Scenes RedKitchen (1000 frames) and TUM fr1/rpy: ATE, fps, per-stage medians,
 #     first vs last 100 frames, peak RSS (from each run's stats.json).
-#  2. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid (if Open3D is installed).
+#  2. The sparse back-end on vs off (--no-backend) on RedKitchen and the synthetic loop: ATE, front-end fps,
+#     BA time per keyframe, features / matches / inlier ratios.
+#  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid (if Open3D is installed).
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -22,6 +24,26 @@ for seq in 7scenes_redkitchen tum_fr1_rpy; do
   echo "== fdslam run $seq"
   "$fdslam" run "$data/$seq" --out "$out/$seq" "${extra[@]}"
   report "$out/$seq/stats.json"
+done
+
+backend_line() {  # label stats.json
+  local ate fps
+  ate=$(grep -m1 '"ate_rmse"' "$2" | sed 's/.*: *//; s/,$//')
+  fps=$(grep -m1 '"fps"' "$2" | sed 's/.*: *//; s/,$//')
+  printf '  %-12s ATE %-22s fps %s\n' "$1" "$ate" "$fps"
+}
+
+if [[ ! -d $out/synth ]]; then "$fdslam" synth "$out/synth" --frames 600 >/dev/null; fi
+for seq in "$data/7scenes_redkitchen" "$out/synth"; do
+  [[ -d $seq ]] || continue
+  name=$(basename "$seq")
+  echo "== back-end on vs off: $name"
+  [[ -f $out/$name/stats.json ]] || "$fdslam" run "$seq" --out "$out/$name" --no-mesh >/dev/null
+  "$fdslam" run "$seq" --out "$out/${name}_no_backend" --no-mesh --no-backend >/dev/null
+  backend_line "back-end on" "$out/$name/stats.json"
+  backend_line "back-end off" "$out/${name}_no_backend/stats.json"
+  grep -E '"(keyframes|median_ba_ms|median_keyframe_ms|median_keypoints|median_matches|median_inlier_ratio)"' \
+    "$out/$name/stats.json" | sed 's/^ */  /; s/,$//'
 done
 
 if [[ -x $build/bench/bench_tsdf_vs_open3d ]]; then

@@ -1,6 +1,7 @@
 # Shared test helpers (data-set location, temporary folders).
 add_library(fdslam_testing INTERFACE)
 target_include_directories(fdslam_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fdslam_testing INTERFACE TBB::tbb)
 
 fdslam_module_tests(core fdslam::core)
 fdslam_module_tests(io fdslam::io)

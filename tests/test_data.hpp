@@ -4,10 +4,24 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 
+#include <tbb/global_control.h>
+
 namespace fdslam::testing {
+
+/// FDSLAM_TBB_THREADS=n limits TBB to n threads for the whole test process. For ThreadSanitizer runs
+/// (DEVELOPERS.md): Debian's libtbb is not instrumented, so TBB's own hand-offs between its workers show up
+/// as races; with n = 1 only our threads (the back-end's worker and the caller) run concurrently.
+inline const std::unique_ptr<tbb::global_control> tbb_thread_limit = [] {
+  const char* env = std::getenv("FDSLAM_TBB_THREADS");
+  const int n = env ? std::atoi(env) : 0;
+  return n > 0 ? std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                       static_cast<std::size_t>(n))
+               : nullptr;
+}();
 
 /// Folder of the real data sets (FDSLAM_DATA_DIR, set by CMake to ../shared/data).
 inline std::filesystem::path data_dir() {

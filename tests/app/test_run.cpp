@@ -45,6 +45,20 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   ASSERT_TRUE(stats.contains("reconstruction"));  // synth sequences ship their ground-truth mesh
   EXPECT_LT(stats["reconstruction"]["mean"].get<double>(), 0.02);
   EXPECT_NE(text.find("ATE rmse"), std::string::npos) << text;
+  ASSERT_TRUE(stats.contains("backend"));  // on by default
+  EXPECT_EQ(stats["backend"]["keyframes"], stats["submaps"]);
+  EXPECT_TRUE(stats["backend"]["errors"].empty());
+}
+
+TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "10", "--width", "320", "--height", "240", "--noise", "off"}), 0);
+  std::string err;
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh", "--no-backend"}, nullptr, &err), 0) << err;
+  const auto stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["frames"], 10);
+  EXPECT_FALSE(stats.contains("backend"));
 }
 
 TEST(RunCommand, BadDatasetIsAnErrorNamingIt) {

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/error.hpp"
+#include "test_data.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/eval/trajectory_error.hpp"
 #include "fdslam/pipeline/system.hpp"
@@ -61,6 +62,41 @@ TEST(System, TracksTheSyntheticLoopStartWithoutLosingFrames) {
   // 90 frames at ~1.6 cm/frame move ~1.4 m: the 0.5 m threshold must have started new sub-maps.
   EXPECT_GE(system.submaps().size(), 2u);
   for (const auto& f : system.frames()) EXPECT_LT(f.submap, static_cast<int>(system.submaps().size()));
+}
+
+// End to end with the sparse back-end on the synthetic loop start (320x240, sub-maps every 0.5 m): every
+// closed sub-map becomes a keyframe, consecutive keyframes share features, bundle adjustment runs and its
+// poses reach the sub-maps, and the trajectory stays as accurate as without the back-end.
+TEST(System, BackEndOptimisesSubmapPosesWithoutLosingAccuracy) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const std::size_t n = 150;
+  double ate[2] = {0.0, 0.0};
+  for (const bool use_backend : {false, true}) {
+    PipelineConfig config = small_config();
+    config.submaps.max_translation = 0.5;
+    config.use_backend = use_backend;
+    System system(config, seq.camera());
+    for (std::size_t i = 0; i < n; ++i) system.process(seq.frame(i));
+    system.finish();
+    ate[use_backend] = eval::evaluate_ate(ground_truth(seq, n), system.trajectory()).translation.rmse;
+    if (!use_backend) {
+      EXPECT_TRUE(system.backend_reports().empty());
+      continue;
+    }
+    const auto reports = system.backend_reports();
+    EXPECT_TRUE(system.backend_errors().empty());
+    ASSERT_EQ(reports.size(), system.submaps().size());
+    int refined = 0;
+    for (const auto& r : reports) {
+      EXPECT_GT(r.stats.keypoints, 100);
+      refined += r.stats.refined;
+      EXPECT_TRUE(r.keyframe == 0 || r.ba_usable) << "keyframe " << r.keyframe;
+    }
+    EXPECT_GE(refined, static_cast<int>(reports.size()) / 2) << "most keyframes match their predecessors";
+  }
+  std::printf("ATE without / with back-end: %.4f / %.4f m\n", ate[0], ate[1]);
+  EXPECT_LT(ate[1], 0.01);
+  EXPECT_LT(ate[1], ate[0] + 0.002);  // not worse beyond 2 mm
 }
 
 TEST(System, FramesFollowTheirSubmapPose) {

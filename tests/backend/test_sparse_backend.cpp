@@ -1,0 +1,82 @@
+// The keyframe worker: order checks, errors from a job come back as messages, finish() waits, and the
+// destructor does not hang with jobs queued.
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "fdslam/backend/sparse_backend.hpp"
+#include "fdslam/core/error.hpp"
+#include "test_data.hpp"
+
+namespace fdslam::backend {
+namespace {
+
+KeyframeJob blank_job(int keyframe) {
+  KeyframeJob job;
+  job.keyframe = keyframe;
+  job.colour = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(128));
+  job.points = [] { return cv::Mat(480, 640, CV_32FC3, cv::Scalar::all(std::nan(""))); };
+  return job;
+}
+
+TEST(SparseBackend, PublishesOnePosePerKeyframe) {
+  SparseBackend backend{PinholeCamera{}};
+  Pose step = Pose::Identity();
+  step.translation() = Vec3(0.5, 0.0, 0.0);
+  for (int k = 0; k < 3; ++k) {
+    KeyframeJob job = blank_job(k);
+    job.T_previous_keyframe = k == 0 ? Pose::Identity() : step;
+    backend.submit(std::move(job));
+  }
+  backend.finish();
+  std::vector<Pose> poses;
+  std::uint64_t version = 0;
+  ASSERT_TRUE(backend.latest_poses(poses, version));
+  ASSERT_EQ(poses.size(), 3u);
+  // A featureless image: no matches, the odometry alone places the keyframes.
+  EXPECT_NEAR(poses[2].translation().x(), 1.0, 1e-9);
+  EXPECT_FALSE(backend.latest_poses(poses, version));  // nothing newer
+  EXPECT_EQ(backend.reports().size(), 3u);
+  EXPECT_TRUE(backend.errors().empty());
+}
+
+TEST(SparseBackend, KeyframesMustComeInOrder) {
+  SparseBackend backend{PinholeCamera{}};
+  EXPECT_THROW(backend.submit(blank_job(1)), InputError);
+  backend.submit(blank_job(0));
+  EXPECT_THROW(backend.submit(blank_job(0)), InputError);
+}
+
+TEST(SparseBackend, AFailingJobIsReportedAndTheNextOneRuns) {
+  SparseBackend backend{PinholeCamera{}};
+  KeyframeJob bad = blank_job(0);
+  bad.points = []() -> cv::Mat { throw std::runtime_error("ray-cast failed"); };
+  backend.submit(std::move(bad));
+  KeyframeJob wrong_size = blank_job(1);
+  wrong_size.points = [] { return cv::Mat(10, 10, CV_32FC3); };
+  backend.submit(std::move(wrong_size));
+  backend.finish();
+  const auto errors = backend.errors();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("ray-cast failed"), std::string::npos);
+  EXPECT_NE(errors[1].find("keyframe 1"), std::string::npos);
+}
+
+TEST(SparseBackend, DestructionWithQueuedJobsDoesNotHang) {
+  auto backend = std::make_unique<SparseBackend>(PinholeCamera{});
+  for (int k = 0; k < 20; ++k) {
+    KeyframeJob job = blank_job(k);
+    job.points = [] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return cv::Mat(480, 640, CV_32FC3, cv::Scalar::all(std::nan("")));
+    };
+    backend->submit(std::move(job));
+  }
+  backend.reset();  // returns after the running job
+  SUCCEED();
+}
+
+}  // namespace
+}  // namespace fdslam::backend
