@@ -59,11 +59,13 @@ KeyframeStats FeatureMap::add_keyframe(const Pose& T_world_keyframe, KeyframeFea
   std::vector<Match> matches =
       associate(kf, T_world_keyframe, config_.association.coarse, candidates, &in_view);
   PoseRefinement refinement = refine(kf, matches, T_world_keyframe);
-  if (refinement.ok) {  // fine pass from the refined pose
-    in_view.clear();
-    matches = associate(kf, refinement.T_world_camera, config_.association.fine, candidates, &in_view);
-    refinement = refine(kf, matches, refinement.T_world_camera);
-  }
+  // Fine pass from the refined pose, or from the guess when the coarse pass found too few matches (its
+  // strict descriptor tests fail on blurred or strongly rotated keyframes; dense odometry's guess is
+  // usually good to a few pixels).
+  const Pose from = refinement.ok ? refinement.T_world_camera : T_world_keyframe;
+  in_view.clear();
+  matches = associate(kf, from, config_.association.fine, candidates, &in_view);
+  refinement = refine(kf, matches, from);
   stats.candidates = static_cast<int>(in_view.size());
   stats.matches = static_cast<int>(matches.size());
   stats.refined = refinement.ok;

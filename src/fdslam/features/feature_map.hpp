@@ -30,7 +30,8 @@ struct SearchPass {
 
 /// Association runs twice, as ORB-SLAM tracks (a wide search from the motion guess, then the local map
 /// from the refined pose): a coarse pass from the odometry guess with strict descriptor tests, a pose
-/// refinement, and a fine pass from the refined pose with a small radius and looser descriptor tests. One
+/// refinement, and a fine pass from the refined pose (from the guess when the coarse pass failed) with a
+/// small radius and looser descriptor tests. One
 /// wide, loose pass alone lets wrong matches near the guess's projections bias the pose (synthetic test:
 /// 5 cm off with 20 % wrong matches).
 struct AssociationConfig {
