@@ -1,6 +1,8 @@
 #include <iostream>
+#include <optional>
 
 #include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
 
 #include "fdslam/app/command.hpp"
 #include "fdslam/core/error.hpp"
@@ -33,6 +35,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("-c,--config", config_path, "YAML configuration file (see 'fdslam config --print')")
       ->check(CLI::ExistingFile);
   app.add_flag("-v,--verbose", verbose, "More log output");
+  std::size_t threads = 0;
+  app.add_option("-j,--threads", threads, "Worker threads for parallel loops (default: all cores)")
+      ->check(CLI::PositiveNumber);
 
   std::vector<std::unique_ptr<Command>> commands;
   commands.push_back(make_info_command(app));
@@ -51,6 +56,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return code == 0 ? 0 : 2;
   }
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  std::optional<tbb::global_control> thread_limit;
+  if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
 
   try {
     AppConfig config = config_path.empty() ? AppConfig{} : load_config(config_path);
