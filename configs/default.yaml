@@ -41,6 +41,7 @@ pipeline:
   use_backend: true
   backend:
     local_window: 5
+    final_global_ba: true
     odometry_sigma_translation: 0.005
     odometry_sigma_rotation: 0.002
     orb:

@@ -42,6 +42,21 @@ TEST(SparseBackend, PublishesOnePosePerKeyframe) {
   EXPECT_TRUE(backend.errors().empty());
 }
 
+TEST(SparseBackend, AGlobalBundleAdjustmentRunsAfterTheKeyframesBeforeIt) {
+  SparseBackend backend{PinholeCamera{}};
+  backend.submit(blank_job(0));
+  backend.submit(blank_job(1));
+  backend.request_global_ba();
+  backend.finish();  // waits for the global BA too
+  const auto reports = backend.reports();
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_EQ(reports[0].keyframe, 0);
+  EXPECT_EQ(reports[1].keyframe, 1);
+  EXPECT_EQ(reports[2].keyframe, -1);
+  EXPECT_EQ(reports[2].ba_keyframes, 2);
+  EXPECT_TRUE(reports[2].ba_usable);
+}
+
 TEST(SparseBackend, KeyframesMustComeInOrder) {
   SparseBackend backend{PinholeCamera{}};
   EXPECT_THROW(backend.submit(blank_job(1)), InputError);

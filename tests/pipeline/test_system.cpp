@@ -85,9 +85,11 @@ TEST(System, BackEndOptimisesSubmapPosesWithoutLosingAccuracy) {
     }
     const auto reports = system.backend_reports();
     EXPECT_TRUE(system.backend_errors().empty());
-    ASSERT_EQ(reports.size(), system.submaps().size());
+    ASSERT_EQ(reports.size(), system.submaps().size() + 1);  // + the global BA at finish()
+    EXPECT_EQ(reports.back().keyframe, -1);
     int refined = 0;
     for (const auto& r : reports) {
+      if (r.keyframe < 0) continue;
       EXPECT_GT(r.stats.keypoints, 100);
       refined += r.stats.refined;
       EXPECT_TRUE(r.keyframe == 0 || r.ba_usable) << "keyframe " << r.keyframe;

@@ -219,6 +219,7 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
 template <class Io>
 void visit_backend(Io& io, backend::SparseBackendConfig& c) {
   io.field("local_window", c.local_window);
+  io.field("final_global_ba", c.final_global_ba);
   io.field("odometry_sigma_translation", c.odometry_sigma_translation);
   io.field("odometry_sigma_rotation", c.odometry_sigma_rotation);
   io.section("orb", [&](auto& s) {

@@ -153,7 +153,13 @@ class RunCommand : public Command {
   static nlohmann::json backend_json(const pipeline::System& system, double wait_s) {
     nlohmann::json per_keyframe = nlohmann::json::array();
     std::vector<double> ba_ms, keypoints, matches, inlier_ratio, total_ms;
+    nlohmann::json global = nullptr;
     for (const auto& r : system.backend_reports()) {
+      if (r.keyframe < 0) {  // the global bundle adjustment at the end
+        global = {{"ms", r.ba_ms}, {"keyframes", r.ba_keyframes}, {"points", r.ba_points},
+                  {"observations", r.ba_observations}, {"outliers", r.ba_outliers}, {"usable", r.ba_usable}};
+        continue;
+      }
       per_keyframe.push_back({{"keyframe", r.keyframe},
                               {"keypoints", r.stats.keypoints},
                               {"with_depth", r.stats.with_depth},
@@ -187,6 +193,7 @@ class RunCommand : public Command {
             {"median_matches", med(matches)},
             {"median_inlier_ratio", med(inlier_ratio)},
             {"final_wait_s", wait_s},
+            {"global_ba", global},
             {"errors", system.backend_errors()},
             {"per_keyframe", per_keyframe}};
   }

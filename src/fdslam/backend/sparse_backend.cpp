@@ -43,9 +43,17 @@ void SparseBackend::submit(KeyframeJob job) {
   wake_.notify_one();
 }
 
+void SparseBackend::request_global_ba() {
+  {
+    std::lock_guard lock(mutex_);
+    global_ba_after_ = next_keyframe_;
+  }
+  wake_.notify_one();
+}
+
 void SparseBackend::finish() {
   std::unique_lock lock(mutex_);
-  idle_.wait(lock, [this] { return queue_.empty() && !busy_; });
+  idle_.wait(lock, [this] { return queue_.empty() && !busy_ && global_ba_after_ < 0; });
 }
 
 bool SparseBackend::latest_poses(std::vector<Pose>& poses, std::uint64_t& version) const {
@@ -69,23 +77,32 @@ std::vector<std::string> SparseBackend::errors() const {
 void SparseBackend::run() {
   for (;;) {
     KeyframeJob job;
+    bool global = false;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      const auto global_due = [this] { return global_ba_after_ >= 0 && processed_ >= global_ba_after_; };
+      wake_.wait(lock, [&] { return stop_ || !queue_.empty() || global_due(); });
       if (stop_) return;
-      job = std::move(queue_.front());
-      queue_.pop_front();
+      global = queue_.empty();  // a keyframe first: the global BA waits for the keyframes before it
+      if (global) {
+        global_ba_after_ = -1;
+      } else {
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
       busy_ = true;
     }
     std::string error;
     try {
-      process(job);
+      global ? global_ba() : process(job);
     } catch (const std::exception& e) {
-      error = "keyframe " + std::to_string(job.keyframe) + ": " + e.what();
+      error = (global ? std::string("global bundle adjustment") : "keyframe " + std::to_string(job.keyframe)) +
+              ": " + e.what();
     }
     {
       std::lock_guard lock(mutex_);
       if (!error.empty()) errors_.push_back(error);
+      if (!global) ++processed_;
       busy_ = false;
     }
     idle_.notify_all();
@@ -127,7 +144,28 @@ void SparseBackend::process(KeyframeJob& job) {
     report.ba_outliers = summary.outliers;
   }
   report.ba_ms = clock.elapsed_ms();
+  publish(report);
+}
 
+void SparseBackend::global_ba() {
+  KeyframeReport report;
+  report.keyframe = -1;
+  const Stopwatch clock;
+  MapProblem all = make_problem(map_, odometry_, 1);
+  report.ba_keyframes = static_cast<int>(all.keyframe_ids.size());
+  report.ba_points = static_cast<int>(all.point_ids.size());
+  report.ba_observations = static_cast<int>(all.problem.observations.size());
+  if (map_.keyframes().size() > 1) {
+    const BaSummary summary = solve(all.problem, config_.ba);
+    apply_solution(all, summary, map_);
+    report.ba_usable = summary.usable;
+    report.ba_outliers = summary.outliers;
+  }
+  report.ba_ms = clock.elapsed_ms();
+  publish(report);
+}
+
+void SparseBackend::publish(const KeyframeReport& report) {
   std::vector<Pose> poses;
   for (const auto& kf : map_.keyframes()) poses.push_back(kf.T_world_keyframe);
   std::lock_guard lock(mutex_);

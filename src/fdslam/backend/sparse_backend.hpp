@@ -29,6 +29,7 @@ struct SparseBackendConfig {
   features::FeatureMapConfig map;
   BaConfig ba;
   int local_window = 5;  ///< free keyframes in local BA (the newest ones); keyframe 0 is always fixed
+  bool final_global_ba = true;  ///< the pipeline runs a global BA at the end of a sequence
   /// Sigmas of the dense odometry's relative pose between consecutive keyframes (sub-maps ~1 m apart).
   /// Dense odometry is far better conditioned than ~100-400 ORB matches between keyframes 1 m apart, so
   /// the sigmas are tight: measured ATE with the back-end, 0.02 m / 0.005 rad vs these: synthetic loop
@@ -54,7 +55,7 @@ struct KeyframeJob {
 
 /// What the back-end did for one keyframe (milliseconds on the worker thread).
 struct KeyframeReport {
-  int keyframe = 0;
+  int keyframe = 0;  ///< -1: a global bundle adjustment (request_global_ba)
   features::KeyframeStats stats;
   int ba_keyframes = 0, ba_points = 0, ba_observations = 0, ba_outliers = 0;
   bool ba_usable = false;
@@ -71,6 +72,9 @@ class SparseBackend {
 
   /// Queues a job (keyframes must come in order 0, 1, 2, ...; throws InputError otherwise). Never waits.
   void submit(KeyframeJob job);
+  /// Queues a global bundle adjustment (every keyframe but the first free) after the submitted keyframes:
+  /// the entry point for loop closures, and the end of a sequence. Never waits.
+  void request_global_ba();
   /// Blocks until every submitted job is done (end of a sequence).
   void finish();
   /// Copies the published T_world_keyframe of keyframes 0..n-1 into `poses` when their version is newer
@@ -83,6 +87,8 @@ class SparseBackend {
  private:
   void run();
   void process(KeyframeJob& job);
+  void global_ba();
+  void publish(const KeyframeReport& report);
 
   PinholeCamera camera_;
   SparseBackendConfig config_;
@@ -93,6 +99,8 @@ class SparseBackend {
   std::condition_variable wake_, idle_;
   std::deque<KeyframeJob> queue_;
   bool busy_ = false, stop_ = false;
+  int global_ba_after_ = -1;  ///< run a global BA once this many keyframes are processed (-1: none asked)
+  int processed_ = 0;
   int next_keyframe_ = 0;
   std::vector<Pose> published_;
   std::uint64_t version_ = 0;

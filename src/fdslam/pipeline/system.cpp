@@ -163,6 +163,7 @@ void System::apply_backend_poses() {
 void System::finish() {
   if (!backend_ || submaps_.empty()) return;
   submit_keyframe(submaps_.size() - 1);
+  if (config_.backend.final_global_ba) backend_->request_global_ba();
   backend_->finish();
   apply_backend_poses();
 }
