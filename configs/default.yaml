@@ -29,8 +29,8 @@ pipeline:
     max_correspondence_distance: 0.05
     coarse_distance_factor: 1.5
     max_normal_angle_deg: 30
-    convergence_translation: 0.0001
-    convergence_rotation: 0.0001
+    convergence_translation: 0.0003
+    convergence_rotation: 0.0003
     min_inliers: 100
     min_inlier_fraction: 0.2
     max_geometric_rmse: 0.03

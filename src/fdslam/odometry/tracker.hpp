@@ -53,8 +53,11 @@ struct TrackerConfig {
   double coarse_distance_factor = 1.5;
   double max_normal_angle_deg = 30.0;  ///< gate on the angle between R n_c and n_m
 
-  double convergence_translation = 1e-4;  ///< m; a level stops when |upsilon| and |omega| are below these
-  double convergence_rotation = 1e-4;     ///< rad
+  /// A level stops when |upsilon| (m) and |omega| (rad) are below these. 3e-4 (0.3 mm, 0.017 deg) against
+  /// 1e-4: tracking 8.0-9.3 vs 11.5-12.3 ms per frame (RedKitchen, 300 frames, three interleaved runs) at the
+  /// same ATE (RedKitchen 0.0485 / 0.0490 m, fr1/rpy 0.0353 / 0.0354 m, synthetic loop 2.1 / 2.1 mm).
+  double convergence_translation = 3e-4;
+  double convergence_rotation = 3e-4;
 
   // Failure detection (checked on the final, level-0 system unless noted).
   std::size_t min_inliers = 100;      ///< absolute, at level 0 (level l: / 4^l, at least 12; every iteration)
