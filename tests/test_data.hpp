@@ -35,9 +35,9 @@ inline std::filesystem::path real_data(const std::string& name) {
   return std::filesystem::exists(p) ? p : std::filesystem::path();
 }
 
-#define FDSLAM_REQUIRE_DATA(var, name)                                                              \
-  const auto var = ::fdslam::testing::real_data(name);                                              \
-  if (var.empty())                                                                                  \
+#define FDSLAM_REQUIRE_DATA(var, name)                                                               \
+  const auto var = ::fdslam::testing::real_data(name);                                               \
+  if (var.empty())                                                                                   \
   GTEST_SKIP() << "real data set '" << name << "' not found under " << ::fdslam::testing::data_dir() \
                << " (set FDSLAM_DATA_DIR); skipping"
 
@@ -46,7 +46,8 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("fdslam_test_" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("fdslam_test_" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {

@@ -23,8 +23,8 @@ inline cv::Mat points_from_depth(const cv::Mat& depth, const PinholeCamera& came
     for (int u = 0; u < depth.cols; ++u) {
       const float z = depth.at<float>(v, u);
       const Vec3 p = camera.unproject(u, v, z);
-      points.at<cv::Vec3f>(v, u) = z > 0.0f ? cv::Vec3f(float(p.x()), float(p.y()), float(p.z()))
-                                            : cv::Vec3f(nan, nan, nan);
+      points.at<cv::Vec3f>(v, u) =
+          z > 0.0f ? cv::Vec3f(float(p.x()), float(p.y()), float(p.z())) : cv::Vec3f(nan, nan, nan);
     }
   return points;
 }

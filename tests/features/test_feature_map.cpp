@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "features_test_util.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/features/feature_map.hpp"
+#include "features_test_util.hpp"
 
 namespace fdslam::features {
 namespace {
@@ -81,7 +81,8 @@ TEST_F(FeatureMapTest, ProjectiveAssociationIsPreciseAndFindsMostCorrespondences
   // Measured: precision 0.89, recall 0.46 (127 of 274), 142 of 145 matches inliers.
   EXPECT_GE(precision, 0.85);
   EXPECT_GE(recall, 0.4);
-  std::nth_element(reprojection_true.begin(), reprojection_true.begin() + committed / 2, reprojection_true.end());
+  std::nth_element(reprojection_true.begin(), reprojection_true.begin() + committed / 2,
+                   reprojection_true.end());
   EXPECT_LT(reprojection_true[static_cast<std::size_t>(committed / 2)], 2.0);  // good observations for BA
   // The refined pose itself is NOT better than the 2 cm guess here (measured 5.3 cm / 0.87 deg): ~140
   // matches in part of the image and 1-4 px ORB localisation noise leave translation weakly determined.
@@ -103,8 +104,7 @@ TEST_F(FeatureMapTest, AWrongGuessCommitsNoObservations) {
   const Pose wrong = views_[1].T_world_camera * make_pose({0.5, 0.0, 0.0}, {0, 1, 0}, 20.0);
   const KeyframeStats s = map.add_keyframe(wrong, views_[1].features);
   EXPECT_EQ(s.inliers, 0);
-  for (const MapPoint& p : map.points())
-    EXPECT_EQ(p.observations.size(), 1u);
+  for (const MapPoint& p : map.points()) EXPECT_EQ(p.observations.size(), 1u);
 }
 
 TEST_F(FeatureMapTest, RemovingAnObservationUnlinksIt) {

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "features_test_util.hpp"
 #include "fdslam/features/pose_refinement.hpp"
+#include "features_test_util.hpp"
 
 namespace fdslam::features {
 namespace {
@@ -20,7 +20,8 @@ struct Problem {
 Problem make_problem(const PinholeCamera& cam, const Pose& T_world_camera, int n, double outlier_fraction,
                      unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uu(0, cam.width - 1), vv(0, cam.height - 1), zz(1.0, 4.0), unit(0, 1);
+  std::uniform_real_distribution<double> uu(0, cam.width - 1), vv(0, cam.height - 1), zz(1.0, 4.0),
+      unit(0, 1);
   std::normal_distribution<double> noise(0.0, 0.5);
   Problem p;
   for (int i = 0; i < n; ++i) {

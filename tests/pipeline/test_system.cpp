@@ -6,13 +6,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/error.hpp"
-#include "test_data.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/eval/trajectory_error.hpp"
 #include "fdslam/pipeline/system.hpp"
 #include "fdslam/sim/render.hpp"
 #include "fdslam/sim/scene.hpp"
 #include "fdslam/sim/trajectory.hpp"
+#include "test_data.hpp"
 
 namespace fdslam::pipeline {
 namespace {

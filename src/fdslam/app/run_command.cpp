@@ -156,8 +156,12 @@ class RunCommand : public Command {
     nlohmann::json global = nullptr;
     for (const auto& r : system.backend_reports()) {
       if (r.keyframe < 0) {  // the global bundle adjustment at the end
-        global = {{"ms", r.ba_ms}, {"keyframes", r.ba_keyframes}, {"points", r.ba_points},
-                  {"observations", r.ba_observations}, {"outliers", r.ba_outliers}, {"usable", r.ba_usable}};
+        global = {{"ms", r.ba_ms},
+                  {"keyframes", r.ba_keyframes},
+                  {"points", r.ba_points},
+                  {"observations", r.ba_observations},
+                  {"outliers", r.ba_outliers},
+                  {"usable", r.ba_usable}};
         continue;
       }
       per_keyframe.push_back({{"keyframe", r.keyframe},

@@ -96,8 +96,9 @@ void SparseBackend::run() {
     try {
       global ? global_ba() : process(job);
     } catch (const std::exception& e) {
-      error = (global ? std::string("global bundle adjustment") : "keyframe " + std::to_string(job.keyframe)) +
-              ": " + e.what();
+      error =
+          (global ? std::string("global bundle adjustment") : "keyframe " + std::to_string(job.keyframe)) +
+          ": " + e.what();
     }
     {
       std::lock_guard lock(mutex_);

@@ -28,7 +28,7 @@ struct SparseBackendConfig {
   features::OrbConfig orb;
   features::FeatureMapConfig map;
   BaConfig ba;
-  int local_window = 5;  ///< free keyframes in local BA (the newest ones); keyframe 0 is always fixed
+  int local_window = 5;         ///< free keyframes in local BA (the newest ones); keyframe 0 is always fixed
   bool final_global_ba = true;  ///< the pipeline runs a global BA at the end of a sequence
   /// Sigmas of the dense odometry's relative pose between consecutive keyframes (sub-maps ~1 m apart).
   /// Dense odometry is far better conditioned than ~100-400 ORB matches between keyframes 1 m apart, so
@@ -49,7 +49,7 @@ struct KeyframeJob {
   /// The keyframe started because tracking was lost: its relative pose is a guess and enters bundle
   /// adjustment with sigmas of 1 m / 1 rad.
   bool odometry_lost = false;
-  cv::Mat colour;                  ///< CV_8UC3 RGB keyframe image
+  cv::Mat colour;                   ///< CV_8UC3 RGB keyframe image
   std::function<cv::Mat()> points;  ///< CV_32FC3 p_camera of the keyframe's pixels (run on the worker)
 };
 
@@ -92,7 +92,7 @@ class SparseBackend {
 
   PinholeCamera camera_;
   SparseBackendConfig config_;
-  features::FeatureMap map_;                    // worker only
+  features::FeatureMap map_;                      // worker only
   std::vector<RelativePoseConstraint> odometry_;  // worker only
 
   mutable std::mutex mutex_;

@@ -20,8 +20,8 @@ void check_features(const KeyframeFeatures& f) {
   const std::size_t n = f.keypoints.size();
   if (f.p_camera.size() != n || (n > 0 && static_cast<std::size_t>(f.descriptors.rows) != n))
     throw InputError("FeatureMap::add_keyframe: " + std::to_string(n) + " keypoints but " +
-                     std::to_string(f.descriptors.rows) + " descriptors and " + std::to_string(f.p_camera.size()) +
-                     " points");
+                     std::to_string(f.descriptors.rows) + " descriptors and " +
+                     std::to_string(f.p_camera.size()) + " points");
   if (n > 0 && (f.descriptors.type() != CV_8UC1 || f.descriptors.cols != 32))
     throw InputError("FeatureMap::add_keyframe: descriptors must be CV_8UC1 with 32 columns (ORB)");
 }
@@ -127,7 +127,8 @@ std::vector<int> FeatureMap::points_of(const std::vector<int>& keyframes) const 
 }
 
 std::vector<FeatureMap::Match> FeatureMap::associate(const FeatureKeyframe& kf, const Pose& T_world_keyframe,
-                                                     const SearchPass& pass, const std::vector<int>& candidates,
+                                                     const SearchPass& pass,
+                                                     const std::vector<int>& candidates,
                                                      std::vector<int>* in_view) const {
   const Pose T_keyframe_world = T_world_keyframe.inverse();
   const KeypointGrid grid(kf.features.keypoints, camera_.width, camera_.height);
@@ -164,9 +165,9 @@ int FeatureMap::best_keypoint(const FeatureKeyframe& kf, const KeypointGrid& gri
   int best = INT_MAX, second = INT_MAX, best_kp = -1;
   for (const int i : scratch) {
     const auto k = static_cast<std::size_t>(i);
-    if (!kf.features.has_depth(k) || kf.point_of_keypoint[k] >= 0) continue;                    // test (1)
+    if (!kf.features.has_depth(k) || kf.point_of_keypoint[k] >= 0) continue;  // test (1)
     if ((kf.T_world_keyframe * kf.features.p_camera[k] - point.p_world).norm() > c.max_point_distance)
-      continue;                                                                                 // test (2)
+      continue;  // test (2)
     const int d = hamming(point.descriptor, kf.features.descriptors.row(i));
     if (d < best) {
       second = best;
@@ -176,7 +177,7 @@ int FeatureMap::best_keypoint(const FeatureKeyframe& kf, const KeypointGrid& gri
       second = d;
     }
   }
-  if (best_kp < 0 || best > pass.max_hamming) return -1;                                      // test (3)
+  if (best_kp < 0 || best > pass.max_hamming) return -1;               // test (3)
   if (second != INT_MAX && best > pass.max_ratio * second) return -1;  // ambiguous
   distance = best;
   return best_kp;

@@ -31,17 +31,16 @@ struct SearchPass {
 /// Association runs twice, as ORB-SLAM tracks (a wide search from the motion guess, then the local map
 /// from the refined pose): a coarse pass from the odometry guess with strict descriptor tests, a pose
 /// refinement, and a fine pass from the refined pose (from the guess when the coarse pass failed) with a
-/// small radius and looser descriptor tests. One
-/// wide, loose pass alone lets wrong matches near the guess's projections bias the pose (synthetic test:
-/// 5 cm off with 20 % wrong matches).
+/// small radius and looser descriptor tests. On the synthetic association test one wide, loose pass
+/// (15 px, Hamming 100, ratio 0.9) gives precision 0.80 / recall 0.41, the two passes 0.89 / 0.46.
 struct AssociationConfig {
   SearchPass coarse{15.0, 50, 0.8};  ///< 15 px covers ~4 cm of odometry error at 2 m
   /// ORB-SLAM's TH_HIGH: the radius and 3-D tests already reject most wrong candidates, and true matches
   /// across a 30 cm / 16 deg baseline have widely spread descriptor distances (synthetic scene: 40 % > 50).
   SearchPass fine{4.0, 100, 0.9};
-  double max_point_distance = 0.08;  ///< m between a map point and the keypoint's 3-D point (world)
-  int max_neighbours = 8;            ///< keyframes whose points are projected
-  double neighbour_radius = 4.0;     ///< m between keyframe centres
+  double max_point_distance = 0.08;       ///< m between a map point and the keypoint's 3-D point (world)
+  int max_neighbours = 8;                 ///< keyframes whose points are projected
+  double neighbour_radius = 4.0;          ///< m between keyframe centres
   double neighbour_max_angle_deg = 90.0;  ///< between viewing directions
 };
 
@@ -116,11 +115,13 @@ class FeatureMap {
     int point = -1, keypoint = -1, distance = 0;
   };
   std::vector<int> points_of(const std::vector<int>& keyframes) const;
-  std::vector<Match> associate(const FeatureKeyframe& kf, const Pose& T_world_keyframe, const SearchPass& pass,
-                               const std::vector<int>& candidates, std::vector<int>* in_view) const;
+  std::vector<Match> associate(const FeatureKeyframe& kf, const Pose& T_world_keyframe,
+                               const SearchPass& pass, const std::vector<int>& candidates,
+                               std::vector<int>* in_view) const;
   int best_keypoint(const FeatureKeyframe& kf, const KeypointGrid& grid, const SearchPass& pass,
                     const MapPoint& point, const Vec2& uv, std::vector<int>& scratch, int& distance) const;
-  PoseRefinement refine(const FeatureKeyframe& kf, const std::vector<Match>& matches, const Pose& guess) const;
+  PoseRefinement refine(const FeatureKeyframe& kf, const std::vector<Match>& matches,
+                        const Pose& guess) const;
   void commit(int kf_index, const std::vector<Match>& matches, const PoseRefinement& refinement,
               KeyframeStats& stats);
   void count_visible(const std::vector<int>& in_view, const Pose& T_world_keyframe);

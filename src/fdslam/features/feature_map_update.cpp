@@ -27,7 +27,8 @@ void FeatureMap::count_visible(const std::vector<int>& in_view, const Pose& T_wo
   const Pose T_keyframe_world = T_world_keyframe.inverse();
   for (const int p : in_view) {
     const Vec3 p_kf = T_keyframe_world * points_[static_cast<std::size_t>(p)].p_world;
-    if (p_kf.z() > 0.0 && camera_.contains(camera_.project(p_kf))) ++points_[static_cast<std::size_t>(p)].visible;
+    if (p_kf.z() > 0.0 && camera_.contains(camera_.project(p_kf)))
+      ++points_[static_cast<std::size_t>(p)].visible;
   }
 }
 
@@ -56,7 +57,8 @@ int FeatureMap::cull(const std::vector<int>& candidates) {
     if (point.culled || point.visible < c.min_visible) continue;
     if (point.found >= c.min_found_ratio * point.visible) continue;
     for (const Observation& o : point.observations)
-      keyframes_[static_cast<std::size_t>(o.keyframe)].point_of_keypoint[static_cast<std::size_t>(o.keypoint)] = -1;
+      keyframes_[static_cast<std::size_t>(o.keyframe)]
+          .point_of_keypoint[static_cast<std::size_t>(o.keypoint)] = -1;
     point.observations.clear();
     point.culled = true;
     ++culled;
@@ -98,7 +100,8 @@ void FeatureMap::remove_observation(int point, int keyframe) {
   const auto it = std::find_if(p.observations.begin(), p.observations.end(),
                                [&](const Observation& o) { return o.keyframe == keyframe; });
   if (it == p.observations.end()) return;
-  keyframes_[static_cast<std::size_t>(keyframe)].point_of_keypoint[static_cast<std::size_t>(it->keypoint)] = -1;
+  keyframes_[static_cast<std::size_t>(keyframe)].point_of_keypoint[static_cast<std::size_t>(it->keypoint)] =
+      -1;
   p.observations.erase(it);
   if (p.observations.empty()) p.culled = true;
   update_descriptor(p);

@@ -61,9 +61,9 @@ KeyframeFeatures extract_features(const cv::Mat& rgb, const cv::Mat& points, con
   check_inputs(rgb, points);
   cv::Mat grey;
   cv::cvtColor(rgb, grey, cv::COLOR_RGB2GRAY);
-  const auto orb = cv::ORB::create(config.num_features, config.scale_factor, config.levels,
-                                   config.edge_threshold, 0, 2, cv::ORB::HARRIS_SCORE, 31,
-                                   config.fast_threshold);
+  const auto orb =
+      cv::ORB::create(config.num_features, config.scale_factor, config.levels, config.edge_threshold, 0, 2,
+                      cv::ORB::HARRIS_SCORE, 31, config.fast_threshold);
   KeyframeFeatures out;
   out.scale_factor = config.scale_factor;
   orb->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
