@@ -132,38 +132,31 @@ void SparseBackend::process(KeyframeJob& job) {
   report.stats = map_.add_keyframe(T_world_keyframe, std::move(features));
   report.association_ms = clock.elapsed_ms();
 
-  clock.reset();
   const int n = static_cast<int>(map_.keyframes().size());
-  MapProblem local = make_problem(map_, odometry_, n - config_.local_window);
-  report.ba_keyframes = static_cast<int>(local.keyframe_ids.size());
-  report.ba_points = static_cast<int>(local.point_ids.size());
-  report.ba_observations = static_cast<int>(local.problem.observations.size());
-  if (n > 1) {
-    const BaSummary summary = solve(local.problem, config_.ba);
-    apply_solution(local, summary, map_);
-    report.ba_usable = summary.usable;
-    report.ba_outliers = summary.outliers;
-  }
-  report.ba_ms = clock.elapsed_ms();
+  bundle_adjust(n - config_.local_window, report);
   publish(report);
 }
 
 void SparseBackend::global_ba() {
   KeyframeReport report;
   report.keyframe = -1;
+  bundle_adjust(1, report);
+  publish(report);
+}
+
+void SparseBackend::bundle_adjust(int first_variable, KeyframeReport& report) {
   const Stopwatch clock;
-  MapProblem all = make_problem(map_, odometry_, 1);
-  report.ba_keyframes = static_cast<int>(all.keyframe_ids.size());
-  report.ba_points = static_cast<int>(all.point_ids.size());
-  report.ba_observations = static_cast<int>(all.problem.observations.size());
+  MapProblem problem = make_problem(map_, odometry_, first_variable);
+  report.ba_keyframes = static_cast<int>(problem.keyframe_ids.size());
+  report.ba_points = static_cast<int>(problem.point_ids.size());
+  report.ba_observations = static_cast<int>(problem.problem.observations.size());
   if (map_.keyframes().size() > 1) {
-    const BaSummary summary = solve(all.problem, config_.ba);
-    apply_solution(all, summary, map_);
+    const BaSummary summary = solve(problem.problem, config_.ba);
+    apply_solution(problem, summary, map_);
     report.ba_usable = summary.usable;
     report.ba_outliers = summary.outliers;
   }
   report.ba_ms = clock.elapsed_ms();
-  publish(report);
 }
 
 void SparseBackend::publish(const KeyframeReport& report) {

@@ -88,6 +88,8 @@ class SparseBackend {
   void run();
   void process(KeyframeJob& job);
   void global_ba();
+  /// BA with keyframes [first_variable, end) free; fills the report's BA fields.
+  void bundle_adjust(int first_variable, KeyframeReport& report);
   void publish(const KeyframeReport& report);
 
   PinholeCamera camera_;
