@@ -15,7 +15,7 @@ echo "== 2. Inspect it"
 "$fdslam" info "$out/synth"
 
 echo
-echo "== 3. Run SLAM on it (dense sub-maps; trajectory, mesh and errors against the exact ground truth)"
+echo "== 3. Run SLAM on it (dense sub-maps + feature back-end; trajectory, mesh, errors against the exact ground truth)"
 "$fdslam" run "$out/synth" --out "$out/run"
 
 echo
