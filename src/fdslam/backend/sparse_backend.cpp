@@ -27,6 +27,7 @@ SparseBackend::~SparseBackend() {
     stop_ = true;
     queue_.clear();
   }
+  cancel_ = true;  // a running solve stops at its next iteration
   wake_.notify_all();
   worker_.join();
 }
@@ -151,7 +152,7 @@ void SparseBackend::bundle_adjust(int first_variable, KeyframeReport& report) {
   report.ba_points = static_cast<int>(problem.point_ids.size());
   report.ba_observations = static_cast<int>(problem.problem.observations.size());
   if (map_.keyframes().size() > 1) {
-    const BaSummary summary = solve(problem.problem, config_.ba);
+    const BaSummary summary = solve(problem.problem, config_.ba, &cancel_);
     apply_solution(problem, summary, map_);
     report.ba_usable = summary.usable;
     report.ba_outliers = summary.outliers;

@@ -8,6 +8,7 @@
 // Thread-safety: all public members may be called from any thread; the feature map is touched only by the
 // worker. The job's `points` callable runs on the worker thread and must be safe to run concurrently with
 // the caller (fdslam: a const ray-cast of a sub-map nobody writes to any more).
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -65,7 +66,8 @@ struct KeyframeReport {
 class SparseBackend {
  public:
   SparseBackend(const PinholeCamera& camera, const SparseBackendConfig& config = {});
-  /// Stops after the running job; pending jobs are dropped.
+  /// Drops pending jobs, cancels a running bundle adjustment (Ceres stops at its next iteration; the map
+  /// keeps its previous state), waits for the running job and joins the worker.
   ~SparseBackend();
   SparseBackend(const SparseBackend&) = delete;
   SparseBackend& operator=(const SparseBackend&) = delete;
@@ -97,6 +99,7 @@ class SparseBackend {
   features::FeatureMap map_;                      // worker only
   std::vector<RelativePoseConstraint> odometry_;  // worker only
 
+  std::atomic<bool> cancel_{false};
   mutable std::mutex mutex_;
   std::condition_variable wake_, idle_;
   std::deque<KeyframeJob> queue_;
