@@ -23,13 +23,13 @@ struct KeyframeIndex {
 
 backend::Observation to_observation(const features::FeatureKeyframe& kf, int keypoint, int kf_index,
                                     int point_index) {
-  const cv::KeyPoint& kp = kf.features.keypoints[static_cast<std::size_t>(keypoint)];
+  const auto k = static_cast<std::size_t>(keypoint);
   backend::Observation o;
   o.keyframe = kf_index;
   o.point = point_index;
-  o.pixel = {kp.pt.x, kp.pt.y};
-  o.depth = kf.features.p_camera[static_cast<std::size_t>(keypoint)].z();
-  o.sigma_px = features::keypoint_sigma(kp.octave, kf.features.scale_factor);
+  o.pixel = kf.features.pixel(k);
+  o.depth = kf.features.depth(k);
+  o.sigma_px = kf.features.sigma_px(k);
   return o;
 }
 

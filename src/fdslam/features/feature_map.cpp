@@ -85,10 +85,8 @@ PoseRefinement FeatureMap::refine(const FeatureKeyframe& kf, const std::vector<M
   std::vector<Correspondence> correspondences;
   for (const Match& m : matches) {
     const auto k = static_cast<std::size_t>(m.keypoint);
-    const cv::KeyPoint& kp = kf.features.keypoints[k];
-    correspondences.push_back({points_[static_cast<std::size_t>(m.point)].p_world, Vec2(kp.pt.x, kp.pt.y),
-                               keypoint_sigma(kp.octave, kf.features.scale_factor),
-                               kf.features.p_camera[k].z()});
+    correspondences.push_back({points_[static_cast<std::size_t>(m.point)].p_world, kf.features.pixel(k),
+                               kf.features.sigma_px(k), kf.features.depth(k)});
   }
   return refine_pose(camera_, correspondences, guess, config_.refinement);
 }

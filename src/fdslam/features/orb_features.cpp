@@ -49,6 +49,10 @@ std::size_t KeyframeFeatures::count_with_depth() const {
   return n;
 }
 
+double KeyframeFeatures::sigma_px(std::size_t i) const {
+  return keypoint_sigma(keypoints[i].octave, scale_factor);
+}
+
 double keypoint_sigma(int octave, float scale_factor) {
   return std::pow(static_cast<double>(scale_factor), std::max(octave, 0));
 }

@@ -1,6 +1,7 @@
 #pragma once
 // ORB features of a keyframe with 3-D points from a depth source (for fdslam: the ray-cast of the keyframe's
 // sub-map, which is denoised by fusion and holds depth where the raw frame has holes).
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -31,6 +32,11 @@ struct KeyframeFeatures {
 
   std::size_t size() const { return keypoints.size(); }
   bool has_depth(std::size_t i) const { return !std::isnan(p_camera[i].x()); }
+  Vec2 pixel(std::size_t i) const { return {keypoints[i].pt.x, keypoints[i].pt.y}; }
+  /// Keypoint standard deviation (px) from its octave.
+  double sigma_px(std::size_t i) const;
+  /// z-depth (m) of keypoint i; NaN without depth.
+  double depth(std::size_t i) const { return p_camera[i].z(); }
   std::size_t count_with_depth() const;
 };
 
