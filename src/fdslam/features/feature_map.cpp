@@ -55,15 +55,14 @@ KeyframeStats FeatureMap::add_keyframe(const Pose& T_world_keyframe, KeyframeFea
   stats.with_depth = static_cast<int>(kf.features.count_with_depth());
 
   const std::vector<int> candidates = points_of(neighbours(T_world_keyframe));
-  std::vector<int> in_view;
   std::vector<Match> matches =
-      associate(kf, T_world_keyframe, config_.association.coarse, candidates, &in_view);
+      associate(kf, T_world_keyframe, config_.association.coarse, candidates, nullptr);
   PoseRefinement refinement = refine(kf, matches, T_world_keyframe);
   // Fine pass from the refined pose, or from the guess when the coarse pass found too few matches (its
   // strict descriptor tests fail on blurred or strongly rotated keyframes; dense odometry's guess is
   // usually good to a few pixels).
   const Pose from = refinement.ok ? refinement.T_world_camera : T_world_keyframe;
-  in_view.clear();
+  std::vector<int> in_view;  // the candidates projecting into the image from the final search pose
   matches = associate(kf, from, config_.association.fine, candidates, &in_view);
   refinement = refine(kf, matches, from);
   stats.candidates = static_cast<int>(in_view.size());
