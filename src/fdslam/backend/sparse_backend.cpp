@@ -15,8 +15,19 @@ void SparseBackendConfig::validate() const {
     throw InputError("backend.odometry_sigma_translation and odometry_sigma_rotation must be positive");
 }
 
+namespace {
+
+/// The feature map's pose refinement weighs depth as bundle adjustment does: one depth model, BaConfig's.
+features::FeatureMapConfig map_config(const SparseBackendConfig& config) {
+  features::FeatureMapConfig c = config.map;
+  c.refinement.depth_sigma_factor = config.ba.depth_sigma_factor;
+  return c;
+}
+
+}  // namespace
+
 SparseBackend::SparseBackend(const PinholeCamera& camera, const SparseBackendConfig& config)
-    : camera_(camera), config_(config), map_(camera, config.map) {
+    : camera_(camera), config_(config), map_(camera, map_config(config)) {
   config_.validate();
   worker_ = std::thread([this] { run(); });
 }

@@ -23,7 +23,8 @@ struct RefinementConfig {
   double chi2_mono = 5.991;  ///< 95 % of chi-square with 2 dof, on whitened residuals
   double chi2_rgbd = 7.815;  ///< 95 % of chi-square with 3 dof (pixel + depth)
   /// Depth residual sigma_z = depth_sigma_factor * z^2 * sigma_px, as backend::BaConfig (where the choice
-  /// is explained), so refinement and bundle adjustment weigh depth alike.
+  /// is explained); the back-end sets it from BaConfig, so refinement and bundle adjustment weigh depth
+  /// alike.
   double depth_sigma_factor = 0.0029;
   int min_inliers = 12;  ///< fewer inliers: the refinement is reported as failed
 };
