@@ -80,15 +80,16 @@ class RunCommand : public Command {
     flags_.add_to(*sub_);
   }
   CLI::App* subcommand() const override { return sub_; }
-  void apply_flags(AppConfig& c) const override { flags_.apply(c.dataset); }
+  void apply_flags(AppConfig& c) const override {
+    flags_.apply(c.dataset);
+    if (no_backend_) c.pipeline.use_backend = false;
+  }
 
   int run(const AppConfig& config, std::ostream& out) override {
     const auto dataset = io::open_dataset(folder_, config.dataset);
     std::filesystem::create_directories(out_dir_);
     const std::size_t n = std::min(dataset->size(), max_frames_ > 0 ? max_frames_ : dataset->size());
-    pipeline::PipelineConfig pipeline_config = config.pipeline;
-    if (no_backend_) pipeline_config.use_backend = false;
-    pipeline::System system(pipeline_config, dataset->camera());
+    pipeline::System system(config.pipeline, dataset->camera());
     track_all(*dataset, n, system);
     const Stopwatch wait;
     system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
@@ -99,7 +100,7 @@ class RunCommand : public Command {
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     io::write_text_file(out_dir_ + "/timing.csv", timing_csv(system.frames()));
     nlohmann::json stats = summary(system);
-    if (pipeline_config.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
+    if (config.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
     evaluate(*dataset, trajectory, mesh, config, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
