@@ -3,6 +3,7 @@ dataset:
   intrinsics: ~
   depth_scale: ~
   max_time_difference: 0.02
+  colour_registered: ~
 pipeline:
   model_downscale: 2
   submaps:
@@ -22,7 +23,8 @@ pipeline:
     levels: 3
     iterations: [10, 5, 4]
     geometric_weight: 1
-    photometric_weight: 0.1
+    photometric_weight: 2
+    photometric_level_factor: 0.25
     huber_geometric: 0.01
     huber_photometric: 0.05
     inverse_depth_power: 2

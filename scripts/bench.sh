@@ -19,10 +19,11 @@ report() {  # prints the figures of a stats.json without needing python or jq
 
 for seq in 7scenes_redkitchen tum_fr1_rpy; do
   if [[ ! -d "$data/$seq" ]]; then echo "skipping $seq: $data/$seq not found"; continue; fi
-  extra=()
-  [[ $seq == tum_fr1_rpy ]] && extra=(--intrinsics 517.3,516.5,318.6,255.3)
+  # fr1/rpy runs at the TUM default intrinsics (525/525/319.5/239.5): TUM recommends them for its depth
+  # images, which the driver registered to colour with the factory calibration (fr1's calibrated 517.3/516.5
+  # intrinsics describe the raw colour camera): ATE 0.035 m at the defaults against 0.046 m calibrated.
   echo "== fdslam run $seq"
-  "$fdslam" run "$data/$seq" --out "$out/$seq" "${extra[@]}"
+  "$fdslam" run "$data/$seq" --out "$out/$seq"
   report "$out/$seq/stats.json"
 done
 

@@ -8,6 +8,7 @@
 
 #include "cli_test_util.hpp"
 #include "fdslam/app/command.hpp"
+#include "fdslam/app/config.hpp"
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/trajectory_io.hpp"
 #include "test_data.hpp"
@@ -30,8 +31,13 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   { std::ofstream(tmp / "c.yaml") << "pipeline:\n  tsdf:\n    voxel_size: 0.02\n    truncation: 0.08\n"; }
   std::string text, err;
   ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--out", out}, &text, &err), 0) << err;
-  for (const char* file : {"trajectory.txt", "mesh.ply", "submaps.txt", "timing.csv", "stats.json"})
+  for (const char* file :
+       {"trajectory.txt", "mesh.ply", "submaps.txt", "timing.csv", "stats.json", "config.yaml"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  // The resolved config: the file's voxel size, and the photometric term kept (synth colour is registered).
+  const AppConfig resolved = load_config(out + "/config.yaml");
+  EXPECT_EQ(resolved.pipeline.tsdf.voxel_size, 0.02);
+  EXPECT_EQ(resolved.pipeline.tracker.photometric_weight, pipeline::PipelineConfig{}.tracker.photometric_weight);
   EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 40u);
   EXPECT_GT(io::read_ply(out + "/mesh.ply").triangles.size(), 1000u);
 
@@ -81,6 +87,9 @@ TEST(RunCommand, RedKitchenFirst200Frames) {
   EXPECT_EQ(stats["frames"], 200);
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.025) << text;
+  // 7-Scenes colour is not registered to depth: the run drops the photometric term and says so in the
+  // resolved config it writes.
+  EXPECT_EQ(load_config(tmp / "out/config.yaml").pipeline.tracker.photometric_weight, 0.0);
 }
 
 }  // namespace

@@ -87,6 +87,14 @@ TEST(SevenScenesDataset, ReadsFramesDepthPosesAndIntrinsics) {
   }
 }
 
+TEST(SevenScenesDataset, ColourIsNotRegisteredUnlessTheConfigSaysSo) {
+  SevenScenesFolder folder;
+  EXPECT_FALSE(open_dataset(folder.path())->colour_registered());
+  DatasetConfig config;
+  config.colour_registered = true;
+  EXPECT_TRUE(open_dataset(folder.path(), config)->colour_registered());
+}
+
 TEST(SevenScenesDataset, DefaultIntrinsicsWithoutFile) {
   SevenScenesFolder folder;
   std::filesystem::remove(folder / "camera-intrinsics.txt");

@@ -60,6 +60,7 @@ TEST(TumDataset, ReadsFramesDepthPosesAndIntrinsics) {
   EXPECT_EQ(ds->layout(), Layout::Tum);
   EXPECT_EQ(ds->root(), folder.path());
   EXPECT_DOUBLE_EQ(ds->depth_scale(), 5000.0);
+  EXPECT_TRUE(ds->colour_registered());
   EXPECT_TRUE(ds->has_ground_truth());
   const PinholeCamera cam = ds->camera();
   EXPECT_EQ(cam.width, kW);

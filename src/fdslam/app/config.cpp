@@ -154,6 +154,7 @@ void visit_dataset(Io& io, io::DatasetConfig& c) {
   intrinsics(io, c.intrinsics);
   io.optional("depth_scale", c.depth_scale);
   io.field("max_time_difference", c.max_time_difference);
+  io.optional("colour_registered", c.colour_registered);
 }
 
 template <class Io>
@@ -199,6 +200,7 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
            static_cast<std::size_t>(std::max(0, std::min(c.levels, odometry::kMaxLevels))));
   io.field("geometric_weight", c.geometric_weight);
   io.field("photometric_weight", c.photometric_weight);
+  io.field("photometric_level_factor", c.photometric_level_factor);
   io.field("huber_geometric", c.huber_geometric);
   io.field("huber_photometric", c.huber_photometric);
   io.field("inverse_depth_power", c.inverse_depth_power);

@@ -87,6 +87,7 @@ class InfoCommand : public Command {
                         {"intrinsics", {{"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy}}},
                         {"depth_scale", dataset->depth_scale()},
                         {"ground_truth", dataset->has_ground_truth()},
+                        {"colour_registered", dataset->colour_registered()},
                         {"depth",
                          {{"frames_scanned", depth.frames_scanned},
                           {"min_m", depth.min},
@@ -104,6 +105,9 @@ class InfoCommand : public Command {
         << "resolution    " << cam.width << "x" << cam.height << "\n"
         << "intrinsics    fx=" << cam.fx << " fy=" << cam.fy << " cx=" << cam.cx << " cy=" << cam.cy << "\n"
         << "depth scale   " << dataset->depth_scale() << " units/m\n"
+        << "colour        "
+        << (dataset->colour_registered() ? "registered to depth" : "NOT registered to depth (approximate)")
+        << "\n"
         << "depth range   " << depth.min << " .. " << depth.max << " m, median " << depth.median_of_medians
         << " m, " << std::setprecision(1) << 100.0 * depth.valid_fraction << "% valid ("
         << depth.frames_scanned << " frames scanned)\n"

@@ -63,6 +63,23 @@ std::string submaps_text(const pipeline::System& system) {
   return out.str();
 }
 
+/// The pipeline config for this data set: the photometric term compares colour at pixels found through
+/// depth, so with colour not registered to depth (7-Scenes, ScanNet) it pulls the pose toward the
+/// misregistration; tracking is geometric only then (RedKitchen, 1000 frames, no back-end: ATE 0.049 m with
+/// the term, 0.042 m without). `dataset.colour_registered: true` keeps it.
+pipeline::PipelineConfig for_dataset(pipeline::PipelineConfig c, const io::Dataset& dataset) {
+  if (dataset.colour_registered() || c.tracker.photometric_weight == 0.0) return c;
+  if (c.tracker.geometric_weight == 0.0) {
+    spdlog::warn("{}: colour is not registered to depth, but tracking is photometric only", dataset.root());
+    return c;
+  }
+  spdlog::info("{}: colour is not registered to depth ({} layout); tracking without the photometric term "
+               "(set dataset.colour_registered: true to keep it)",
+               dataset.root(), io::to_string(dataset.layout()));
+  c.tracker.photometric_weight = 0.0;
+  return c;
+}
+
 class RunCommand : public Command {
  public:
   explicit RunCommand(CLI::App& app) {
@@ -89,7 +106,10 @@ class RunCommand : public Command {
     const auto dataset = io::open_dataset(folder_, config.dataset);
     std::filesystem::create_directories(out_dir_);
     const std::size_t n = std::min(dataset->size(), max_frames_ > 0 ? max_frames_ : dataset->size());
-    pipeline::System system(config.pipeline, dataset->camera());
+    AppConfig resolved = config;
+    resolved.pipeline = for_dataset(config.pipeline, *dataset);
+    io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
+    pipeline::System system(resolved.pipeline, dataset->camera());
     track_all(*dataset, n, system);
     const Stopwatch wait;
     system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
@@ -253,7 +273,7 @@ class RunCommand : public Command {
       out << "reconstruction mean distance " << stats["reconstruction"]["mean"].get<double>()
           << " m, completeness " << stats["reconstruction"]["completeness"].get<double>() << "\n";
     out << "outputs in " << out_dir_ << ": trajectory.txt " << (no_mesh_ ? "" : "mesh.ply ")
-        << "submaps.txt timing.csv stats.json\n";
+        << "submaps.txt timing.csv stats.json config.yaml\n";
   }
 
   CLI::App* sub_ = nullptr;

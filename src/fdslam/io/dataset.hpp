@@ -25,6 +25,10 @@ struct DatasetConfig {
   std::optional<double> depth_scale;
   /// TUM association window in seconds (TUM's associate.py: 0.02).
   double max_time_difference = 0.02;
+  /// Whether the colour image is registered to the depth image (same pixel, same ray); overrides the
+  /// layout's (TUM / ICL-NUIM: registered; 7-Scenes and ScanNet: not, their colour comes from a second,
+  /// uncalibrated or merely resized camera).
+  std::optional<bool> colour_registered;
 };
 
 /// A sequence of RGB-D frames. Implementations index their files when opened (so layout errors show at
@@ -40,6 +44,9 @@ class Dataset {
   virtual double depth_scale() const = 0;
   /// True when at least one frame has a ground-truth pose.
   virtual bool has_ground_truth() const = 0;
+  /// True when colour pixel (u, v) sees the same point as depth pixel (u, v). When false, colour is only
+  /// roughly aligned, and terms comparing colour across frames at depth-derived pixels are biased.
+  virtual bool colour_registered() const { return true; }
   /// Loads frame i (0 <= i < size()). Throws InputError naming the file for a missing or corrupt image,
   /// colour and depth of different sizes, a depth image whose size differs from the first frame's, or a
   /// malformed pose (the built-in readers check poses when opened already). A frame with no valid depth

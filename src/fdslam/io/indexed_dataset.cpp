@@ -30,6 +30,7 @@ class IndexedDataset final : public Dataset {
   double depth_scale() const override { return spec_.depth_scale; }
   /// True when at least one frame has a pose.
   bool has_ground_truth() const override { return has_ground_truth_; }
+  bool colour_registered() const override { return spec_.colour_registered; }
   std::string root() const override { return spec_.root; }
   RgbdFrame frame(std::size_t i) const override;
   double timestamp(std::size_t i) const override {
@@ -92,6 +93,7 @@ std::unique_ptr<Dataset> make_indexed_dataset(IndexedDatasetSpec spec, const Dat
   assert(!spec.frames.empty());
   validate_config(config);
   if (config.depth_scale) spec.depth_scale = *config.depth_scale;
+  if (config.colour_registered) spec.colour_registered = *config.colour_registered;
   if (config.intrinsics) {
     spec.camera = *config.intrinsics;
     spec.camera_source = "intrinsics override";

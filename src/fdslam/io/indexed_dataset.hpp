@@ -31,9 +31,11 @@ struct IndexedDatasetSpec {
   double depth_scale = 5000.0;
   /// Resize colour to the depth resolution (cv::INTER_AREA) instead of rejecting a size mismatch (ScanNet).
   bool resize_colour_to_depth = false;
+  /// See Dataset::colour_registered.
+  bool colour_registered = true;
 };
 
-/// Applies the user's overrides (DatasetConfig::intrinsics, DatasetConfig::depth_scale) to the spec, reads
+/// Applies the user's overrides (DatasetConfig::intrinsics, depth_scale, colour_registered) to the spec, reads
 /// the first depth image to fix the image size, validates the camera and returns the data set.
 /// Throws InputError for an invalid override (non-finite or non-positive depth scale, bad intrinsics) or an
 /// unreadable first depth image (naming it).

@@ -84,6 +84,7 @@ std::unique_ptr<Dataset> open_scannet_dataset(const std::string& folder, const D
   spec.root = folder;
   spec.depth_scale = 1000.0;
   spec.resize_colour_to_depth = true;
+  spec.colour_registered = false;  // a second camera with its own intrinsics, only resized to the depth
   for (const auto& c : colour) {
     FrameRecord r{static_cast<double>(c.n) / kFrameRate, c.path,
                   (root / "depth" / (c.stem + ".png")).string(), std::nullopt};

@@ -95,6 +95,7 @@ std::unique_ptr<Dataset> open_seven_scenes_dataset(const std::string& folder, co
   spec.layout = Layout::SevenScenes;
   spec.root = folder;
   spec.depth_scale = 1000.0;
+  spec.colour_registered = false;  // 7-Scenes: RGB and depth cameras are not calibrated to each other
   const auto stem = [&](const ColourFile& c) { return (fs::path(folder) / ("frame-" + c.digits)).string(); };
   const bool has_poses = std::any_of(colour.begin(), colour.end(),
                                      [&](const auto& kv) { return is_file(stem(kv.second) + ".pose.txt"); });

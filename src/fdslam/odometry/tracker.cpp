@@ -26,7 +26,7 @@ LinearizeParams level_params(const TrackerConfig& c, int level) {
   p.huber_geometric = static_cast<float>(c.huber_geometric);
   p.huber_photometric = static_cast<float>(c.huber_photometric);
   p.weight_geometric = static_cast<float>(c.geometric_weight);
-  p.weight_photometric = static_cast<float>(c.photometric_weight);
+  p.weight_photometric = static_cast<float>(c.photometric_weight * std::pow(c.photometric_level_factor, level));
   p.inverse_depth_power = static_cast<float>(c.inverse_depth_power);
   return p;
 }
@@ -133,6 +133,8 @@ void TrackerConfig::validate() const {
   if (!(huber_geometric > 0.0) || !(huber_photometric > 0.0)) fail("Huber scales must be > 0");
   if (!(max_correspondence_distance > 0.0) || !(coarse_distance_factor >= 1.0))
     fail("max_correspondence_distance must be > 0 and coarse_distance_factor >= 1");
+  if (!(photometric_level_factor > 0.0 && photometric_level_factor <= 1.0))
+    fail("photometric_level_factor must be in (0, 1]");
   if (!(max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0))
     fail("max_normal_angle_deg must be in (0, 180]");
   if (!(inverse_depth_power >= 0.0)) fail("inverse_depth_power must be >= 0");

@@ -39,7 +39,14 @@ struct TrackerConfig {
   /// update is below the convergence thresholds.
   std::array<int, kMaxLevels> iterations{10, 5, 4, 4};
   double geometric_weight = 1.0;    ///< w_geo of Eq. (1); 0 = photometric only
-  double photometric_weight = 0.1;  ///< w_rgb of Eq. (2); 0 = geometric only (ICP)
+  /// w_rgb of Eq. (2); 0 = geometric only (ICP). TUM fr1/rpy (150 frames, registered colour, no back-end):
+  /// ATE 0.035 m at 0.1, 0.031 at 0.3, 0.025 at 1, 0.022 at 2, 0.021 at 4, 0.023 at 10; the synthetic loop
+  /// barely moves (2.1 mm at 0.1, 2.4 mm at 2). Colour must be registered to depth (see the app's run).
+  double photometric_weight = 2.0;
+  /// Level l weighs Eq. (2) by photometric_weight * factor^l: the photometric basin is narrower than the
+  /// geometric one, and at full weight on the coarse levels it locks a 5 cm / 3 deg start into a wrong
+  /// minimum (tracker test); the coarse levels bring the geometry in, the fine ones add the colour.
+  double photometric_level_factor = 0.25;
   double huber_geometric = 0.01;    ///< m; Huber threshold and scale of the point-to-plane residual
   double huber_photometric = 0.05;  ///< intensity units ([0, 1]); Huber threshold and scale of Eq. (2)
   /// Exponent of the inverse-depth weight (1 m / z)^power in the normal equations. Kinect noise grows as
