@@ -13,7 +13,7 @@ pipeline:
     handover_min_coverage: 0.7
   tsdf:
     voxel_size: 0.01
-    truncation: 0.04
+    truncation: 0.03
     max_weight: 64
     min_depth: 0.2
     max_depth: 4

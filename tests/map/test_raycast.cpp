@@ -98,6 +98,11 @@ TEST(Raycast, DepthAndNormalsMatchTheAnalyticScene) {
       EXPECT_GT(e.valid, 0.97 * e.expected) << "angle " << angle;
       EXPECT_LT(percentile(e.depth, 0.5), 0.2 * voxel) << "angle " << angle;
       EXPECT_LT(percentile(e.depth, 0.99), 1.0 * voxel) << "angle " << angle;
+      // Rays that pass through the sphere's rim, seen at grazing angles, and hit the wall behind it. A
+      // crossing there has unobserved voxels just behind it; before the ray-cast learned to bracket it
+      // anyway, 1.0 % of these pixels did that (3 cm truncation).
+      const auto gross = std::count_if(e.depth.begin(), e.depth.end(), [](double x) { return x > 0.05; });
+      EXPECT_LT(double(gross), 0.005 * double(e.depth.size())) << "angle " << angle;
       // Normals: central differences of a TSDF made with nearest-pixel depth lookups; at grazing incidence
       // the pixel staircase tilts them by several degrees, so they are checked below 45 degrees.
       EXPECT_LT(percentile(e.angle, 0.5), 1.0) << "angle " << angle;

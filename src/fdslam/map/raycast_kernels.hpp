@@ -43,21 +43,37 @@ inline float interpolate_crossing(float z_a, float f_a, float z_b, float f_b) {
   return z_a + (z_b - z_a) * f_a / (f_a - f_b);
 }
 
+enum class Bracket {
+  Hit,       ///< z_hit holds the refined crossing
+  Positive,  ///< the trilinear TSDF at z_b is still positive: the crossing, if any, lies ahead
+  None,      ///< no + to - crossing here (negative on both sides, or a sample reads unobserved voxels)
+};
+
 /// Confirms a sign change seen on nearest voxels between z_a and z_b with trilinear samples and refines it:
-/// returns true with z_hit when the interpolated TSDF crosses from + to - in [z_a - 1 voxel, z_b].
-inline bool bracket_crossing(const VolumeView& vol, F3 o, F3 d, float z_a, float z_b, float z_per_voxel,
-                             BlockCache& cache, float& z_hit) {
+/// Hit with z_hit when the interpolated TSDF crosses from + to - in [z_a - 1 voxel, z_b]. Just behind a
+/// surface seen at grazing angles the cell at z_b may touch unobserved voxels; z_b then backs off toward
+/// z_a by half voxels.
+inline Bracket bracket_crossing(const VolumeView& vol, F3 o, F3 d, float z_a, float z_b, float z_per_voxel,
+                                BlockCache& cache, float& z_hit) {
   float f_a, f_b;
-  if (!sample_tsdf(vol, o + z_b * d, cache, f_b) || f_b > 0.0f) return false;
-  if (!sample_tsdf(vol, o + z_a * d, cache, f_a)) return false;
-  if (f_a <= 0.0f) {  // the crossing is before z_a: one voxel further back
-    z_b = z_a;
-    f_b = f_a;
+  bool sampled = sample_tsdf(vol, o + z_b * d, cache, f_b);
+  while (!sampled && z_b - 0.5f * z_per_voxel > z_a) {
+    z_b -= 0.5f * z_per_voxel;
+    sampled = sample_tsdf(vol, o + z_b * d, cache, f_b);
+  }
+  if (!sampled) return Bracket::None;
+  if (f_b > 0.0f) return Bracket::Positive;
+  const bool sampled_a = sample_tsdf(vol, o + z_a * d, cache, f_a);
+  if (!sampled_a || f_a <= 0.0f) {  // the crossing is before z_a, or z_a is unreadable: one voxel back
+    if (sampled_a) {
+      z_b = z_a;
+      f_b = f_a;
+    }
     z_a -= z_per_voxel;
-    if (!sample_tsdf(vol, o + z_a * d, cache, f_a) || f_a <= 0.0f) return false;
+    if (!sample_tsdf(vol, o + z_a * d, cache, f_a) || f_a <= 0.0f) return Bracket::None;
   }
   z_hit = interpolate_crossing(z_a, f_a, z_b, f_b);
-  return true;
+  return Bracket::Hit;
 }
 
 /// Marches the ray of pixel (u, v) from z_begin to z_end (m, z-depth) and finds the first + to - zero
@@ -99,9 +115,19 @@ inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, float u,
       continue;
     }
     const float f = decode_tsdf(voxel.tsdf);
-    if (f <= 0.0f &&
-        bracket_crossing(vol, o, d, prev_positive ? z_prev : z - z_per_voxel, z, z_per_voxel, cache, z_hit)) {
-      return sample_surface(vol, o + z_hit * d, cache, hit);
+    if (f <= 0.0f) {
+      const float z_a = prev_positive ? z_prev : z - z_per_voxel;
+      switch (bracket_crossing(vol, o, d, z_a, z, z_per_voxel, cache, z_hit)) {
+        case Bracket::Hit:
+          return sample_surface(vol, o + z_hit * d, cache, hit);
+        case Bracket::Positive:  // the nearest voxel is across the surface, the ray not yet: half a voxel on
+          prev_positive = true;
+          z_prev = z;
+          z += 0.5f * z_per_voxel;
+          continue;
+        case Bracket::None:
+          break;
+      }
     }
     prev_positive = f > 0.0f;
     z_prev = z;
