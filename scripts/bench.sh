@@ -35,16 +35,17 @@ backend_line() {  # label stats.json
 }
 
 if [[ ! -d $out/synth ]]; then "$fdslam" synth "$out/synth" --frames 600 >/dev/null; fi
-for seq in "$data/7scenes_redkitchen" "$out/synth"; do
+# Both runs of a pair go to their own folders (never into the data set's), one after the other.
+for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth"; do
   [[ -d $seq ]] || continue
   name=$(basename "$seq")
   echo "== back-end on vs off: $name"
-  [[ -f $out/$name/stats.json ]] || "$fdslam" run "$seq" --out "$out/$name" --no-mesh >/dev/null
-  "$fdslam" run "$seq" --out "$out/${name}_no_backend" --no-mesh --no-backend >/dev/null
-  backend_line "back-end on" "$out/$name/stats.json"
+  "$fdslam" run "$seq" --out "$out/${name}_backend" --no-mesh 2>/dev/null >/dev/null
+  "$fdslam" run "$seq" --out "$out/${name}_no_backend" --no-mesh --no-backend 2>/dev/null >/dev/null
+  backend_line "back-end on" "$out/${name}_backend/stats.json"
   backend_line "back-end off" "$out/${name}_no_backend/stats.json"
   grep -E '"(keyframes|median_ba_ms|median_keyframe_ms|median_keypoints|median_matches|median_inlier_ratio)"' \
-    "$out/$name/stats.json" | sed 's/^ */  /; s/,$//'
+    "$out/${name}_backend/stats.json" | sed 's/^ */  /; s/,$//'
 done
 
 if [[ -x $build/bench/bench_tsdf_vs_open3d ]]; then

@@ -18,6 +18,13 @@ namespace {
 
 using testing::cli;
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
@@ -65,6 +72,18 @@ TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {
   const auto stats = read_json(out + "/stats.json");
   EXPECT_EQ(stats["frames"], 10);
   EXPECT_FALSE(stats.contains("backend"));
+}
+
+TEST(RunCommand, OutputIntoTheDatasetFolderIsRefused) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq";
+  ASSERT_EQ(cli({"synth", seq, "--first", "3", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  const std::string gt = read_text(seq + "/groundtruth.txt");
+  std::string err;
+  EXPECT_EQ(cli({"run", seq, "--out", seq + "/.", "--no-mesh"}, nullptr, &err), 2);
+  EXPECT_NE(err.find("is the data-set folder"), std::string::npos) << err;
+  EXPECT_EQ(read_text(seq + "/groundtruth.txt"), gt);
+  EXPECT_FALSE(std::filesystem::exists(seq + "/stats.json"));
 }
 
 TEST(RunCommand, BadDatasetIsAnErrorNamingIt) {

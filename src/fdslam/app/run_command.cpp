@@ -104,6 +104,10 @@ class RunCommand : public Command {
 
   int run(const AppConfig& config, std::ostream& out) override {
     const auto dataset = io::open_dataset(folder_, config.dataset);
+    std::error_code ec;
+    if (std::filesystem::equivalent(folder_, out_dir_, ec))
+      throw InputError("--out " + out_dir_ + " is the data-set folder; the run would overwrite its files (" +
+                       "groundtruth.txt among them): choose another output folder");
     std::filesystem::create_directories(out_dir_);
     const std::size_t n = std::min(dataset->size(), max_frames_ > 0 ? max_frames_ : dataset->size());
     AppConfig resolved = config;
