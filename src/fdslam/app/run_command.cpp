@@ -65,8 +65,9 @@ std::string submaps_text(const pipeline::System& system) {
 
 /// The pipeline config for this data set: the photometric term compares colour at pixels found through
 /// depth, so with colour not registered to depth (7-Scenes, ScanNet) it pulls the pose toward the
-/// misregistration; tracking is geometric only then (RedKitchen, 1000 frames, no back-end: ATE 0.049 m with
-/// the term, 0.042 m without). `dataset.colour_registered: true` keeps it.
+/// misregistration; tracking is geometric only then (RedKitchen, 1000 frames, no back-end, 4 cm truncation,
+/// photometric weight 0.1: ATE 0.049 m with the term, 0.042 m without). `dataset.colour_registered: true`
+/// keeps it.
 pipeline::PipelineConfig for_dataset(pipeline::PipelineConfig c, const io::Dataset& dataset) {
   if (dataset.colour_registered() || c.tracker.photometric_weight == 0.0) return c;
   if (c.tracker.geometric_weight == 0.0) {
