@@ -125,9 +125,9 @@ class RunCommand : public Command {
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     io::write_text_file(out_dir_ + "/timing.csv", timing_csv(system.frames()));
     nlohmann::json stats = summary(system);
-    if (config.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
+    if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
-    evaluate(*dataset, trajectory, mesh, config, stats);
+    evaluate(*dataset, trajectory, mesh, resolved, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
     io::write_text_file(out_dir_ + "/stats.json", stats.dump(2) + "\n");
     print_summary(stats, out);
