@@ -58,6 +58,13 @@ pipeline:
     ba:
       max_iterations: 20
       depth_sigma_factor: 0.0029
+  loops:
+    enabled: true
+    max_distance: 1.5
+    max_angle_deg: 90
+    min_inlier_fraction: 0.5
+    sigma_translation: 0.005
+    sigma_rotation: 0.002
 synth:
   frames: 600
   first_frames: 0

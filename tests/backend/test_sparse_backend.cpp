@@ -57,6 +57,59 @@ TEST(SparseBackend, AGlobalBundleAdjustmentRunsAfterTheKeyframesBeforeIt) {
   EXPECT_TRUE(reports[2].ba_usable);
 }
 
+// Featureless keyframes 0.5 m apart by odometry; keyframe 2's loop constraint says 0.9 m from keyframe 0
+// instead of 1.0 m, with the odometry's sigmas. The chain (two constraints, variance 2 sigma^2) and the loop
+// (sigma^2) average to x_2 = (1.0 / 2 + 0.9) / (1 / 2 + 1) = 0.9333 m.
+TEST(SparseBackend, LoopConstraintsJoinBundleAdjustment) {
+  SparseBackend backend{PinholeCamera{}};
+  Pose step = Pose::Identity();
+  step.translation() = Vec3(0.5, 0.0, 0.0);
+  std::size_t poses_seen = 0;
+  for (int k = 0; k < 3; ++k) {
+    KeyframeJob job = blank_job(k);
+    job.T_previous_keyframe = k == 0 ? Pose::Identity() : step;
+    if (k == 2)
+      job.loop_constraints = [&](const std::vector<Pose>& poses) {
+        poses_seen = poses.size();
+        Pose T_0_2 = Pose::Identity();
+        T_0_2.translation() = Vec3(0.9, 0.0, 0.0);
+        const SparseBackendConfig c;
+        return std::vector<RelativePoseConstraint>{
+            {0, 2, T_0_2, c.odometry_sigma_translation, c.odometry_sigma_rotation}};
+      };
+    backend.submit(std::move(job));
+  }
+  backend.finish();
+  EXPECT_EQ(poses_seen, 3u) << "the callable sees keyframes 0..2";
+  std::vector<Pose> poses;
+  std::uint64_t version = 0;
+  ASSERT_TRUE(backend.latest_poses(poses, version));
+  ASSERT_EQ(poses.size(), 3u);
+  EXPECT_NEAR(poses[2].translation().x(), 0.9 + 0.1 / 3.0, 1e-4);
+  EXPECT_NEAR(poses[1].translation().x(), 0.5 - 0.1 / 3.0, 1e-4);
+  const auto reports = backend.reports();
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_EQ(reports[2].loop_constraints, 1);
+  EXPECT_EQ(reports[2].ba_keyframes, 3);
+  EXPECT_TRUE(backend.errors().empty());
+}
+
+TEST(SparseBackend, ALoopConstraintThatIsNotALoopIsAnError) {
+  SparseBackend backend{PinholeCamera{}};
+  for (int k = 0; k < 3; ++k) {
+    KeyframeJob job = blank_job(k);
+    if (k == 2)  // from the previous keyframe: that is the odometry's
+      job.loop_constraints = [](const std::vector<Pose>&) {
+        return std::vector<RelativePoseConstraint>{{1, 2, Pose::Identity(), 0.01, 0.01}};
+      };
+    backend.submit(std::move(job));
+  }
+  backend.finish();
+  const auto errors = backend.errors();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("loop constraint 1 -> 2"), std::string::npos) << errors[0];
+}
+
 TEST(SparseBackend, KeyframesMustComeInOrder) {
   SparseBackend backend{PinholeCamera{}};
   EXPECT_THROW(backend.submit(blank_job(1)), InputError);

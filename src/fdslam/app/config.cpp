@@ -254,6 +254,14 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.section("tracker", [&](auto& s) { visit_tracker(s, c.tracker); });
   io.field("use_backend", c.use_backend);
   io.section("backend", [&](auto& s) { visit_backend(s, c.backend); });
+  io.section("loops", [&](auto& s) {
+    s.field("enabled", c.loops.enabled);
+    s.field("max_distance", c.loops.max_distance);
+    s.field("max_angle_deg", c.loops.max_angle_deg);
+    s.field("min_inlier_fraction", c.loops.min_inlier_fraction);
+    s.field("sigma_translation", c.loops.sigma_translation);
+    s.field("sigma_rotation", c.loops.sigma_rotation);
+  });
 }
 
 template <class Io>

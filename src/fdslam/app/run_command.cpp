@@ -179,6 +179,7 @@ class RunCommand : public Command {
   static nlohmann::json backend_json(const pipeline::System& system, double wait_s) {
     nlohmann::json per_keyframe = nlohmann::json::array();
     std::vector<double> ba_ms, keypoints, matches, inlier_ratio, total_ms;
+    int loops = 0;
     nlohmann::json global = nullptr;
     for (const auto& r : system.backend_reports()) {
       if (r.keyframe < 0) {  // the global bundle adjustment at the end
@@ -206,14 +207,17 @@ class RunCommand : public Command {
                               {"raycast_ms", r.points_ms},
                               {"features_ms", r.features_ms},
                               {"association_ms", r.association_ms},
+                              {"loop_constraints", r.loop_constraints},
+                              {"loop_ms", r.loop_ms},
                               {"ba_ms", r.ba_ms}});
+      loops += r.loop_constraints;
       ba_ms.push_back(r.ba_ms);
       keypoints.push_back(r.stats.keypoints);
       if (r.keyframe > 0) {
         matches.push_back(r.stats.matches);
         inlier_ratio.push_back(r.stats.inlier_ratio());
       }
-      total_ms.push_back(r.points_ms + r.features_ms + r.association_ms + r.ba_ms);
+      total_ms.push_back(r.points_ms + r.features_ms + r.association_ms + r.loop_ms + r.ba_ms);
     }
     const auto med = [](const std::vector<double>& v) { return v.empty() ? 0.0 : eval::median(v); };
     return {{"keyframes", per_keyframe.size()},
@@ -222,6 +226,7 @@ class RunCommand : public Command {
             {"median_keypoints", med(keypoints)},
             {"median_matches", med(matches)},
             {"median_inlier_ratio", med(inlier_ratio)},
+            {"loop_constraints", loops},
             {"final_wait_s", wait_s},
             {"global_ba", global},
             {"errors", system.backend_errors()},

@@ -138,15 +138,36 @@ void SparseBackend::process(KeyframeJob& job) {
     T_world_keyframe = map_.keyframes().back().T_world_keyframe * job.T_previous_keyframe;
     const double st = job.odometry_lost ? 1.0 : config_.odometry_sigma_translation;
     const double sr = job.odometry_lost ? 1.0 : config_.odometry_sigma_rotation;
-    odometry_.push_back({job.keyframe - 1, job.keyframe, job.T_previous_keyframe, st, sr});
+    relative_.push_back({job.keyframe - 1, job.keyframe, job.T_previous_keyframe, st, sr});
   }
   clock.reset();
   report.stats = map_.add_keyframe(T_world_keyframe, std::move(features));
   report.association_ms = clock.elapsed_ms();
 
   const int n = static_cast<int>(map_.keyframes().size());
-  bundle_adjust(n - config_.local_window, report);
+  int first_variable = n - config_.local_window;
+  if (job.loop_constraints) {
+    clock.reset();
+    report.loop_constraints = add_loop_constraints(job);
+    if (report.loop_constraints > 0) first_variable = 1;
+    report.loop_ms = clock.elapsed_ms();
+  }
+  bundle_adjust(first_variable, report);
   publish(report);
+}
+
+int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
+  std::vector<Pose> poses;
+  for (const auto& kf : map_.keyframes()) poses.push_back(kf.T_world_keyframe);
+  int added = 0;
+  for (const RelativePoseConstraint& c : job.loop_constraints(poses)) {
+    if (c.to != job.keyframe || c.from < 0 || c.from >= job.keyframe - 1)
+      throw InputError("loop constraint " + std::to_string(c.from) + " -> " + std::to_string(c.to) +
+                       " for keyframe " + std::to_string(job.keyframe) + ": must link an older keyframe to it");
+    relative_.push_back(c);
+    ++added;
+  }
+  return added;
 }
 
 void SparseBackend::global_ba() {
@@ -158,7 +179,7 @@ void SparseBackend::global_ba() {
 
 void SparseBackend::bundle_adjust(int first_variable, KeyframeReport& report) {
   const Stopwatch clock;
-  MapProblem problem = make_problem(map_, odometry_, first_variable);
+  MapProblem problem = make_problem(map_, relative_, first_variable);
   report.ba_keyframes = static_cast<int>(problem.keyframe_ids.size());
   report.ba_points = static_cast<int>(problem.point_ids.size());
   report.ba_observations = static_cast<int>(problem.problem.observations.size());

@@ -52,6 +52,11 @@ struct KeyframeJob {
   bool odometry_lost = false;
   cv::Mat colour;                   ///< CV_8UC3 RGB keyframe image
   std::function<cv::Mat()> points;  ///< CV_32FC3 p_camera of the keyframe's pixels (run on the worker)
+  /// Optional, run on the worker after the keyframe joins the map: given the current T_world_keyframe of
+  /// keyframes 0..keyframe, relative poses between this keyframe (`to`) and older ones (`from` <
+  /// keyframe - 1), e.g. dense alignments to older sub-maps. When it returns any, all keyframes but the
+  /// first are optimised (a loop spans more than the local window).
+  std::function<std::vector<RelativePoseConstraint>(const std::vector<Pose>&)> loop_constraints;
 };
 
 /// What the back-end did for one keyframe (milliseconds on the worker thread).
@@ -60,7 +65,8 @@ struct KeyframeReport {
   features::KeyframeStats stats;
   int ba_keyframes = 0, ba_points = 0, ba_observations = 0, ba_outliers = 0;
   bool ba_usable = false;
-  double points_ms = 0.0, features_ms = 0.0, association_ms = 0.0, ba_ms = 0.0;
+  int loop_constraints = 0;  ///< relative poses to older keyframes that loop_constraints returned
+  double points_ms = 0.0, features_ms = 0.0, association_ms = 0.0, loop_ms = 0.0, ba_ms = 0.0;
 };
 
 class SparseBackend {
@@ -89,6 +95,9 @@ class SparseBackend {
  private:
   void run();
   void process(KeyframeJob& job);
+  /// Runs the job's loop_constraints and keeps what it returns (InputError for one that does not end at the
+  /// job's keyframe or starts at it or the one before); returns how many.
+  int add_loop_constraints(const KeyframeJob& job);
   void global_ba();
   /// BA with keyframes [first_variable, end) free; fills the report's BA fields.
   void bundle_adjust(int first_variable, KeyframeReport& report);
@@ -97,7 +106,7 @@ class SparseBackend {
   PinholeCamera camera_;
   SparseBackendConfig config_;
   features::FeatureMap map_;                      // worker only
-  std::vector<RelativePoseConstraint> odometry_;  // worker only
+  std::vector<RelativePoseConstraint> relative_;  // worker only: odometry and loop constraints
 
   std::atomic<bool> cancel_{false};
   mutable std::mutex mutex_;

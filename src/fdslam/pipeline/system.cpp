@@ -141,8 +141,25 @@ void System::submit_keyframe(std::size_t index) {
   job.points = [volume = s.volume.get(), camera = camera_] {
     return volume->raycast(camera, Pose::Identity()).points;
   };
+  if (config_.loops.enabled && index >= 2) job.loop_constraints = loop_constraints_of(index);
   backend_->submit(std::move(job));
   submitted_keyframes_ = index + 1;
+}
+
+/// Sub-maps 0..index are closed (nothing integrates into them any more), so the back-end's worker may
+/// ray-cast them while tracking goes on; the callable holds the volumes (owned by submaps_, which outlive
+/// the back-end) and the keyframe images it needs.
+std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)> System::loop_constraints_of(
+    std::size_t index) const {
+  std::vector<const map::TsdfVolume*> volumes;
+  for (std::size_t j = 0; j <= index; ++j) volumes.push_back(submaps_[j].volume.get());
+  const Keyframe& kf = submaps_[index].keyframe;
+  return [volumes, k = static_cast<int>(index), depth = kf.depth, colour = kf.colour, camera = camera_,
+          model_camera = model_camera_, tracker = tracker_, config = config_.loops](const std::vector<Pose>& poses) {
+    const auto pyramid = odometry::build_pyramid(depth, colour, camera, tracker.config().levels,
+                                                 cv::Size(model_camera.width, model_camera.height));
+    return align_to_older_submaps(k, pyramid, volumes, poses, tracker, model_camera, config);
+  };
 }
 
 /// Optimised sub-maps take their new poses; later ones (not yet optimised) move rigidly with the newest

@@ -7,6 +7,7 @@
 // keyframe, or when tracking is lost. Frames store T_submap_camera, so moving a sub-map moves its frames.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "fdslam/io/trajectory_io.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/odometry/tracker.hpp"
+#include "fdslam/pipeline/loop_alignment.hpp"
 #include "fdslam/pipeline/submap.hpp"
 
 namespace fdslam::pipeline {
@@ -42,6 +44,8 @@ struct PipelineConfig {
   /// Sparse feature map + bundle adjustment over sub-map poses in a background thread (issue 4).
   bool use_backend = true;
   backend::SparseBackendConfig backend;
+  /// Dense loop constraints from each closed keyframe to the older sub-maps near it (with the back-end).
+  LoopAlignmentConfig loops;
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;
@@ -101,6 +105,9 @@ class System {
   void place(const RgbdFrame& frame, const Pose& T_world_camera, FrameRecord& record);
   void start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost);
   void submit_keyframe(std::size_t submap);
+  /// The back-end job's loop_constraints for closed sub-map `index` (see LoopAlignmentConfig).
+  std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)> loop_constraints_of(
+      std::size_t index) const;
   void apply_backend_poses();
   Pose predict_T_world_camera() const;
   bool needs_new_submap(const Pose& T_submap_camera) const;

@@ -1,0 +1,42 @@
+#include "fdslam/pipeline/loop_alignment.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include "fdslam/core/se3.hpp"
+
+namespace fdslam::pipeline {
+
+namespace {
+
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+bool near(const Pose& T_j_k, const LoopAlignmentConfig& config) {
+  return T_j_k.translation().norm() <= config.max_distance &&
+         rotation_angle(T_j_k.linear()) <= config.max_angle_deg * kRadPerDeg;
+}
+
+}  // namespace
+
+std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
+    int k, const odometry::FramePyramid& keyframe, const std::vector<const map::TsdfVolume*>& volumes,
+    const std::vector<Pose>& T_world_keyframe, const odometry::Tracker& tracker,
+    const PinholeCamera& model_camera, const LoopAlignmentConfig& config) {
+  assert(static_cast<int>(volumes.size()) > k - 1 && static_cast<int>(T_world_keyframe.size()) > k);
+  std::vector<backend::RelativePoseConstraint> out;
+  if (!config.enabled) return out;
+  SurfaceImage model;
+  for (int j = 0; j + 1 < k; ++j) {
+    const Pose T_j_guess = T_world_keyframe[j].inverse() * T_world_keyframe[k];
+    if (!near(T_j_guess, config)) continue;
+    volumes[j]->raycast(model_camera, T_j_guess, model);
+    const odometry::TrackingResult r = tracker.track(model, keyframe, Pose::Identity());
+    if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
+    Pose T_j_k = T_j_guess * r.T_model_camera;
+    T_j_k.linear() = orthonormalize(T_j_k.linear());
+    out.push_back({j, k, T_j_k, config.sigma_translation, config.sigma_rotation});
+  }
+  return out;
+}
+
+}  // namespace fdslam::pipeline

@@ -1,0 +1,110 @@
+// Dense loop constraints: a keyframe near an older sub-map is aligned to it and the constraint recovers the
+// true relative pose from perturbed poses; far keyframes, the previous sub-map and a disabled config give
+// none. Synthetic scene, exact ground truth, 320x240.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fdslam/core/se3.hpp"
+#include "fdslam/pipeline/loop_alignment.hpp"
+#include "fdslam/sim/render.hpp"
+#include "fdslam/sim/scene.hpp"
+#include "fdslam/sim/trajectory.hpp"
+
+namespace fdslam::pipeline {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct LoopScene {
+  sim::SynthConfig config;
+  sim::Scene scene = sim::make_default_scene(1);
+  std::vector<Pose> poses;
+  map::TsdfConfig tsdf;
+  LoopScene() {
+    config.width = 320;
+    config.height = 240;
+    poses = sim::trajectory(config);
+    tsdf.voxel_size = 0.02;
+    tsdf.truncation = 0.08;
+  }
+  PinholeCamera camera() const { return config.camera(); }
+  RgbdFrame frame(const Pose& T_world_camera) const {
+    return sim::render_frame(scene, camera(), T_world_camera, /*noise=*/false, 7);
+  }
+  /// A sub-map anchored at poses[first] holding frames first..first+count-1.
+  std::unique_ptr<map::TsdfVolume> submap(std::size_t first, std::size_t count) const {
+    auto volume = std::make_unique<map::TsdfVolume>(tsdf);
+    for (std::size_t i = first; i < first + count; ++i)
+      volume->integrate(frame(poses[i]), camera(), poses[first].inverse() * poses[i]);
+    return volume;
+  }
+  odometry::FramePyramid pyramid(const Pose& T_world_camera, const odometry::Tracker& tracker) const {
+    const RgbdFrame f = frame(T_world_camera);
+    return odometry::build_pyramid(f.depth, f.colour, camera(), tracker.config().levels);
+  }
+};
+
+Pose perturbed(const Pose& T, double metres, double degrees) {
+  Pose d = Pose::Identity();
+  d.linear() = Eigen::AngleAxisd(degrees * kPi / 180.0, Vec3(0.3, 1.0, -0.2).normalized()).toRotationMatrix();
+  d.translation() = Vec3(metres, -0.5 * metres, 0.7 * metres);
+  return T * d;
+}
+
+TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
+  const LoopScene s;
+  const odometry::Tracker tracker;
+  const auto v0 = s.submap(0, 10), v1 = s.submap(10, 1);
+  // Keyframe 2 revisits sub-map 0's view from 6 frames in (a few cm and degrees away from its keyframe).
+  const Pose T_world_kf2 = s.poses[6];
+  const std::vector<Pose> estimate = {s.poses[0], s.poses[10], perturbed(T_world_kf2, 0.03, 2.0)};
+  const auto constraints = align_to_older_submaps(2, s.pyramid(T_world_kf2, tracker), {v0.get(), v1.get()},
+                                                  estimate, tracker, s.camera(), LoopAlignmentConfig{});
+  ASSERT_EQ(constraints.size(), 1u);
+  const auto& c = constraints[0];
+  EXPECT_EQ(c.from, 0);
+  EXPECT_EQ(c.to, 2);
+  const Pose error = (s.poses[0].inverse() * T_world_kf2).inverse() * c.T_from_to;
+  EXPECT_LT(error.translation().norm(), 0.003) << "the 3 cm perturbation is corrected";
+  EXPECT_LT(rotation_angle(error.linear()) * 180.0 / kPi, 0.2);
+}
+
+TEST(LoopAlignment, FarOrPreviousOrDisabledGivesNone) {
+  const LoopScene s;
+  const odometry::Tracker tracker;
+  const auto v0 = s.submap(0, 5), v1 = s.submap(5, 5);
+  const auto pyramid = s.pyramid(s.poses[3], tracker);
+  std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[3]};
+  LoopAlignmentConfig config;
+  config.enabled = false;
+  EXPECT_TRUE(align_to_older_submaps(2, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(), config)
+                  .empty());
+  // For keyframe 1 the only older sub-map is the previous one, which the odometry links: no candidate.
+  EXPECT_TRUE(align_to_older_submaps(1, pyramid, {v0.get()}, {s.poses[0], s.poses[3]}, tracker, s.camera(),
+                                     LoopAlignmentConfig{})
+                  .empty());
+  // Keyframe 2 placed 3 m away from sub-map 0: not a candidate.
+  estimate[2].translation() += Vec3(3.0, 0.0, 0.0);
+  EXPECT_TRUE(align_to_older_submaps(2, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(),
+                                     LoopAlignmentConfig{})
+                  .empty());
+}
+
+TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
+  const LoopScene s;
+  const odometry::Tracker tracker;
+  const auto v0 = s.submap(0, 5), v1 = s.submap(5, 1);
+  // The keyframe looks the other way from sub-map 0's position: the estimate claims it sees sub-map 0's view.
+  Pose turned = s.poses[0];
+  turned.linear() = turned.linear() * Eigen::AngleAxisd(kPi, Vec3::UnitY()).toRotationMatrix();
+  const std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[0]};
+  LoopAlignmentConfig config;
+  config.max_angle_deg = 180.0;
+  EXPECT_TRUE(align_to_older_submaps(2, s.pyramid(turned, tracker), {v0.get(), v1.get()}, estimate, tracker,
+                                     s.camera(), config)
+                  .empty());
+}
+
+}  // namespace
+}  // namespace fdslam::pipeline
