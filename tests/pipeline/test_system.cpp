@@ -87,14 +87,18 @@ TEST(System, BackEndOptimisesSubmapPosesWithoutLosingAccuracy) {
     EXPECT_TRUE(system.backend_errors().empty());
     ASSERT_EQ(reports.size(), system.submaps().size() + 1);  // + the global BA at finish()
     EXPECT_EQ(reports.back().keyframe, -1);
-    int refined = 0;
+    int refined = 0, loops = 0;
     for (const auto& r : reports) {
       if (r.keyframe < 0) continue;
       EXPECT_GT(r.stats.keypoints, 100);
       refined += r.stats.refined;
+      loops += r.loop_constraints;
       EXPECT_TRUE(r.keyframe == 0 || r.ba_usable) << "keyframe " << r.keyframe;
     }
     EXPECT_GE(refined, static_cast<int>(reports.size()) / 2) << "most keyframes match their predecessors";
+    // Sub-map 2 starts ~1 m from sub-map 0 and sees much of it: a dense loop constraint, aligned on the
+    // worker thread while the front-end integrates (the ThreadSanitizer run covers it).
+    EXPECT_GE(loops, 1);
   }
   std::printf("ATE without / with back-end: %.4f / %.4f m\n", ate[0], ate[1]);
   EXPECT_LT(ate[1], 0.01);
