@@ -110,6 +110,26 @@ TEST(SparseBackend, ALoopConstraintThatIsNotALoopIsAnError) {
   EXPECT_NE(errors[0].find("loop constraint 1 -> 2"), std::string::npos) << errors[0];
 }
 
+TEST(SparseBackend, ALostKeyframeMayBeRelocalisedAgainstThePreviousOne) {
+  SparseBackend backend{PinholeCamera{}};
+  backend.submit(blank_job(0));
+  KeyframeJob lost = blank_job(1);
+  lost.odometry_lost = true;  // T_previous_keyframe (identity) is a guess, sigmas 1 m / 1 rad
+  lost.loop_constraints = [](const std::vector<Pose>&) {
+    Pose T_0_1 = Pose::Identity();
+    T_0_1.translation() = Vec3(0.4, 0.0, 0.0);
+    return std::vector<RelativePoseConstraint>{{0, 1, T_0_1, 0.005, 0.002}};
+  };
+  backend.submit(std::move(lost));
+  backend.finish();
+  EXPECT_TRUE(backend.errors().empty());
+  std::vector<Pose> poses;
+  std::uint64_t version = 0;
+  ASSERT_TRUE(backend.latest_poses(poses, version));
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_NEAR(poses[1].translation().x(), 0.4, 1e-3) << "the alignment outweighs the guess";
+}
+
 TEST(SparseBackend, KeyframesMustComeInOrder) {
   SparseBackend backend{PinholeCamera{}};
   EXPECT_THROW(backend.submit(blank_job(1)), InputError);

@@ -59,7 +59,7 @@ TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
   // Keyframe 2 revisits sub-map 0's view from 6 frames in (a few cm and degrees away from its keyframe).
   const Pose T_world_kf2 = s.poses[6];
   const std::vector<Pose> estimate = {s.poses[0], s.poses[10], perturbed(T_world_kf2, 0.03, 2.0)};
-  const auto constraints = align_to_older_submaps(2, s.pyramid(T_world_kf2, tracker), {v0.get(), v1.get()},
+  const auto constraints = align_to_older_submaps(2, false, s.pyramid(T_world_kf2, tracker), {v0.get(), v1.get()},
                                                   estimate, tracker, s.camera(), LoopAlignmentConfig{});
   ASSERT_EQ(constraints.size(), 1u);
   const auto& c = constraints[0];
@@ -67,6 +67,22 @@ TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
   EXPECT_EQ(c.to, 2);
   const Pose error = (s.poses[0].inverse() * T_world_kf2).inverse() * c.T_from_to;
   EXPECT_LT(error.translation().norm(), 0.003) << "the 3 cm perturbation is corrected";
+  EXPECT_LT(rotation_angle(error.linear()) * 180.0 / kPi, 0.2);
+}
+
+// A keyframe that started lost has only a guess for its link to the previous sub-map: aligning to that
+// sub-map relocalises it (here 5 cm / 3 deg off).
+TEST(LoopAlignment, ALostKeyframeIsRelocalisedAgainstThePreviousSubmap) {
+  const LoopScene s;
+  const odometry::Tracker tracker;
+  const auto v0 = s.submap(0, 5);
+  const auto constraints =
+      align_to_older_submaps(1, /*started_lost=*/true, s.pyramid(s.poses[3], tracker), {v0.get()},
+                             {s.poses[0], perturbed(s.poses[3], 0.05, 3.0)}, tracker, s.camera(), {});
+  ASSERT_EQ(constraints.size(), 1u);
+  EXPECT_EQ(constraints[0].from, 0);
+  const Pose error = (s.poses[0].inverse() * s.poses[3]).inverse() * constraints[0].T_from_to;
+  EXPECT_LT(error.translation().norm(), 0.003);
   EXPECT_LT(rotation_angle(error.linear()) * 180.0 / kPi, 0.2);
 }
 
@@ -78,15 +94,15 @@ TEST(LoopAlignment, FarOrPreviousOrDisabledGivesNone) {
   std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[3]};
   LoopAlignmentConfig config;
   config.enabled = false;
-  EXPECT_TRUE(align_to_older_submaps(2, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(), config)
+  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(), config)
                   .empty());
   // For keyframe 1 the only older sub-map is the previous one, which the odometry links: no candidate.
-  EXPECT_TRUE(align_to_older_submaps(1, pyramid, {v0.get()}, {s.poses[0], s.poses[3]}, tracker, s.camera(),
+  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0.get()}, {s.poses[0], s.poses[3]}, tracker, s.camera(),
                                      LoopAlignmentConfig{})
                   .empty());
   // Keyframe 2 placed 3 m away from sub-map 0: not a candidate.
   estimate[2].translation() += Vec3(3.0, 0.0, 0.0);
-  EXPECT_TRUE(align_to_older_submaps(2, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(),
+  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(),
                                      LoopAlignmentConfig{})
                   .empty());
 }
@@ -101,7 +117,7 @@ TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
   const std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[0]};
   LoopAlignmentConfig config;
   config.max_angle_deg = 180.0;
-  EXPECT_TRUE(align_to_older_submaps(2, s.pyramid(turned, tracker), {v0.get(), v1.get()}, estimate, tracker,
+  EXPECT_TRUE(align_to_older_submaps(2, false, s.pyramid(turned, tracker), {v0.get(), v1.get()}, estimate, tracker,
                                      s.camera(), config)
                   .empty());
 }

@@ -161,7 +161,8 @@ int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
   for (const auto& kf : map_.keyframes()) poses.push_back(kf.T_world_keyframe);
   int added = 0;
   for (const RelativePoseConstraint& c : job.loop_constraints(poses)) {
-    if (c.to != job.keyframe || c.from < 0 || c.from >= job.keyframe - 1)
+    const int newest_from = job.odometry_lost ? job.keyframe - 1 : job.keyframe - 2;
+    if (c.to != job.keyframe || c.from < 0 || c.from > newest_from)
       throw InputError("loop constraint " + std::to_string(c.from) + " -> " + std::to_string(c.to) +
                        " for keyframe " + std::to_string(job.keyframe) + ": must link an older keyframe to it");
     relative_.push_back(c);

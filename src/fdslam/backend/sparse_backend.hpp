@@ -54,8 +54,9 @@ struct KeyframeJob {
   std::function<cv::Mat()> points;  ///< CV_32FC3 p_camera of the keyframe's pixels (run on the worker)
   /// Optional, run on the worker after the keyframe joins the map: given the current T_world_keyframe of
   /// keyframes 0..keyframe, relative poses between this keyframe (`to`) and older ones (`from` <
-  /// keyframe - 1), e.g. dense alignments to older sub-maps. When it returns any, all keyframes but the
-  /// first are optimised (a loop spans more than the local window).
+  /// keyframe - 1, or <= keyframe - 1 when odometry_lost: relocalisation), e.g. dense alignments to older
+  /// sub-maps. When it returns any, all keyframes but the first are optimised (a loop spans more than the
+  /// local window).
   std::function<std::vector<RelativePoseConstraint>(const std::vector<Pose>&)> loop_constraints;
 };
 
@@ -96,7 +97,7 @@ class SparseBackend {
   void run();
   void process(KeyframeJob& job);
   /// Runs the job's loop_constraints and keeps what it returns (InputError for one that does not end at the
-  /// job's keyframe or starts at it or the one before); returns how many.
+  /// job's keyframe or starts at it, or at the one before while the odometry links them); returns how many.
   int add_loop_constraints(const KeyframeJob& job);
   void global_ba();
   /// BA with keyframes [first_variable, end) free; fills the report's BA fields.

@@ -173,7 +173,9 @@ TrackingResult Tracker::track(const SurfaceImage& model, const FramePyramid& fra
   solve.result.T_model_camera = guess;
   if (count_valid(frame.levels.front()) == 0) return solve.finish(LostReason::NoDepth);
   if (!is_finite(guess)) return solve.finish(LostReason::Diverged);
-  const std::vector<SurfaceImage> models = build_model_pyramid(model, config_.levels);
+  SurfaceImage used = model;  // shares the buffers
+  if (config_.photometric_weight == 0.0) used.intensity.release();  // no intensity pyramid, no gradients
+  const std::vector<SurfaceImage> models = build_model_pyramid(used, config_.levels);
   for (int level = config_.levels - 1; level >= 0; --level) {
     const LostReason reason = solve.run_level(prepare_model_level(models[level]), frame.levels[level], level);
     if (reason != LostReason::None) return solve.finish(reason);

@@ -19,14 +19,15 @@ bool near(const Pose& T_j_k, const LoopAlignmentConfig& config) {
 }  // namespace
 
 std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
-    int k, const odometry::FramePyramid& keyframe, const std::vector<const map::TsdfVolume*>& volumes,
-    const std::vector<Pose>& T_world_keyframe, const odometry::Tracker& tracker,
-    const PinholeCamera& model_camera, const LoopAlignmentConfig& config) {
+    int k, bool started_lost, const odometry::FramePyramid& keyframe,
+    const std::vector<const map::TsdfVolume*>& volumes, const std::vector<Pose>& T_world_keyframe,
+    const odometry::Tracker& tracker, const PinholeCamera& model_camera, const LoopAlignmentConfig& config) {
   assert(static_cast<int>(volumes.size()) > k - 1 && static_cast<int>(T_world_keyframe.size()) > k);
   std::vector<backend::RelativePoseConstraint> out;
   if (!config.enabled) return out;
   SurfaceImage model;
-  for (int j = 0; j + 1 < k; ++j) {
+  const int end = started_lost ? k : k - 1;
+  for (int j = 0; j < end; ++j) {
     const Pose T_j_guess = T_world_keyframe[j].inverse() * T_world_keyframe[k];
     if (!near(T_j_guess, config)) continue;
     volumes[j]->raycast(model_camera, T_j_guess, model);

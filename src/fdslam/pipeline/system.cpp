@@ -56,7 +56,9 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
 
 Pose System::track(const RgbdFrame& frame, FrameRecord& record) const {
   Stopwatch stage;
-  const auto pyramid = odometry::build_pyramid(frame.depth, frame.colour, camera_, config_.tracker.levels,
+  // Geometry-only tracking needs no intensity pyramid.
+  const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
+  const auto pyramid = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
                                                cv::Size(model_camera_.width, model_camera_.height));
   record.timing.pyramid = stage.elapsed_ms();
   const Pose T_world_guess = predict_T_world_camera();
@@ -141,7 +143,8 @@ void System::submit_keyframe(std::size_t index) {
   job.points = [volume = s.volume.get(), camera = camera_] {
     return volume->raycast(camera, Pose::Identity()).points;
   };
-  if (config_.loops.enabled && index >= 2) job.loop_constraints = loop_constraints_of(index);
+  if (config_.loops.enabled && (index >= 2 || (index == 1 && s.started_lost)))
+    job.loop_constraints = loop_constraints_of(index);
   backend_->submit(std::move(job));
   submitted_keyframes_ = index + 1;
 }
@@ -154,11 +157,12 @@ std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pos
   std::vector<const map::TsdfVolume*> volumes;
   for (std::size_t j = 0; j <= index; ++j) volumes.push_back(submaps_[j].volume.get());
   const Keyframe& kf = submaps_[index].keyframe;
-  return [volumes, k = static_cast<int>(index), depth = kf.depth, colour = kf.colour, camera = camera_,
-          model_camera = model_camera_, tracker = tracker_, config = config_.loops](const std::vector<Pose>& poses) {
+  return [volumes, k = static_cast<int>(index), lost = submaps_[index].started_lost, depth = kf.depth,
+          colour = kf.colour, camera = camera_, model_camera = model_camera_, tracker = tracker_,
+          config = config_.loops](const std::vector<Pose>& poses) {
     const auto pyramid = odometry::build_pyramid(depth, colour, camera, tracker.config().levels,
                                                  cv::Size(model_camera.width, model_camera.height));
-    return align_to_older_submaps(k, pyramid, volumes, poses, tracker, model_camera, config);
+    return align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
   };
 }
 
