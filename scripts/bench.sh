@@ -44,7 +44,7 @@ for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth"; do
   "$fdslam" run "$seq" --out "$out/${name}_no_backend" --no-mesh --no-backend 2>/dev/null >/dev/null
   backend_line "back-end on" "$out/${name}_backend/stats.json"
   backend_line "back-end off" "$out/${name}_no_backend/stats.json"
-  grep -E '"(keyframes|median_ba_ms|median_keyframe_ms|median_keypoints|median_matches|median_inlier_ratio)"' \
+  grep -E '"(keyframes|total_loop_constraints|median_ba_ms|median_keyframe_ms|median_keypoints|median_matches|median_inlier_ratio)"' \
     "$out/${name}_backend/stats.json" | sed 's/^ */  /; s/,$//'
 done
 

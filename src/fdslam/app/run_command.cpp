@@ -226,7 +226,7 @@ class RunCommand : public Command {
             {"median_keypoints", med(keypoints)},
             {"median_matches", med(matches)},
             {"median_inlier_ratio", med(inlier_ratio)},
-            {"loop_constraints", loops},
+            {"total_loop_constraints", loops},
             {"final_wait_s", wait_s},
             {"global_ba", global},
             {"errors", system.backend_errors()},
