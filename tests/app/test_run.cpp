@@ -111,5 +111,25 @@ TEST(RunCommand, RedKitchenFirst200Frames) {
   EXPECT_EQ(load_config(tmp / "out/config.yaml").pipeline.tracker.photometric_weight, 0.0);
 }
 
+// The back-end end to end on real data: RedKitchen's first 600 frames make three sub-maps (frames 0, 384
+// and 579 start them); sub-map 2 returns near sub-map 0, and the dense alignment links them. Measured: ATE
+// 0.0333 m with the back-end, 0.0326 m without (the full 1000 frames: 0.0345 against 0.0363, make bench).
+TEST(RunCommand, RedKitchenBackEnd600Frames) {
+  FDSLAM_REQUIRE_DATA(dir, "7scenes_redkitchen");
+  fdslam::testing::TempDir tmp;
+  std::string text, err;
+  ASSERT_EQ(cli({"run", dir.string(), "--out", tmp / "out", "--max-frames", "600", "--no-mesh"}, &text, &err),
+            0)
+      << err;
+  const auto stats = read_json(tmp / "out/stats.json");
+  EXPECT_EQ(stats["lost_frames"], 0);
+  EXPECT_EQ(stats["submaps"], 3);
+  const auto& backend = stats["backend"];
+  EXPECT_EQ(backend["keyframes"], 3);
+  EXPECT_GE(backend["total_loop_constraints"].get<int>(), 1) << "sub-map 2 revisits sub-map 0";
+  EXPECT_TRUE(backend["errors"].empty()) << backend["errors"].dump();
+  EXPECT_LT(stats["ate_rmse"].get<double>(), 0.04) << text;
+}
+
 }  // namespace
 }  // namespace fdslam::app
