@@ -44,7 +44,8 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   // The resolved config: the file's voxel size, and the photometric term kept (synth colour is registered).
   const AppConfig resolved = load_config(out + "/config.yaml");
   EXPECT_EQ(resolved.pipeline.tsdf.voxel_size, 0.02);
-  EXPECT_EQ(resolved.pipeline.tracker.photometric_weight, pipeline::PipelineConfig{}.tracker.photometric_weight);
+  EXPECT_EQ(resolved.pipeline.tracker.photometric_weight,
+            pipeline::PipelineConfig{}.tracker.photometric_weight);
   EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 40u);
   EXPECT_GT(io::read_ply(out + "/mesh.ply").triangles.size(), 1000u);
 

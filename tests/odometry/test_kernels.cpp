@@ -49,7 +49,7 @@ TEST(Kernels, PhotometricJacobianMatchesNumeric) {
   auto Iu = [](double u, double v) { return 0.3 * 0.05 * std::cos(0.05 * u) * std::cos(0.07 * v); };
   auto Iv = [](double u, double v) { return -0.3 * 0.07 * std::sin(0.05 * u) * std::sin(0.07 * v); };
   const PinholeCamera cam = testing::small_camera();
-  const kernels::IntrinsicsF K{static_cast<float>(cam.fx),
+  const kernels::CameraF K{static_cast<float>(cam.fx),
                                static_cast<float>(cam.fy),
                                static_cast<float>(cam.cx),
                                static_cast<float>(cam.cy),

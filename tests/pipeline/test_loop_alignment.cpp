@@ -59,8 +59,9 @@ TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
   // Keyframe 2 revisits sub-map 0's view from 6 frames in (a few cm and degrees away from its keyframe).
   const Pose T_world_kf2 = s.poses[6];
   const std::vector<Pose> estimate = {s.poses[0], s.poses[10], perturbed(T_world_kf2, 0.03, 2.0)};
-  const auto constraints = align_to_older_submaps(2, false, s.pyramid(T_world_kf2, tracker), {v0.get(), v1.get()},
-                                                  estimate, tracker, s.camera(), LoopAlignmentConfig{});
+  const auto constraints =
+      align_to_older_submaps(2, false, s.pyramid(T_world_kf2, tracker), {v0.get(), v1.get()}, estimate,
+                             tracker, s.camera(), LoopAlignmentConfig{});
   ASSERT_EQ(constraints.size(), 1u);
   const auto& c = constraints[0];
   EXPECT_EQ(c.from, 0);
@@ -94,11 +95,12 @@ TEST(LoopAlignment, FarOrPreviousOrDisabledGivesNone) {
   std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[3]};
   LoopAlignmentConfig config;
   config.enabled = false;
-  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(), config)
-                  .empty());
+  EXPECT_TRUE(
+      align_to_older_submaps(2, false, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(), config)
+          .empty());
   // For keyframe 1 the only older sub-map is the previous one, which the odometry links: no candidate.
-  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0.get()}, {s.poses[0], s.poses[3]}, tracker, s.camera(),
-                                     LoopAlignmentConfig{})
+  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0.get()}, {s.poses[0], s.poses[3]}, tracker,
+                                     s.camera(), LoopAlignmentConfig{})
                   .empty());
   // Keyframe 2 placed 3 m away from sub-map 0: not a candidate.
   estimate[2].translation() += Vec3(3.0, 0.0, 0.0);
@@ -117,8 +119,8 @@ TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
   const std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[0]};
   LoopAlignmentConfig config;
   config.max_angle_deg = 180.0;
-  EXPECT_TRUE(align_to_older_submaps(2, false, s.pyramid(turned, tracker), {v0.get(), v1.get()}, estimate, tracker,
-                                     s.camera(), config)
+  EXPECT_TRUE(align_to_older_submaps(2, false, s.pyramid(turned, tracker), {v0.get(), v1.get()}, estimate,
+                                     tracker, s.camera(), config)
                   .empty());
 }
 

@@ -164,7 +164,8 @@ int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
     const int newest_from = job.odometry_lost ? job.keyframe - 1 : job.keyframe - 2;
     if (c.to != job.keyframe || c.from < 0 || c.from > newest_from)
       throw InputError("loop constraint " + std::to_string(c.from) + " -> " + std::to_string(c.to) +
-                       " for keyframe " + std::to_string(job.keyframe) + ": must link an older keyframe to it");
+                       " for keyframe " + std::to_string(job.keyframe) +
+                       ": must link an older keyframe to it");
     relative_.push_back(c);
     ++added;
   }

@@ -29,7 +29,7 @@ struct IntegrateParams {
 /// Running weighted average (Curless & Levoy 1996, Eq. 2-3; Newcombe et al. 2011, Eq. 11-12) with w = 1:
 ///   F_k = (W_{k-1} F_{k-1} + w f_k) / (W_{k-1} + w),  W_k = min(W_{k-1} + w, W_max),
 /// and the colour averaged with the same weights.
-inline void fuse_voxel(Voxel& v, float tsdf, float weight, F3 rgb, bool has_colour, float max_weight) {
+inline void fuse_voxel(Voxel& v, float tsdf, float weight, Float3 rgb, bool has_colour, float max_weight) {
   const float w_old = static_cast<float>(v.weight);
   const float inv = 1.0f / (w_old + weight);
   v.tsdf = encode_tsdf((w_old * decode_tsdf(v.tsdf) + weight * tsdf) * inv);
@@ -45,7 +45,7 @@ inline void fuse_voxel(Voxel& v, float tsdf, float weight, F3 rgb, bool has_colo
 /// (Newcombe Eq. 6 with the ray-length factor folded into z-depth), skip if sdf < -mu (behind the band) or
 /// the pixel is invalid, else fuse tsdf = min(1, sdf / mu). Colour is fused only inside the band
 /// (|sdf| < mu), where it can reach the zero crossing; a saturated free-space voxel is left as it is.
-inline void integrate_voxel(Voxel& v, F3 p, const IntegrateParams& ip, const FrameView& f) {
+inline void integrate_voxel(Voxel& v, Float3 p, const IntegrateParams& ip, const FrameView& f) {
   if (p.z <= 1e-3f) return;
   const float inv_z = 1.0f / p.z;
   const float u = ip.camera.fx * p.x * inv_z + ip.camera.cx;
@@ -58,10 +58,10 @@ inline void integrate_voxel(Voxel& v, F3 p, const IntegrateParams& ip, const Fra
   if (sdf < -ip.truncation) return;
   if (sdf >= ip.truncation) {  // free space: tsdf = 1; colour is only fused inside the band
     if (v.tsdf == encode_tsdf(1.0f) && v.weight >= ip.max_weight) return;  // a no-op update
-    fuse_voxel(v, 1.0f, kWeightScale, F3{}, false, ip.max_weight);
+    fuse_voxel(v, 1.0f, kWeightScale, Float3{}, false, ip.max_weight);
     return;
   }
-  F3 rgb;
+  Float3 rgb;
   if (f.rgb) {
     const std::uint8_t* c = f.rgb + vi * f.rgb_stride + 3 * ui;
     rgb = {float(c[0]), float(c[1]), float(c[2])};
@@ -73,13 +73,13 @@ inline void integrate_voxel(Voxel& v, F3 p, const IntegrateParams& ip, const Fra
 inline void integrate_block(VoxelBlock& block, int bx, int by, int bz, const IntegrateParams& ip,
                             const FrameView& f) {
   const float s = ip.voxel_size;
-  const F3 origin{float(bx * kBlockSize) * s, float(by * kBlockSize) * s, float(bz * kBlockSize) * s};
+  const Float3 origin{float(bx * kBlockSize) * s, float(by * kBlockSize) * s, float(bz * kBlockSize) * s};
   const RigidF& T = ip.T_camera_volume;
-  const F3 p0 = T.apply(origin), dx = s * T.column(0), dy = s * T.column(1), dz = s * T.column(2);
+  const Float3 p0 = T.apply(origin), dx = s * T.column(0), dy = s * T.column(1), dz = s * T.column(2);
   Voxel* v = block.voxels;
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y) {
-      const F3 row = p0 + float(y) * dy + float(z) * dz;
+      const Float3 row = p0 + float(y) * dy + float(z) * dz;
       for (int x = 0; x < kBlockSize; ++x, ++v) integrate_voxel(*v, row + float(x) * dx, ip, f);
     }
 }
@@ -125,12 +125,12 @@ struct AllocateParams {
 template <class Emit>
 inline void emit_frustum_blocks(const AllocateParams& ap, int u0, int v0, int u1, int v1, float z0, float z1,
                                 Emit& emit) {
-  const F3 r00 = ap.camera.ray(u0 - 0.5f, v0 - 0.5f), r11 = ap.camera.ray(u1 + 0.5f, v1 + 0.5f);
-  F3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  const Float3 r00 = ap.camera.ray(u0 - 0.5f, v0 - 0.5f), r11 = ap.camera.ray(u1 + 0.5f, v1 + 0.5f);
+  Float3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
   for (int c = 0; c < 8; ++c) {
     const float z = (c & 4) ? z1 : z0;
-    const F3 pc{((c & 1) ? r11.x : r00.x) * z, ((c & 2) ? r11.y : r00.y) * z, z};
-    const F3 p = ap.T_volume_camera.apply(pc);
+    const Float3 pc{((c & 1) ? r11.x : r00.x) * z, ((c & 2) ? r11.y : r00.y) * z, z};
+    const Float3 p = ap.T_volume_camera.apply(pc);
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }

@@ -1,55 +1,18 @@
 #pragma once
-// Plain data shared by the per-voxel / per-pixel kernels (no Eigen, no STL containers, no virtual calls), so
-// a CUDA backend can compile the same kernels later (cf. Open3D t/geometry/kernel, InfiniTAM Shared/).
+// Plain data shared by the per-voxel kernels (no Eigen, no STL containers, no virtual calls), so a CUDA
+// backend can compile the same kernels later; the float math types come from core/kernel_math.hpp.
 #include <cstdint>
 
+#include "fdslam/core/kernel_math.hpp"
 #include "fdslam/map/block_hash.hpp"
 #include "fdslam/map/block_pool.hpp"
 
 namespace fdslam::map {
 
-struct F3 {
-  float x = 0.0f, y = 0.0f, z = 0.0f;
-};
-inline F3 operator+(F3 a, F3 b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-inline F3 operator-(F3 a, F3 b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-inline F3 operator*(float s, F3 a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-inline float dot(F3 a, F3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
-/// A rigid transform T_a_b as floats: p_a = R p_b + t, R row-major.
-struct RigidF {
-  float r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  float t[3] = {0, 0, 0};
-
-  F3 rotate(F3 p) const {
-    return {r[0] * p.x + r[1] * p.y + r[2] * p.z, r[3] * p.x + r[4] * p.y + r[5] * p.z,
-            r[6] * p.x + r[7] * p.y + r[8] * p.z};
-  }
-  /// R^T p (the inverse rotation).
-  F3 rotate_inverse(F3 p) const {
-    return {r[0] * p.x + r[3] * p.y + r[6] * p.z, r[1] * p.x + r[4] * p.y + r[7] * p.z,
-            r[2] * p.x + r[5] * p.y + r[8] * p.z};
-  }
-  F3 apply(F3 p) const { return rotate(p) + F3{t[0], t[1], t[2]}; }
-  F3 column(int c) const { return {r[c], r[3 + c], r[6 + c]}; }
-};
-
-/// Pinhole intrinsics (pixel centres at integers) and image size.
-struct CameraF {
-  float fx = 1.0f, fy = 1.0f, cx = 0.0f, cy = 0.0f;
-  int width = 0, height = 0;
-
-  /// K^-1 (u, v, 1): the camera-frame ray with z = 1.
-  F3 ray(float u, float v) const { return {(u - cx) / fx, (v - cy) / fy, 1.0f}; }
-};
+using kernels::CameraF;
+using kernels::dot;
+using kernels::Float3;
+using kernels::RigidF;
 
 /// floor(x) as int without a libm call (|x| < 2^31).
 inline int floor_int(float x) {

@@ -18,7 +18,7 @@ struct Neighbourhood {
 
 /// Central-difference TSDF gradient at local voxel (x, y, z) (one-sided where a neighbour is unobserved),
 /// in tsdf units per voxel.
-inline F3 voxel_gradient(const Neighbourhood& n, int x, int y, int z) {
+inline Float3 voxel_gradient(const Neighbourhood& n, int x, int y, int z) {
   float g[3];
   const int p[3] = {x, y, z};
   for (int a = 0; a < 3; ++a) {
@@ -43,9 +43,9 @@ inline F3 voxel_gradient(const Neighbourhood& n, int x, int y, int z) {
 
 /// A zero crossing on a voxel edge: position (voxel units, local to the block), colour, unnormalised normal.
 struct EdgeVertex {
-  F3 q;
-  F3 colour;
-  F3 normal;
+  Float3 q;
+  Float3 colour;
+  Float3 normal;
 };
 
 /// The crossing on the edge from local voxel (x, y, z) along `axis`, when both ends are observed and the sign
@@ -57,10 +57,10 @@ inline bool edge_vertex(const Neighbourhood& n, int x, int y, int z, int axis, E
   if (!a.weight || !b.weight || (a.tsdf < 0) == (b.tsdf < 0)) return false;
   const float fa = decode_tsdf(a.tsdf), fb = decode_tsdf(b.tsdf);
   const float t = fa / (fa - fb);
-  const F3 pa{float(x), float(y), float(z)}, pb{float(bx), float(by), float(bz)};
+  const Float3 pa{float(x), float(y), float(z)}, pb{float(bx), float(by), float(bz)};
   out.q = pa + t * (pb - pa);
-  out.colour =
-      (1.0f - t) * F3{float(a.r), float(a.g), float(a.b)} + t * F3{float(b.r), float(b.g), float(b.b)};
+  out.colour = (1.0f - t) * Float3{float(a.r), float(a.g), float(a.b)} +
+               t * Float3{float(b.r), float(b.g), float(b.b)};
   out.normal = (1.0f - t) * voxel_gradient(n, x, y, z) + t * voxel_gradient(n, bx, by, bz);
   return true;
 }

@@ -16,7 +16,7 @@ namespace {
 struct Footprint {
   float u0 = 1e30f, v0 = 1e30f, u1 = -1e30f, v1 = -1e30f, z0 = 1e30f, z1 = -1e30f;
 
-  void add(const CameraF& cam, F3 p) {
+  void add(const CameraF& cam, Float3 p) {
     const float u = cam.fx * p.x / p.z + cam.cx, v = cam.fy * p.y / p.z + cam.cy;
     u0 = std::min(u0, u);
     u1 = std::max(u1, u);
@@ -30,9 +30,10 @@ struct Footprint {
 
 /// The camera-frame footprint of the volume box [lo, lo + size] (m), clipped at z = z_near: its corners
 /// in front, and where its edges cross the plane.
-Footprint project_box(const CameraF& cam, const RigidF& T, F3 lo, F3 size, float z_near) {
-  const F3 p0 = T.apply(lo), ex = size.x * T.column(0), ey = size.y * T.column(1), ez = size.z * T.column(2);
-  F3 p[8];
+Footprint project_box(const CameraF& cam, const RigidF& T, Float3 lo, Float3 size, float z_near) {
+  const Float3 p0 = T.apply(lo), ex = size.x * T.column(0), ey = size.y * T.column(1),
+               ez = size.z * T.column(2);
+  Float3 p[8];
   bool any_behind = false;
   Footprint fp;
   for (int c = 0; c < 8; ++c) {
@@ -48,7 +49,7 @@ Footprint project_box(const CameraF& cam, const RigidF& T, F3 lo, F3 size, float
       const int d = c | (1 << axis);
       if (d == c || (p[c].z >= z_near) == (p[d].z >= z_near)) continue;
       const float t = (z_near - p[c].z) / (p[d].z - p[c].z);
-      F3 q = p[c] + t * (p[d] - p[c]);
+      Float3 q = p[c] + t * (p[d] - p[c]);
       q.z = z_near;
       fp.add(cam, q);
     }
@@ -97,17 +98,17 @@ RangeImage compute_range_image(const TsdfVolume& volume, const CameraF& cam, con
     RangeImage& r = partial.local();
     for (std::size_t c = range.begin(); c < range.end(); ++c) {
       const Eigen::Vector3i lo = volume.chunk_coord(c) * (kBlockSize * kBlockSize);
-      const F3 lo_m{(lo.x() - 1) * s, (lo.y() - 1) * s, (lo.z() - 1) * s};
-      const F3 chunk_size{chunk_extent, chunk_extent, chunk_extent};
+      const Float3 lo_m{(lo.x() - 1) * s, (lo.y() - 1) * s, (lo.z() - 1) * s};
+      const Float3 chunk_size{chunk_extent, chunk_extent, chunk_extent};
       if (outside(project_box(cam, T, lo_m, chunk_size, z_near), cam, z_far)) continue;
       for (const std::int32_t b : chunks[c]) {
         if (!volume.has_surface(b)) continue;
         const SurfaceBox& box = volume.surface_box(b);
         const Eigen::Vector3i g = volume.pool().coord(b) * kBlockSize;
-        const F3 box_lo{(g.x() + box.lo[0] - 1) * s, (g.y() + box.lo[1] - 1) * s,
-                        (g.z() + box.lo[2] - 1) * s};
-        const F3 box_size{(box.hi[0] - box.lo[0] + 2) * s, (box.hi[1] - box.lo[1] + 2) * s,
-                          (box.hi[2] - box.lo[2] + 2) * s};
+        const Float3 box_lo{(g.x() + box.lo[0] - 1) * s, (g.y() + box.lo[1] - 1) * s,
+                            (g.z() + box.lo[2] - 1) * s};
+        const Float3 box_size{(box.hi[0] - box.lo[0] + 2) * s, (box.hi[1] - box.lo[1] + 2) * s,
+                              (box.hi[2] - box.lo[2] + 2) * s};
         const Footprint fp = project_box(cam, T, box_lo, box_size, z_near);
         if (!outside(fp, cam, z_far)) splat(fp, r);
       }

@@ -26,10 +26,10 @@ void prepare(const PinholeCamera& camera, SurfaceImage& out) {
 }
 
 /// Writes one pixel of the output from a hit at z-depth z (camera ray k = K^-1 (u, v, 1)).
-void write_hit(const RaycastParams& rp, F3 k, float z, const TrilinearSample& s, cv::Vec3f& point,
+void write_hit(const RaycastParams& rp, Float3 k, float z, const TrilinearSample& s, cv::Vec3f& point,
                cv::Vec3f& normal, float& intensity) {
-  const F3 p = z * k;
-  F3 n = rp.T_volume_camera.rotate_inverse(s.gradient);  // gradient points to + (free space)
+  const Float3 p = z * k;
+  Float3 n = rp.T_volume_camera.rotate_inverse(s.gradient);  // gradient points to + (free space)
   const float len = std::sqrt(dot(n, n));
   if (!(len > 0.0f)) {
     point = normal = cv::Vec3f(kNaN, kNaN, kNaN);

@@ -17,7 +17,7 @@ struct RaycastParams {
 };
 
 /// The z at which q(z) leaves the box [8 b + lo, 8 b + hi)^3 (voxel units) it is in.
-inline float box_exit_z(F3 o, F3 d, int bx, int by, int bz, float lo, float hi) {
+inline float box_exit_z(Float3 o, Float3 d, int bx, int by, int bz, float lo, float hi) {
   float z = 1e30f;
   const float o3[3] = {o.x, o.y, o.z}, d3[3] = {d.x, d.y, d.z};
   const int b3[3] = {bx, by, bz};
@@ -53,8 +53,8 @@ enum class Bracket {
 /// Hit with z_hit when the interpolated TSDF crosses from + to - in [z_a - 1 voxel, z_b]. Just behind a
 /// surface seen at grazing angles the cell at z_b may touch unobserved voxels; z_b then backs off toward
 /// z_a by half voxels.
-inline Bracket bracket_crossing(const VolumeView& vol, F3 o, F3 d, float z_a, float z_b, float z_per_voxel,
-                                BlockCache& cache, float& z_hit) {
+inline Bracket bracket_crossing(const VolumeView& vol, Float3 o, Float3 d, float z_a, float z_b,
+                                float z_per_voxel, BlockCache& cache, float& z_hit) {
   float f_a, f_b;
   bool sampled = sample_tsdf(vol, o + z_b * d, cache, f_b);
   while (!sampled && z_b - 0.5f * z_per_voxel > z_a) {
@@ -84,16 +84,16 @@ inline Bracket bracket_crossing(const VolumeView& vol, F3 o, F3 d, float z_a, fl
 /// differences (+-1 voxel) of the trilinear TSDF where the voxels they read are observed).
 inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, float u, float v, float z_begin,
                         float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
-  const F3 o =
-      rp.inv_voxel_size * F3{rp.T_volume_camera.t[0], rp.T_volume_camera.t[1], rp.T_volume_camera.t[2]};
-  const F3 d = rp.inv_voxel_size * rp.T_volume_camera.rotate(rp.camera.ray(u, v));
+  const Float3 o =
+      rp.inv_voxel_size * Float3{rp.T_volume_camera.t[0], rp.T_volume_camera.t[1], rp.T_volume_camera.t[2]};
+  const Float3 d = rp.inv_voxel_size * rp.T_volume_camera.rotate(rp.camera.ray(u, v));
   const float z_per_voxel = 1.0f / std::sqrt(dot(d, d));  // z advance per voxel of distance along the ray
   const float eps = 1e-3f * z_per_voxel;
   float z = z_begin, z_prev = z_begin - z_per_voxel;
   bool prev_positive = true;  // before z_begin there is no crossing cell, so nothing negative either
-  const F3 o_nearest = o + F3{0.5f, 0.5f, 0.5f};  // q + 0.5: floor gives the nearest voxel
+  const Float3 o_nearest = o + Float3{0.5f, 0.5f, 0.5f};  // q + 0.5: floor gives the nearest voxel
   while (z <= z_end) {
-    const F3 q = o_nearest + z * d;
+    const Float3 q = o_nearest + z * d;
     const int gx = floor_int(q.x), gy = floor_int(q.y), gz = floor_int(q.z);
     const int bx = block_of(gx), by = block_of(gy), bz = block_of(gz);
     const VoxelBlock* block = find_block(vol, bx, by, bz, cache);

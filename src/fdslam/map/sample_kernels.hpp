@@ -44,13 +44,13 @@ inline bool gather_corners(const VolumeView& vol, int gx, int gy, int gz, BlockC
 }
 
 /// Trilinear weights of the 8 corners for fractional position f in [0, 1)^3.
-inline void trilinear_weights(F3 f, float w[8]) {
+inline void trilinear_weights(Float3 f, float w[8]) {
   const float wx[2] = {1.0f - f.x, f.x}, wy[2] = {1.0f - f.y, f.y}, wz[2] = {1.0f - f.z, f.z};
   for (int c = 0; c < 8; ++c) w[c] = wx[c & 1] * wy[(c >> 1) & 1] * wz[(c >> 2) & 1];
 }
 
 /// Interpolated normalised TSDF at q (voxel units); false when a corner is unobserved.
-inline bool sample_tsdf(const VolumeView& vol, F3 q, BlockCache& cache, float& tsdf) {
+inline bool sample_tsdf(const VolumeView& vol, Float3 q, BlockCache& cache, float& tsdf) {
   const int gx = floor_int(q.x), gy = floor_int(q.y), gz = floor_int(q.z);
   const Voxel* corner[8];
   if (!gather_corners(vol, gx, gy, gz, cache, corner)) return false;
@@ -66,17 +66,17 @@ inline bool sample_tsdf(const VolumeView& vol, F3 q, BlockCache& cache, float& t
 struct TrilinearSample {
   float tsdf = 0.0f;    ///< normalised, in [-1, 1]
   float weight = 0.0f;  ///< observations
-  F3 colour;            ///< RGB in [0, 255]
-  F3 gradient;          ///< d tsdf / d q (per voxel) of the trilinear interpolant, in the volume frame
+  Float3 colour;        ///< RGB in [0, 255]
+  Float3 gradient;      ///< d tsdf / d q (per voxel) of the trilinear interpolant, in the volume frame
 };
 
 /// Interpolated TSDF, weight, colour and the analytic gradient of the trilinear interpolant at q (the limit
 /// of its central differences); false when a corner is unobserved.
-inline bool sample_full(const VolumeView& vol, F3 q, BlockCache& cache, TrilinearSample& s) {
+inline bool sample_full(const VolumeView& vol, Float3 q, BlockCache& cache, TrilinearSample& s) {
   const int gx = floor_int(q.x), gy = floor_int(q.y), gz = floor_int(q.z);
   const Voxel* corner[8];
   if (!gather_corners(vol, gx, gy, gz, cache, corner)) return false;
-  const F3 f{q.x - gx, q.y - gy, q.z - gz};
+  const Float3 f{q.x - gx, q.y - gy, q.z - gz};
   float w[8];
   trilinear_weights(f, w);
   s = TrilinearSample{};
@@ -85,13 +85,13 @@ inline bool sample_full(const VolumeView& vol, F3 q, BlockCache& cache, Trilinea
     const float t = decode_tsdf(v.tsdf);
     s.tsdf += w[c] * t;
     s.weight += w[c] * decode_weight(v.weight);
-    s.colour = s.colour + w[c] * F3{float(v.r), float(v.g), float(v.b)};
+    s.colour = s.colour + w[c] * Float3{float(v.r), float(v.g), float(v.b)};
     // d w_c / d f_i = w_c / (f_i or 1 - f_i) with sign: product of the other two axes' weights.
     const float ax = (c & 1) ? f.x : 1.0f - f.x, ay = ((c >> 1) & 1) ? f.y : 1.0f - f.y;
     const float az = ((c >> 2) & 1) ? f.z : 1.0f - f.z;
     const float sx = (c & 1) ? 1.0f : -1.0f, sy = ((c >> 1) & 1) ? 1.0f : -1.0f,
                 sz = ((c >> 2) & 1) ? 1.0f : -1.0f;
-    s.gradient = s.gradient + t * F3{sx * ay * az, sy * ax * az, sz * ax * ay};
+    s.gradient = s.gradient + t * Float3{sx * ay * az, sy * ax * az, sz * ax * ay};
   }
   return true;
 }
@@ -99,7 +99,7 @@ inline bool sample_full(const VolumeView& vol, F3 q, BlockCache& cache, Trilinea
 /// Trilinear interpolation over the observed corners only, with their weights renormalised (for global
 /// fusion, so the edge of the observed region survives resampling); false when the observed corners carry
 /// less than `min_support` of the trilinear weight. The gradient is not computed.
-inline bool sample_observed(const VolumeView& vol, F3 q, BlockCache& cache, float min_support,
+inline bool sample_observed(const VolumeView& vol, Float3 q, BlockCache& cache, float min_support,
                             TrilinearSample& s) {
   const int gx = floor_int(q.x), gy = floor_int(q.y), gz = floor_int(q.z);
   float w[8];
@@ -115,7 +115,7 @@ inline bool sample_observed(const VolumeView& vol, F3 q, BlockCache& cache, floa
     support += w[c];
     s.tsdf += w[c] * decode_tsdf(v.tsdf);
     s.weight += w[c] * decode_weight(v.weight);
-    s.colour = s.colour + w[c] * F3{float(v.r), float(v.g), float(v.b)};
+    s.colour = s.colour + w[c] * Float3{float(v.r), float(v.g), float(v.b)};
   }
   if (support < min_support || !(support > 0.0f)) return false;
   const float inv = 1.0f / support;
@@ -128,7 +128,7 @@ inline bool sample_observed(const VolumeView& vol, F3 q, BlockCache& cache, floa
 /// TSDF gradient by central differences of the trilinear interpolant, (F(q + h e_i) - F(q - h e_i)) / 2h with
 /// h = 1 voxel (tsdf units per voxel); false when a voxel of the 4x4x4 neighbourhood it reads is unobserved.
 /// The neighbourhood spans at most 2 blocks per axis, looked up once each.
-inline bool central_gradient(const VolumeView& vol, F3 q, BlockCache& cache, F3& gradient) {
+inline bool central_gradient(const VolumeView& vol, Float3 q, BlockCache& cache, Float3& gradient) {
   const int g[3] = {floor_int(q.x) - 1, floor_int(q.y) - 1, floor_int(q.z) - 1};  // neighbourhood origin
   const float f[3] = {q.x - float(g[0] + 1), q.y - float(g[1] + 1), q.z - float(g[2] + 1)};
   int block[3][4], local[3][4];  // per axis and offset 0..3: block offset (0 / 1) and local coordinate
@@ -164,7 +164,7 @@ inline bool central_gradient(const VolumeView& vol, F3 q, BlockCache& cache, F3&
     return lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
   };
   gradient =
-      0.5f * F3{tri(1, 0, 0) - tri(-1, 0, 0), tri(0, 1, 0) - tri(0, -1, 0), tri(0, 0, 1) - tri(0, 0, -1)};
+      0.5f * Float3{tri(1, 0, 0) - tri(-1, 0, 0), tri(0, 1, 0) - tri(0, -1, 0), tri(0, 0, 1) - tri(0, 0, -1)};
   return true;
 }
 
@@ -174,10 +174,10 @@ inline bool central_gradient(const VolumeView& vol, F3 q, BlockCache& cache, F3&
 /// integer shifts), so each corner needs itself and its outer neighbour on each axis (the other neighbour is
 /// a corner). gradient: tsdf units per voxel, volume frame; colour: RGB in [0, 255]. False when one of those
 /// voxels is unobserved or a block of the 4x4x4 neighbourhood is unallocated.
-inline bool central_gradient_colour(const VolumeView& vol, F3 q, BlockCache& cache, F3& gradient,
-                                    F3& colour) {
+inline bool central_gradient_colour(const VolumeView& vol, Float3 q, BlockCache& cache, Float3& gradient,
+                                    Float3& colour) {
   const int g[3] = {floor_int(q.x) - 1, floor_int(q.y) - 1, floor_int(q.z) - 1};  // neighbourhood origin
-  const F3 f{q.x - float(g[0] + 1), q.y - float(g[1] + 1), q.z - float(g[2] + 1)};
+  const Float3 f{q.x - float(g[0] + 1), q.y - float(g[1] + 1), q.z - float(g[2] + 1)};
   // Per axis and offset 0..3: the block bit (x: 1, y: 2, z: 4) and the voxel index part within that block.
   int bit[3][4], part[3][4];
   for (int a = 0; a < 3; ++a)
@@ -214,15 +214,15 @@ inline bool central_gradient_colour(const VolumeView& vol, F3 q, BlockCache& cac
   if (!observed) return false;
   float w[8];
   trilinear_weights(f, w);
-  F3 grad, rgb;
+  Float3 grad, rgb;
   for (int c = 0; c < 8; ++c) {
     // Difference (+ neighbour) - (- neighbour): the outer neighbour is + for a corner at offset 2.
     const auto diff = [&](int axis) {
       const float other = t[c ^ (1 << axis)];
       return ((c >> axis) & 1) ? outer[c][axis] - other : other - outer[c][axis];
     };
-    grad = grad + w[c] * F3{diff(0), diff(1), diff(2)};
-    rgb = rgb + w[c] * F3{float(corner[c]->r), float(corner[c]->g), float(corner[c]->b)};
+    grad = grad + w[c] * Float3{diff(0), diff(1), diff(2)};
+    rgb = rgb + w[c] * Float3{float(corner[c]->r), float(corner[c]->g), float(corner[c]->b)};
   }
   gradient = (0.5f / kTsdfScale) * grad;
   colour = rgb;
@@ -232,7 +232,7 @@ inline bool central_gradient_colour(const VolumeView& vol, F3 q, BlockCache& cac
 /// Gradient and colour at a surface point q: central_gradient_colour where its voxels are observed, else the
 /// analytic gradient of the cell's trilinear interpolant (sample_full). Only s.gradient and s.colour are
 /// meaningful on return; false when a corner of the cell is unobserved.
-inline bool sample_surface(const VolumeView& vol, F3 q, BlockCache& cache, TrilinearSample& s) {
+inline bool sample_surface(const VolumeView& vol, Float3 q, BlockCache& cache, TrilinearSample& s) {
   if (central_gradient_colour(vol, q, cache, s.gradient, s.colour)) return true;
   return sample_full(vol, q, cache, s);
 }

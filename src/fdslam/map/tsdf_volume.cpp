@@ -15,24 +15,6 @@ BlockKey chunk_key(const Eigen::Vector3i& b) {
 }
 }  // namespace
 
-RigidF to_rigid_f(const Pose& T) {
-  RigidF r;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r.r[3 * i + j] = static_cast<float>(T.linear()(i, j));
-    r.t[i] = static_cast<float>(T.translation()(i));
-  }
-  return r;
-}
-
-CameraF to_camera_f(const PinholeCamera& c) {
-  return {static_cast<float>(c.fx),
-          static_cast<float>(c.fy),
-          static_cast<float>(c.cx),
-          static_cast<float>(c.cy),
-          c.width,
-          c.height};
-}
-
 TsdfVolume::TsdfVolume(const TsdfConfig& config)
     : config_((config.validate("TSDF config"), config)),
       hash_(2 * static_cast<std::size_t>(config.initial_blocks)),

@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 
 #include "fdslam/core/camera.hpp"
+#include "fdslam/core/kernel_conversions.hpp"
 #include "fdslam/core/rgbd_frame.hpp"
 #include "fdslam/core/surface_image.hpp"
 #include "fdslam/core/types.hpp"
@@ -125,8 +126,7 @@ class TsdfVolume {
 /// truncations differ. Parallel over blocks. Throws InputError for a non-finite pose.
 void fuse_into(TsdfVolume& target, const TsdfVolume& source, const Pose& T_target_source);
 
-/// T as floats (R row-major).
-RigidF to_rigid_f(const Pose& T);
-CameraF to_camera_f(const PinholeCamera& camera);
+using kernels::to_camera_f;
+using kernels::to_rigid_f;
 
 }  // namespace fdslam::map

@@ -11,56 +11,19 @@
 // a . (omega x p) = omega . (p x a)); both terms below are of that form.
 #include <cmath>
 
-#ifndef FDSLAM_HD
-#define FDSLAM_HD
-#endif
+#include "fdslam/core/kernel_math.hpp"
 
 namespace fdslam::odometry::kernels {
 
-struct Float3 {
-  float x = 0.0f, y = 0.0f, z = 0.0f;
-};
-
-FDSLAM_HD inline Float3 operator+(Float3 a, Float3 b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-FDSLAM_HD inline Float3 operator-(Float3 a, Float3 b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-FDSLAM_HD inline Float3 operator*(float s, Float3 a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-FDSLAM_HD inline float dot(Float3 a, Float3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-FDSLAM_HD inline Float3 cross(Float3 a, Float3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-FDSLAM_HD inline float squared_norm(Float3 a) {
-  return dot(a, a);
-}
-
-/// A rigid transform in float: p' = R p + t, R row-major.
-struct RigidF {
-  float R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  float t[3] = {0, 0, 0};
-};
-FDSLAM_HD inline Float3 rotate(const RigidF& T, Float3 p) {
-  return {T.R[0] * p.x + T.R[1] * p.y + T.R[2] * p.z, T.R[3] * p.x + T.R[4] * p.y + T.R[5] * p.z,
-          T.R[6] * p.x + T.R[7] * p.y + T.R[8] * p.z};
-}
-FDSLAM_HD inline Float3 transform(const RigidF& T, Float3 p) {
-  return rotate(T, p) + Float3{T.t[0], T.t[1], T.t[2]};
-}
-
-/// Pinhole intrinsics (px): u = fx x / z + cx, v = fy y / z + cy (fdslam::PinholeCamera).
-struct IntrinsicsF {
-  float fx = 1, fy = 1, cx = 0, cy = 0;
-  int width = 0, height = 0;
-};
+using fdslam::kernels::CameraF;
+using fdslam::kernels::cross;
+using fdslam::kernels::dot;
+using fdslam::kernels::Float3;
+using fdslam::kernels::RigidF;
+using fdslam::kernels::squared_norm;
 
 /// Projects p (z > 0) to sub-pixel (u, v); false when behind the camera.
-FDSLAM_HD inline bool project(const IntrinsicsF& K, Float3 p, float& u, float& v) {
+FDSLAM_HD inline bool project(const CameraF& K, Float3 p, float& u, float& v) {
   if (!(p.z > 0.0f)) return false;
   const float inv_z = 1.0f / p.z;
   u = K.fx * p.x * inv_z + K.cx;
@@ -69,7 +32,7 @@ FDSLAM_HD inline bool project(const IntrinsicsF& K, Float3 p, float& u, float& v
 }
 
 /// Nearest pixel of (u, v), false outside the image (projective data association, Newcombe 2011 Sec. 3.5).
-FDSLAM_HD inline bool nearest_pixel(const IntrinsicsF& K, float u, float v, int& ui, int& vi) {
+FDSLAM_HD inline bool nearest_pixel(const CameraF& K, float u, float v, int& ui, int& vi) {
   ui = static_cast<int>(std::floor(u + 0.5f));
   vi = static_cast<int>(std::floor(v + 0.5f));
   return ui >= 0 && vi >= 0 && ui < K.width && vi < K.height;
@@ -87,7 +50,7 @@ FDSLAM_HD inline float bilinear(const float* image, int stride, float u, float v
 }
 
 /// True when (u, v) leaves room for bilinear(): 0 <= u < width - 1, 0 <= v < height - 1.
-FDSLAM_HD inline bool inside_bilinear(const IntrinsicsF& K, float u, float v) {
+FDSLAM_HD inline bool inside_bilinear(const CameraF& K, float u, float v) {
   return u >= 0.0f && v >= 0.0f && u < K.width - 1.0f && v < K.height - 1.0f;
 }
 
@@ -120,17 +83,17 @@ struct Match {
 /// Projective data association (Newcombe 2011 Sec. 3.5): transforms the frame point p_c (normal n_c) into
 /// the model camera, projects it, takes the model point / normal at the nearest pixel and applies the gates.
 /// Returns false when there is no model surface there or a gate rejects it.
-FDSLAM_HD inline bool associate(const RigidF& T, Float3 p_c, Float3 n_c, const IntrinsicsF& K,
+FDSLAM_HD inline bool associate(const RigidF& T, Float3 p_c, Float3 n_c, const CameraF& K,
                                 const ImageView& model_points, const ImageView& model_normals,
                                 const Gates& gates, Match& m) {
-  m.p_m = transform(T, p_c);
+  m.p_m = T.apply(p_c);
   int ui = 0, vi = 0;
   if (!project(K, m.p_m, m.u, m.v) || !nearest_pixel(K, m.u, m.v, ui, vi)) return false;
   m.q_m = at3(model_points, ui, vi);
   if (m.q_m.x != m.q_m.x) return false;  // NaN: no model surface
   if (squared_norm(m.p_m - m.q_m) > gates.max_distance_sq) return false;
   m.n_m = at3(model_normals, ui, vi);
-  return dot(rotate(T, n_c), m.n_m) >= gates.min_normal_cos;
+  return dot(T.rotate(n_c), m.n_m) >= gates.min_normal_cos;
 }
 
 /// Point-to-plane residual r = n_m . (T p_c - q_m) (m) (Newcombe 2011 KinectFusion Eq. 23 / Whelan 2015
@@ -145,8 +108,8 @@ FDSLAM_HD inline float point_to_plane(Float3 p_m, Float3 q_m, Float3 n_m, float 
 /// Photometric residual r = I_model(pi(T p_c)) - I_frame(u_c) (intensity in [0, 1]; Whelan 2015 Eq. 4,
 /// Kerl 2013 DVO Eq. 6) and its Jacobian w.r.t. xi: J = grad I_model (1x2) * d pi / d p (2x3) * [I |
 /// -[p_m]x]. `model_intensity` and (gu, gv) = dI/du, dI/dv (1/px) are sampled at the projection of p_m.
-FDSLAM_HD inline float photometric(const IntrinsicsF& K, Float3 p_m, float model_intensity, float gu,
-                                   float gv, float frame_intensity, float J[6]) {
+FDSLAM_HD inline float photometric(const CameraF& K, Float3 p_m, float model_intensity, float gu, float gv,
+                                   float frame_intensity, float J[6]) {
   const float inv_z = 1.0f / p_m.z;
   const float gx = gu * K.fx * inv_z, gy = gv * K.fy * inv_z;
   const Float3 a{gx, gy, -(gx * p_m.x + gy * p_m.y) * inv_z};  // (d pi / d p)^T grad I

@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "fdslam/core/kernel_conversions.hpp"
 #include "fdslam/odometry/kernels.hpp"
 
 namespace fdslam::odometry {
@@ -19,28 +20,10 @@ kernels::ImageView view(const cv::Mat& m) {
   return {m.ptr<float>(0), static_cast<int>(m.step1()), m.channels()};
 }
 
-kernels::IntrinsicsF intrinsics(const PinholeCamera& c) {
-  return {static_cast<float>(c.fx),
-          static_cast<float>(c.fy),
-          static_cast<float>(c.cx),
-          static_cast<float>(c.cy),
-          c.width,
-          c.height};
-}
-
-kernels::RigidF rigid(const Pose& T) {
-  kernels::RigidF out;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) out.R[3 * r + c] = static_cast<float>(T.linear()(r, c));
-    out.t[r] = static_cast<float>(T.translation()(r));
-  }
-  return out;
-}
-
 /// Everything the per-pixel loop reads, as plain data.
 struct Context {
   kernels::RigidF T;
-  kernels::IntrinsicsF K;  ///< model camera
+  kernels::CameraF K;  ///< model camera
   kernels::ImageView model_points, model_normals, model_intensity, grad_u, grad_v;
   kernels::ImageView frame_points, frame_normals, frame_intensity;
   kernels::Gates gates;
@@ -104,8 +87,8 @@ void add_row(const Context& c, int v, NormalEquations& ne) {
 Context make_context(const ModelLevel& model, const SurfaceImage& frame, const Pose& T,
                      const LinearizeParams& p) {
   Context c;
-  c.T = rigid(T);
-  c.K = intrinsics(model.surface.camera);
+  c.T = fdslam::kernels::to_rigid_f(T);
+  c.K = fdslam::kernels::to_camera_f(model.surface.camera);
   c.model_points = view(model.surface.points);
   c.model_normals = view(model.surface.normals);
   c.model_intensity = view(model.intensity);

@@ -152,8 +152,8 @@ void System::submit_keyframe(std::size_t index) {
 /// Sub-maps 0..index are closed (nothing integrates into them any more), so the back-end's worker may
 /// ray-cast them while tracking goes on; the callable holds the volumes (owned by submaps_, which outlive
 /// the back-end) and the keyframe images it needs.
-std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)> System::loop_constraints_of(
-    std::size_t index) const {
+std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)>
+System::loop_constraints_of(std::size_t index) const {
   std::vector<const map::TsdfVolume*> volumes;
   for (std::size_t j = 0; j <= index; ++j) volumes.push_back(submaps_[j].volume.get());
   const Keyframe& kf = submaps_[index].keyframe;
