@@ -94,16 +94,26 @@ TEST(RunCommand, BadDatasetIsAnErrorNamingIt) {
   EXPECT_NE(err.find("nothing"), std::string::npos) << err;
 }
 
+// `fdslam run` on the first `frames` frames of `dir` into tmp/out (no mesh); its stats.json, or null after
+// reporting a failed run. `text`: what the run printed.
+nlohmann::json run_first_frames(const std::filesystem::path& dir, int frames,
+                                const fdslam::testing::TempDir& tmp, std::string& text) {
+  std::string err;
+  const int rc =
+      cli({"run", dir.string(), "--out", tmp / "out", "--max-frames", std::to_string(frames), "--no-mesh"},
+          &text, &err);
+  EXPECT_EQ(rc, 0) << err;
+  return rc == 0 ? read_json(tmp / "out/stats.json") : nlohmann::json();
+}
+
 // CI-sized run on real data: the first 200 RedKitchen frames. The full 1000-frame run (make bench) beats this
 // bound; it guards against regressions of the tracker and the sub-map logic.
 TEST(RunCommand, RedKitchenFirst200Frames) {
   FDSLAM_REQUIRE_DATA(dir, "7scenes_redkitchen");
   fdslam::testing::TempDir tmp;
-  std::string text, err;
-  ASSERT_EQ(cli({"run", dir.string(), "--out", tmp / "out", "--max-frames", "200", "--no-mesh"}, &text, &err),
-            0)
-      << err;
-  const auto stats = read_json(tmp / "out/stats.json");
+  std::string text;
+  const auto stats = run_first_frames(dir, 200, tmp, text);
+  if (stats.is_null()) return;
   EXPECT_EQ(stats["frames"], 200);
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.025) << text;
@@ -118,11 +128,9 @@ TEST(RunCommand, RedKitchenFirst200Frames) {
 TEST(RunCommand, RedKitchenBackEnd600Frames) {
   FDSLAM_REQUIRE_DATA(dir, "7scenes_redkitchen");
   fdslam::testing::TempDir tmp;
-  std::string text, err;
-  ASSERT_EQ(cli({"run", dir.string(), "--out", tmp / "out", "--max-frames", "600", "--no-mesh"}, &text, &err),
-            0)
-      << err;
-  const auto stats = read_json(tmp / "out/stats.json");
+  std::string text;
+  const auto stats = run_first_frames(dir, 600, tmp, text);
+  if (stats.is_null()) return;
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_EQ(stats["submaps"], 3);
   const auto& backend = stats["backend"];
