@@ -160,6 +160,17 @@ TEST(System, BadConfigIsAnInputError) {
   c = PipelineConfig{};
   c.submaps.max_translation = -1.0;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
+  c = PipelineConfig{};
+  c.loops.min_inlier_fraction = 1.5;
+  try {
+    System system(c, PinholeCamera{});
+    ADD_FAILURE() << "a fraction above 1 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("loops.min_inlier_fraction"), std::string::npos) << e.what();
+  }
+  c = PipelineConfig{};
+  c.loops.sigma_rotation = 0.0;
+  EXPECT_THROW(System(c, PinholeCamera{}), InputError);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 
 namespace fdslam::pipeline {
@@ -17,6 +18,17 @@ bool near(const Pose& T_j_k, const LoopAlignmentConfig& config) {
 }
 
 }  // namespace
+
+void LoopAlignmentConfig::validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(max_distance)) throw InputError("loops.max_distance must be positive");
+  if (!positive(max_angle_deg) || max_angle_deg > 180.0)
+    throw InputError("loops.max_angle_deg must be in (0, 180]");
+  if (!positive(min_inlier_fraction) || min_inlier_fraction > 1.0)
+    throw InputError("loops.min_inlier_fraction must be in (0, 1]");
+  if (!positive(sigma_translation) || !positive(sigma_rotation))
+    throw InputError("loops.sigma_translation and loops.sigma_rotation must be positive");
+}
 
 std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
     int k, bool started_lost, const odometry::FramePyramid& keyframe,

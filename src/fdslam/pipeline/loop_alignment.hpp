@@ -31,6 +31,10 @@ struct LoopAlignmentConfig {
   /// Sigmas of the constraint (m, rad per axis): a frame-to-model alignment like the odometry's.
   double sigma_translation = 0.005;
   double sigma_rotation = 0.002;
+
+  /// Throws InputError naming the field for a non-positive distance or sigma, an angle outside (0, 180] or
+  /// a fraction outside (0, 1].
+  void validate() const;
 };
 
 /// Aligns keyframe `k` (its pyramid at `model_camera`'s resolution) to the volumes of sub-maps

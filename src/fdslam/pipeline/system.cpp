@@ -13,6 +13,7 @@ namespace fdslam::pipeline {
 
 void PipelineConfig::validate() const {
   tracker.validate();
+  loops.validate();
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)
     throw InputError("pipeline.model_downscale must be 1, 2 or 4 (got " + std::to_string(model_downscale) +
                      ")");
