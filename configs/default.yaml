@@ -30,11 +30,12 @@ pipeline:
     inverse_depth_power: 2
     max_correspondence_distance: 0.05
     coarse_distance_factor: 1.5
-    max_normal_angle_deg: 30
+    max_normal_angle_deg: 20
+    coarse_normal_angle_factor: 1.5
     convergence_translation: 0.0003
     convergence_rotation: 0.0003
     min_inliers: 100
-    min_inlier_fraction: 0.2
+    min_inlier_fraction: 0.1
     max_geometric_rmse: 0.03
     max_photometric_rmse: 0.3
     max_condition_number: 100000

@@ -207,6 +207,7 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
   io.field("max_correspondence_distance", c.max_correspondence_distance);
   io.field("coarse_distance_factor", c.coarse_distance_factor);
   io.field("max_normal_angle_deg", c.max_normal_angle_deg);
+  io.field("coarse_normal_angle_factor", c.coarse_normal_angle_factor);
   io.field("convergence_translation", c.convergence_translation);
   io.field("convergence_rotation", c.convergence_rotation);
   io.field("min_inliers", c.min_inliers);

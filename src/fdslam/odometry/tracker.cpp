@@ -22,7 +22,8 @@ LinearizeParams level_params(const TrackerConfig& c, int level) {
   LinearizeParams p;
   p.max_distance =
       static_cast<float>(c.max_correspondence_distance * std::pow(c.coarse_distance_factor, level));
-  p.min_normal_cos = static_cast<float>(std::cos(c.max_normal_angle_deg * kDegree));
+  const double angle = std::min(89.0, c.max_normal_angle_deg * std::pow(c.coarse_normal_angle_factor, level));
+  p.min_normal_cos = static_cast<float>(std::cos(angle * kDegree));
   p.huber_geometric = static_cast<float>(c.huber_geometric);
   p.huber_photometric = static_cast<float>(c.huber_photometric);
   p.weight_geometric = static_cast<float>(c.geometric_weight);
@@ -137,6 +138,8 @@ void TrackerConfig::validate() const {
     fail("photometric_level_factor must be in (0, 1]");
   if (!(max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0))
     fail("max_normal_angle_deg must be in (0, 180]");
+  if (!(coarse_normal_angle_factor >= 1.0) || !std::isfinite(coarse_normal_angle_factor))
+    fail("coarse_normal_angle_factor must be >= 1");
   if (!(inverse_depth_power >= 0.0)) fail("inverse_depth_power must be >= 0");
 }
 

@@ -58,7 +58,15 @@ struct TrackerConfig {
   /// (coarse levels start farther from the optimum).
   double max_correspondence_distance = 0.05;
   double coarse_distance_factor = 1.5;
-  double max_normal_angle_deg = 30.0;  ///< gate on the angle between R n_c and n_m
+  /// Gate on the angle between R n_c and n_m at level 0. 20 deg against 30: it drops more associations
+  /// across depth edges and between neighbouring surfaces (7-Scenes' Kinect depth is ragged at edges).
+  /// Measured with the back-end and loop constraints (min_inlier_fraction 0.1), 20 / 30 / 45 deg on levels
+  /// 0 / 1 / 2: RedKitchen ATE 0.0289 vs 0.0345 m, fr1/rpy 0.0170 vs 0.0180 m, synthetic loop 2.6 vs
+  /// 2.5 mm. 20 deg on every level lost the tracker test's 5 cm / 3 deg start (0.26 m off).
+  double max_normal_angle_deg = 20.0;
+  /// Level l gates at max_normal_angle_deg * this^l (at most 89 deg): coarse levels start farther from the
+  /// optimum, where the normals of true matches still disagree (cf. coarse_distance_factor).
+  double coarse_normal_angle_factor = 1.5;
 
   /// A level stops when |upsilon| (m) and |omega| (rad) are below these. 3e-4 (0.3 mm, 0.017 deg) against
   /// 1e-4: tracking 8.0-9.3 vs 11.5-12.3 ms per frame (RedKitchen, 300 frames, three interleaved runs) at the
@@ -68,7 +76,10 @@ struct TrackerConfig {
 
   // Failure detection (checked on the final, level-0 system unless noted).
   std::size_t min_inliers = 100;      ///< absolute, at level 0 (level l: / 4^l, at least 12; every iteration)
-  double min_inlier_fraction = 0.2;   ///< inliers / valid frame pixels at level 0
+  /// Inliers / valid frame pixels at level 0. 0.1: with the 20 deg normal gate, a fresh sub-map's noisy
+  /// single-frame model matches only 10-20 % of a synthetic frame's pixels, and 0.2 lost 84 frames of the
+  /// synthetic loop (ATE 0.19 m); the residual, conditioning and divergence checks still apply.
+  double min_inlier_fraction = 0.1;
   double max_geometric_rmse = 0.03;   ///< m, over the inliers
   double max_photometric_rmse = 0.3;  ///< intensity units, over the photometric inliers (when used)
   /// Largest condition number of the normal equations, every iteration, after scaling the rotation block by
