@@ -63,7 +63,7 @@ pipeline:
     enabled: true
     max_distance: 1.5
     max_angle_deg: 90
-    min_inlier_fraction: 0.5
+    min_inlier_fraction: 0.3
     sigma_translation: 0.005
     sigma_rotation: 0.002
 synth:

@@ -26,8 +26,9 @@ struct LoopAlignmentConfig {
   double max_distance = 1.5;
   double max_angle_deg = 90.0;
   /// An alignment counts when at least this fraction of the keyframe's valid pixels match the older
-  /// sub-map (the tracker itself asks for 0.2 in tracking).
-  double min_inlier_fraction = 0.5;
+  /// sub-map (tracking itself asks for 0.1). With the tracker's 20 deg normal gate, 0.5 found no loop on
+  /// the synthetic sequence (ATE 2.6 mm) and 0.3 two (2.5 mm); RedKitchen 0.0289 / 0.0290 m (3 / 4 loops).
+  double min_inlier_fraction = 0.3;
   /// Sigmas of the constraint (m, rad per axis): a frame-to-model alignment like the odometry's.
   double sigma_translation = 0.005;
   double sigma_rotation = 0.002;
