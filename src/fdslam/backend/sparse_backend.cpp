@@ -156,11 +156,15 @@ void SparseBackend::process(KeyframeJob& job) {
   publish(report);
 }
 
-int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
+std::vector<Pose> SparseBackend::keyframe_poses() const {
   std::vector<Pose> poses;
   for (const auto& kf : map_.keyframes()) poses.push_back(kf.T_world_keyframe);
+  return poses;
+}
+
+int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
   int added = 0;
-  for (const RelativePoseConstraint& c : job.loop_constraints(poses)) {
+  for (const RelativePoseConstraint& c : job.loop_constraints(keyframe_poses())) {
     const int newest_from = job.odometry_lost ? job.keyframe - 1 : job.keyframe - 2;
     if (c.to != job.keyframe || c.from < 0 || c.from > newest_from)
       throw InputError("loop constraint " + std::to_string(c.from) + " -> " + std::to_string(c.to) +
@@ -195,8 +199,7 @@ void SparseBackend::bundle_adjust(int first_variable, KeyframeReport& report) {
 }
 
 void SparseBackend::publish(const KeyframeReport& report) {
-  std::vector<Pose> poses;
-  for (const auto& kf : map_.keyframes()) poses.push_back(kf.T_world_keyframe);
+  std::vector<Pose> poses = keyframe_poses();
   std::lock_guard lock(mutex_);
   published_ = std::move(poses);
   ++version_;

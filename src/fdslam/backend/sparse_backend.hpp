@@ -99,6 +99,8 @@ class SparseBackend {
   /// Runs the job's loop_constraints and keeps what it returns (InputError for one that does not end at the
   /// job's keyframe or starts at it, or at the one before while the odometry links them); returns how many.
   int add_loop_constraints(const KeyframeJob& job);
+  /// T_world_keyframe of every keyframe in the map (worker only).
+  std::vector<Pose> keyframe_poses() const;
   void global_ba();
   /// BA with keyframes [first_variable, end) free; fills the report's BA fields.
   void bundle_adjust(int first_variable, KeyframeReport& report);
