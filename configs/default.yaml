@@ -19,6 +19,7 @@ pipeline:
     max_depth: 4
     raycast_max_depth: 6
     raycast_step_factor: 0.8
+    simd: true
   tracker:
     levels: 3
     iterations: [10, 5, 4]

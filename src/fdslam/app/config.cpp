@@ -191,6 +191,7 @@ void visit_tsdf(Io& io, map::TsdfConfig& c) {
   io.field("max_depth", c.max_depth);
   io.field("raycast_max_depth", c.raycast_max_depth);
   io.field("raycast_step_factor", c.raycast_step_factor);
+  io.field("simd", c.simd);
 }
 
 template <class Io>

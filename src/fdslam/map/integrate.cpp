@@ -9,6 +9,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
+#include "fdslam/map/integrate_simd.hpp"
 #include "fdslam/map/key_collector.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 
@@ -88,10 +89,11 @@ void TsdfVolume::integrate(const cv::Mat& depth, const cv::Mat& colour, const Pi
   ip.min_depth = ap.min_depth;
   ip.max_depth = ap.max_depth;
   ip.max_weight = static_cast<float>(config_.max_weight) * kWeightScale;
+  const auto update = config_.simd && avx2_integration_available() ? integrate_block_avx2 : integrate_block;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched.size(), 8), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const Eigen::Vector3i& b = pool_.coord(touched[i]);
-      integrate_block(pool_.block(touched[i]), b.x(), b.y(), b.z(), ip, f);
+      update(pool_.block(touched[i]), b.x(), b.y(), b.z(), ip, f);
     }
     update_surface_flags(touched, r.begin(), r.end());
   });

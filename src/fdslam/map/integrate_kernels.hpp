@@ -45,28 +45,33 @@ inline void fuse_voxel(Voxel& v, float tsdf, float weight, Float3 rgb, bool has_
 /// (Newcombe Eq. 6 with the ray-length factor folded into z-depth), skip if sdf < -mu (behind the band) or
 /// the pixel is invalid, else fuse tsdf = min(1, sdf / mu). Colour is fused only inside the band
 /// (|sdf| < mu), where it can reach the zero crossing; a saturated free-space voxel is left as it is.
+/// The tests are combined into one flag before the single branch: which case a voxel falls in varies
+/// from voxel to voxel (a third behind the band, a third in free space, a sixth in it on RedKitchen), and
+/// separate branches mispredicted.
 inline void integrate_voxel(Voxel& v, Float3 p, const IntegrateParams& ip, const FrameView& f) {
-  if (p.z <= 1e-3f) return;
-  const float inv_z = 1.0f / p.z;
+  const float z = std::max(p.z, 1e-3f);
+  const float inv_z = 1.0f / z;
   const float u = ip.camera.fx * p.x * inv_z + ip.camera.cx;
   const float w = ip.camera.fy * p.y * inv_z + ip.camera.cy;
-  if (!(u >= -0.5f && w >= -0.5f && u < ip.camera.width - 0.5f && w < ip.camera.height - 0.5f)) return;
-  const int ui = static_cast<int>(u + 0.5f), vi = static_cast<int>(w + 0.5f);
+  const bool in_image = (p.z > 1e-3f) & (u >= -0.5f) & (w >= -0.5f) & (u < ip.camera.width - 0.5f) &
+                        (w < ip.camera.height - 0.5f);
+  // Clamped so that the load is always in the image; the result is used only when in_image.
+  const int ui = static_cast<int>(std::clamp(u, -0.5f, ip.camera.width - 0.75f) + 0.5f);
+  const int vi = static_cast<int>(std::clamp(w, -0.5f, ip.camera.height - 0.75f) + 0.5f);
   const float d = f.depth[vi * f.depth_stride + ui];
-  if (!(d >= ip.min_depth && d <= ip.max_depth)) return;  // also rejects 0 and NaN
-  const float sdf = d - p.z;
-  if (sdf < -ip.truncation) return;
-  if (sdf >= ip.truncation) {  // free space: tsdf = 1; colour is only fused inside the band
-    if (v.tsdf == encode_tsdf(1.0f) && v.weight >= ip.max_weight) return;  // a no-op update
-    fuse_voxel(v, 1.0f, kWeightScale, Float3{}, false, ip.max_weight);
+  const float sdf = d - z;
+  const bool band = sdf < ip.truncation;
+  const bool saturated = (v.tsdf == encode_tsdf(1.0f)) & (v.weight >= ip.max_weight);
+  // d in range also rejects 0 and NaN; a saturated free-space voxel would not change.
+  if (!(in_image & (d >= ip.min_depth) & (d <= ip.max_depth) & (sdf >= -ip.truncation) & (band | !saturated)))
     return;
-  }
   Float3 rgb;
-  if (f.rgb) {
+  const bool colour = band & (f.rgb != nullptr);
+  if (colour) {
     const std::uint8_t* c = f.rgb + vi * f.rgb_stride + 3 * ui;
     rgb = {float(c[0]), float(c[1]), float(c[2])};
   }
-  fuse_voxel(v, sdf / ip.truncation, kWeightScale, rgb, f.rgb != nullptr, ip.max_weight);
+  fuse_voxel(v, band ? sdf / ip.truncation : 1.0f, kWeightScale, rgb, colour, ip.max_weight);
 }
 
 /// Updates all voxels of block (bx, by, bz); camera-frame voxel centres are stepped incrementally.
