@@ -1,7 +1,7 @@
 // Integrates real 7-Scenes RedKitchen frames at their reference poses and times integration and ray-casting.
 //   bench_tsdf [folder] [frames] [stride]
-// Prints median / p90 ms for integrate (640x480) and ray-cast (640x480, 320x240, after frame 100), then the
-// map's blocks and memory.
+// Prints median / p90 ms for integrate (640x480; the AVX2 and the scalar kernel on the same frames) and
+// ray-cast (640x480, 320x240, after frame 100), then the map's blocks and memory.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +10,7 @@
 
 #include "fdslam/core/timer.hpp"
 #include "fdslam/io/dataset.hpp"
+#include "fdslam/map/integrate_simd.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 
 namespace {
@@ -43,7 +44,10 @@ int main(int argc, char** argv) {
   const PinholeCamera camera = dataset->camera();
   const PinholeCamera half = camera.scaled(0.5);
   map::TsdfVolume volume;
-  Stats integrate, ray_full, ray_half;
+  map::TsdfConfig scalar_config;
+  scalar_config.simd = false;
+  map::TsdfVolume scalar_volume(scalar_config);  // the same frames with the scalar kernel, interleaved
+  Stats integrate, integrate_scalar, ray_full, ray_half;
   SurfaceImage full_image, half_image;
   double valid_full = 0.0;
   std::size_t count = 0;
@@ -53,6 +57,9 @@ int main(int argc, char** argv) {
     Stopwatch w;
     volume.integrate(f, camera, *f.T_world_camera);
     integrate.ms.push_back(w.elapsed_ms());
+    w.reset();
+    scalar_volume.integrate(f, camera, *f.T_world_camera);
+    integrate_scalar.ms.push_back(w.elapsed_ms());
     if (count < 100) continue;
     w.reset();
     volume.raycast(camera, *f.T_world_camera, full_image);
@@ -64,7 +71,9 @@ int main(int argc, char** argv) {
   }
   std::printf("frames %zu (stride %zu) of %s, voxel %.3f m, truncation %.3f m\n", count, stride,
               folder.c_str(), volume.config().voxel_size, volume.config().truncation);
-  integrate.print("integrate 640x480");
+  integrate.print(volume.config().simd && map::avx2_integration_available() ? "integrate 640x480 avx2"
+                                                                            : "integrate 640x480");
+  integrate_scalar.print("integrate (scalar)");
   ray_full.print("raycast 640x480");
   ray_half.print("raycast 320x240");
   if (!ray_full.ms.empty())

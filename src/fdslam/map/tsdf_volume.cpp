@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fdslam/map/integrate_kernels.hpp"
+#include "fdslam/map/integrate_simd.hpp"
 #include "fdslam/map/sample_kernels.hpp"
 
 namespace fdslam::map {
@@ -53,9 +54,11 @@ std::vector<std::int32_t> TsdfVolume::allocate(const std::vector<std::vector<Blo
 
 void TsdfVolume::update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin,
                                       std::size_t end) {
+  const auto box_of =
+      config_.simd && avx2_integration_available() ? block_surface_box_avx2 : block_surface_box;
   for (std::size_t i = begin; i < end; ++i) {
     const auto b = static_cast<std::size_t>(blocks[i]);
-    surface_box_[b] = block_surface_box(pool_.block(blocks[i]));
+    surface_box_[b] = box_of(pool_.block(blocks[i]));
     surface_[b] = surface_box_[b].empty() ? 0 : 1;
   }
 }
