@@ -152,8 +152,11 @@ FDSLAM_HD inline float depth_jump_threshold(float z) {
 /// returns a bit mask of the pixels within depth_jump_threshold of it (0 when none is valid), so foreground
 /// and background are never mixed. `mean` receives their mean depth.
 FDSLAM_HD inline int consistent_subset(const float z[4], float& mean) {
-  const float lo = fminf(fminf(z[0], z[1]), fminf(z[2], z[3]));
-  const float hi = fmaxf(fmaxf(z[0], z[1]), fmaxf(z[2], z[3]));
+  // Plain comparisons, not fminf / fmaxf: those are libm calls without -ffast-math, and z holds no NaN.
+  const auto min2 = [](float a, float b) { return b < a ? b : a; };
+  const auto max2 = [](float a, float b) { return a < b ? b : a; };
+  const float lo = min2(min2(z[0], z[1]), min2(z[2], z[3]));
+  const float hi = max2(max2(z[0], z[1]), max2(z[2], z[3]));
   if (lo > 0.0f && hi - lo <= depth_jump_threshold(lo)) {  // common case: one surface, all valid
     mean = 0.25f * (z[0] + z[1] + z[2] + z[3]);
     return 0b1111;
