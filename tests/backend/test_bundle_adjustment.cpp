@@ -48,6 +48,13 @@ TEST(BundleAdjustment, RecoversNoisySyntheticSceneWithOutliers) {
   EXPECT_TRUE(s.problem.T_world_keyframe[0].isApprox(T0, 0.0)) << "the fixed keyframe moved";
   EXPECT_LT(summary.final_cost, summary.initial_cost);
   EXPECT_EQ(summary.observation_inlier.size(), s.problem.observations.size());
+  // The generator's pixel noise is 0.5 sigma_px: the inliers' whitened reprojection RMS must say so (a
+  // little less, for the degrees of freedom the solve absorbs).
+  std::cout << "whitened rms: pixel " << summary.rms_pixel_whitened << ", depth "
+            << summary.rms_depth_whitened << "\n";
+  EXPECT_GT(summary.rms_pixel_whitened, 0.35);
+  EXPECT_LT(summary.rms_pixel_whitened, 0.55);
+  EXPECT_GT(summary.rms_depth_whitened, 0.0);
 }
 
 TEST(BundleAdjustment, NoiseFreeProblemIsSolvedExactly) {
@@ -61,6 +68,8 @@ TEST(BundleAdjustment, NoiseFreeProblemIsSolvedExactly) {
   EXPECT_LT(a.worst_pose.rotation_deg, 1e-5);
   EXPECT_LT(a.median_point, 1e-6);
   EXPECT_EQ(summary.outliers, 0);
+  EXPECT_LT(summary.rms_pixel_whitened, 1e-4);
+  EXPECT_LT(summary.rms_depth_whitened, 1e-4);
 }
 
 TEST(BundleAdjustment, MonoOnlyWithTwoFixedKeyframesConverges) {

@@ -74,9 +74,10 @@ pipeline::PipelineConfig for_dataset(pipeline::PipelineConfig c, const io::Datas
     spdlog::warn("{}: colour is not registered to depth, but tracking is photometric only", dataset.root());
     return c;
   }
-  spdlog::info("{}: colour is not registered to depth ({} layout); tracking without the photometric term "
-               "(set dataset.colour_registered: true to keep it)",
-               dataset.root(), io::to_string(dataset.layout()));
+  spdlog::info(
+      "{}: colour is not registered to depth ({} layout); tracking without the photometric term "
+      "(set dataset.colour_registered: true to keep it)",
+      dataset.root(), io::to_string(dataset.layout()));
   c.tracker.photometric_weight = 0.0;
   return c;
 }
@@ -188,6 +189,8 @@ class RunCommand : public Command {
                   {"points", r.ba_points},
                   {"observations", r.ba_observations},
                   {"outliers", r.ba_outliers},
+                  {"rms_pixel_whitened", r.ba_rms_pixel},
+                  {"rms_depth_whitened", r.ba_rms_depth},
                   {"usable", r.ba_usable}};
         continue;
       }
@@ -204,6 +207,8 @@ class RunCommand : public Command {
                               {"ba_observations", r.ba_observations},
                               {"ba_outliers", r.ba_outliers},
                               {"ba_usable", r.ba_usable},
+                              {"ba_rms_pixel_whitened", r.ba_rms_pixel},
+                              {"ba_rms_depth_whitened", r.ba_rms_depth},
                               {"raycast_ms", r.points_ms},
                               {"features_ms", r.features_ms},
                               {"association_ms", r.association_ms},

@@ -59,6 +59,10 @@ BaSummary solve(BaProblem& problem, const BaConfig& config, const std::atomic<bo
   out.observation_inlier = classify(problem, config, out.usable ? state : make_state(problem), true);
   out.outliers =
       static_cast<int>(std::count(out.observation_inlier.begin(), out.observation_inlier.end(), false));
+  const WhitenedRms rms =
+      whitened_rms(problem, config, out.usable ? state : make_state(problem), out.observation_inlier);
+  out.rms_pixel_whitened = rms.pixel;
+  out.rms_depth_whitened = rms.depth;
   out.solve_ms = watch.elapsed_ms();
   return out;
 }

@@ -90,7 +90,10 @@ struct BaSummary {
   bool usable = false;     ///< every solve ended usably; when false the problem is left unchanged
   bool cancelled = false;  ///< stopped by the cancel flag (then usable is false)
   std::vector<bool> observation_inlier;  ///< per observation, the chi2 test at the final state
-  std::string report;                    ///< Ceres' brief report of the last solve
+  /// RMS of the whitened reprojection / depth residuals of the inliers at the final state (~1 when the
+  /// observation sigmas match the errors; larger: the features are noisier than modelled).
+  double rms_pixel_whitened = 0.0, rms_depth_whitened = 0.0;
+  std::string report;  ///< Ceres' brief report of the last solve
 };
 
 /// Throws InputError naming the problem: sizes that differ, an index out of range, a non-finite or

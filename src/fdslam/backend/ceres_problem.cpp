@@ -1,6 +1,7 @@
 #include "fdslam/backend/ceres_problem.hpp"
 
 #include <cassert>
+#include <cmath>
 #include <memory>
 
 #include <ceres/loss_function.h>
@@ -130,6 +131,30 @@ std::vector<bool> classify(const BaProblem& p, const BaConfig& c, const BaState&
     inlier[i] = in_front && (!chi2_test || chi2 <= limit);
   }
   return inlier;
+}
+
+WhitenedRms whitened_rms(const BaProblem& p, const BaConfig& c, const BaState& s,
+                         const std::vector<bool>& use) {
+  double sum_pixel = 0.0, sum_depth = 0.0;
+  int n_pixel = 0, n_depth = 0;
+  for (std::size_t i = 0; i < p.observations.size(); ++i) {
+    if (!use[i]) continue;
+    const Observation& o = p.observations[i];
+    const std::unique_ptr<ceres::CostFunction> cost(make_reprojection_cost(p.camera, o, c));
+    const double* params[2] = {s.poses[o.keyframe].data(), s.points[o.point].data()};
+    double r[3] = {0.0, 0.0, 0.0};
+    if (!cost->Evaluate(params, r, nullptr)) continue;
+    sum_pixel += r[0] * r[0] + r[1] * r[1];
+    n_pixel += 2;
+    if (o.has_depth()) {
+      sum_depth += r[2] * r[2];
+      ++n_depth;
+    }
+  }
+  WhitenedRms out;
+  if (n_pixel) out.pixel = std::sqrt(sum_pixel / n_pixel);
+  if (n_depth) out.depth = std::sqrt(sum_depth / n_depth);
+  return out;
 }
 
 std::vector<PointRole> point_roles(const BaProblem& p, const std::vector<bool>& active) {

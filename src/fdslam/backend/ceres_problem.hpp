@@ -24,6 +24,14 @@ void write_back(const BaState& state, BaProblem& problem);
 std::vector<bool> classify(const BaProblem& problem, const BaConfig& config, const BaState& state,
                            bool chi2_test);
 
+/// Root mean square of the whitened residuals over the observations in `use`: the (u, v) rows and the depth
+/// rows separately (each ~1 when the sigmas describe the errors).
+struct WhitenedRms {
+  double pixel = 0.0, depth = 0.0;
+};
+WhitenedRms whitened_rms(const BaProblem& problem, const BaConfig& config, const BaState& state,
+                         const std::vector<bool>& use);
+
 /// What a point is in one solve, given the observations it keeps: Free when it is not fixed and they
 /// determine it (one RGB-D or two mono observations), Constant when fixed, else Skipped (no residuals).
 enum class PointRole { Skipped, Constant, Free };

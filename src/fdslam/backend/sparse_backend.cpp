@@ -194,6 +194,8 @@ void SparseBackend::bundle_adjust(int first_variable, KeyframeReport& report) {
     apply_solution(problem, summary, map_);
     report.ba_usable = summary.usable;
     report.ba_outliers = summary.outliers;
+    report.ba_rms_pixel = summary.rms_pixel_whitened;
+    report.ba_rms_depth = summary.rms_depth_whitened;
   }
   report.ba_ms = clock.elapsed_ms();
 }

@@ -66,6 +66,7 @@ struct KeyframeReport {
   features::KeyframeStats stats;
   int ba_keyframes = 0, ba_points = 0, ba_observations = 0, ba_outliers = 0;
   bool ba_usable = false;
+  double ba_rms_pixel = 0.0, ba_rms_depth = 0.0;  ///< BaSummary::rms_pixel_whitened / rms_depth_whitened
   int loop_constraints = 0;  ///< relative poses to older keyframes that loop_constraints returned
   double points_ms = 0.0, features_ms = 0.0, association_ms = 0.0, loop_ms = 0.0, ba_ms = 0.0;
 };

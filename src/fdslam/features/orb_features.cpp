@@ -43,6 +43,15 @@ Vec3 reliable_point(const cv::Mat& points, int u, int v, double max_spread) {
 
 }  // namespace
 
+cv::Point2f full_resolution(cv::Point2f pt, int octave, float scale_factor, cv::Size image) {
+  const double s = std::pow(static_cast<double>(scale_factor), std::max(octave, 0));
+  // cv::ORB's level size is round(size / s) (cvRound: to nearest even on ties), so its true scale per axis
+  // is size / level size.
+  const double sx = image.width / std::nearbyint(image.width / s);
+  const double sy = image.height / std::nearbyint(image.height / s);
+  return {static_cast<float>((pt.x / s + 0.5) * sx - 0.5), static_cast<float>((pt.y / s + 0.5) * sy - 0.5)};
+}
+
 std::size_t KeyframeFeatures::count_with_depth() const {
   std::size_t n = 0;
   for (std::size_t i = 0; i < size(); ++i) n += has_depth(i);
@@ -71,6 +80,8 @@ KeyframeFeatures extract_features(const cv::Mat& rgb, const cv::Mat& points, con
   KeyframeFeatures out;
   out.scale_factor = config.scale_factor;
   orb->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
+  for (cv::KeyPoint& kp : out.keypoints)
+    kp.pt = full_resolution(kp.pt, kp.octave, config.scale_factor, grey.size());
   out.p_camera.reserve(out.keypoints.size());
   for (const cv::KeyPoint& kp : out.keypoints) {
     const int u = static_cast<int>(std::lround(kp.pt.x)), v = static_cast<int>(std::lround(kp.pt.y));

@@ -40,6 +40,12 @@ struct KeyframeFeatures {
   std::size_t count_with_depth() const;
 };
 
+/// The full-resolution pixel (pixel centres at integers) of a keypoint that cv::ORB found at `octave` in an
+/// image of size `image`. ORB reports its level coordinates times s = scale_factor^octave, but it resizes
+/// its pyramid with pixel centres aligned, to round(size / s): level pixel x is centred at full-resolution
+/// (x + 0.5) size / round(size / s) - 0.5. ORB's own coordinates at 640x480 are off by 0.1-0.5 px at octave
+/// 1 and up to 2 px at octave 6, growing across the image like a wrong focal length per octave.
+cv::Point2f full_resolution(cv::Point2f pt, int octave, float scale_factor, cv::Size image);
 /// Pixel standard deviation of a keypoint detected at pyramid level `octave`.
 double keypoint_sigma(int octave, float scale_factor);
 
