@@ -2,7 +2,8 @@
 # make bench: speed and accuracy figures on the real data (Release). Run on an otherwise idle machine.
 #  1. fdslam run on 7-Scenes RedKitchen (1000 frames) and TUM fr1/rpy: ATE, fps, per-stage medians,
 #     first vs last 100 frames, peak RSS (from each run's stats.json).
-#  2. The sparse back-end on vs off (--no-backend) on RedKitchen and the synthetic loop: ATE, front-end fps,
+#  2. The sparse back-end on vs off (--no-backend) on RedKitchen, fr1/rpy and the synthetic loop (noise
+#     seeds 1, 2, 3): ATE, front-end fps,
 #     BA time per keyframe, features / matches / inlier ratios.
 #  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid (if Open3D is installed).
 set -euo pipefail
@@ -35,8 +36,12 @@ backend_line() {  # label stats.json
 }
 
 if [[ ! -d $out/synth ]]; then "$fdslam" synth "$out/synth" --frames 600 >/dev/null; fi
+# The synthetic loop with two more noise seeds: one seed's back-end effect is within its run-to-run spread.
+for seed in 2 3; do
+  if [[ ! -d $out/synth_seed$seed ]]; then "$fdslam" synth "$out/synth_seed$seed" --frames 600 --seed $seed >/dev/null; fi
+done
 # Both runs of a pair go to their own folders (never into the data set's), one after the other.
-for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth"; do
+for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth" "$out/synth_seed2" "$out/synth_seed3"; do
   [[ -d $seq ]] || continue
   name=$(basename "$seq")
   echo "== back-end on vs off: $name"
