@@ -48,6 +48,7 @@ pipeline:
     final_global_ba: true
     odometry_sigma_translation: 0.005
     odometry_sigma_rotation: 0.002
+    feature_sigma_scale: 10
     orb:
       num_features: 1000
       fast_threshold: 20

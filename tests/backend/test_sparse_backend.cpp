@@ -1,7 +1,9 @@
 // The keyframe worker: order checks, errors from a job come back as messages, finish() waits, and the
 // destructor does not hang with jobs queued.
 #include <chrono>
+#include <limits>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -135,6 +137,23 @@ TEST(SparseBackend, KeyframesMustComeInOrder) {
   EXPECT_THROW(backend.submit(blank_job(1)), InputError);
   backend.submit(blank_job(0));
   EXPECT_THROW(backend.submit(blank_job(0)), InputError);
+}
+
+TEST(SparseBackend, RejectsBadConfig) {
+  for (const double scale : {0.0, -1.0, std::numeric_limits<double>::infinity()}) {
+    SparseBackendConfig c;
+    c.feature_sigma_scale = scale;
+    try {
+      c.validate();
+      ADD_FAILURE() << "feature_sigma_scale " << scale << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("feature_sigma_scale"), std::string::npos) << e.what();
+    }
+  }
+  SparseBackendConfig c;
+  c.odometry_sigma_rotation = 0.0;
+  EXPECT_THROW(c.validate(), InputError);
+  EXPECT_NO_THROW(SparseBackendConfig{}.validate());
 }
 
 TEST(SparseBackend, AFailingJobIsReportedAndTheNextOneRuns) {

@@ -226,6 +226,7 @@ void visit_backend(Io& io, backend::SparseBackendConfig& c) {
   io.field("final_global_ba", c.final_global_ba);
   io.field("odometry_sigma_translation", c.odometry_sigma_translation);
   io.field("odometry_sigma_rotation", c.odometry_sigma_rotation);
+  io.field("feature_sigma_scale", c.feature_sigma_scale);
   io.section("orb", [&](auto& s) {
     s.field("num_features", c.orb.num_features);
     s.field("fast_threshold", c.orb.fast_threshold);

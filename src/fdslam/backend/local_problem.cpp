@@ -22,21 +22,21 @@ struct KeyframeIndex {
 };
 
 backend::Observation to_observation(const features::FeatureKeyframe& kf, int keypoint, int kf_index,
-                                    int point_index) {
+                                    int point_index, double sigma_scale) {
   const auto k = static_cast<std::size_t>(keypoint);
   backend::Observation o;
   o.keyframe = kf_index;
   o.point = point_index;
   o.pixel = kf.features.pixel(k);
   o.depth = kf.features.depth(k);
-  o.sigma_px = kf.features.sigma_px(k);
+  o.sigma_px = kf.features.sigma_px(k) * sigma_scale;
   return o;
 }
 
 }  // namespace
 
 MapProblem make_problem(const features::FeatureMap& map, const std::vector<RelativePoseConstraint>& odometry,
-                        int first_variable) {
+                        int first_variable, double feature_sigma_scale) {
   MapProblem out;
   out.problem.camera = map.camera();
   const int n = static_cast<int>(map.keyframes().size());
@@ -56,8 +56,8 @@ MapProblem make_problem(const features::FeatureMap& map, const std::vector<Relat
       out.problem.p_world.push_back(point.p_world);
       for (const features::Observation& o : point.observations) {
         const int ki = kfs.get(o.keyframe, map, out, o.keyframe < first_variable);
-        out.problem.observations.push_back(
-            to_observation(map.keyframes()[static_cast<std::size_t>(o.keyframe)], o.keypoint, ki, pi));
+        out.problem.observations.push_back(to_observation(
+            map.keyframes()[static_cast<std::size_t>(o.keyframe)], o.keypoint, ki, pi, feature_sigma_scale));
         out.observation_point_ids.push_back(p);
         out.observation_keyframe_ids.push_back(o.keyframe);
       }

@@ -19,9 +19,10 @@ struct MapProblem {
 /// Keyframes [first_variable, end) are free (keyframe 0 is always fixed: the gauge); keyframes before
 /// first_variable that observe the window's points enter fixed. Points: every live point observed by a
 /// free keyframe and seen by at least two keyframes. `odometry`: relative poses between keyframes (ids in
-/// the feature map); those touching a free keyframe enter. first_variable = 1 gives global BA.
+/// the feature map); those touching a free keyframe enter. first_variable = 1 gives global BA. Each
+/// observation's sigma_px is its keypoint's times `feature_sigma_scale` (SparseBackendConfig).
 MapProblem make_problem(const features::FeatureMap& map, const std::vector<RelativePoseConstraint>& odometry,
-                        int first_variable);
+                        int first_variable, double feature_sigma_scale = 1.0);
 
 /// Writes the optimised poses and points back and unlinks the observations the solve flagged as outliers.
 void apply_solution(const MapProblem& solved, const BaSummary& summary, features::FeatureMap& map);

@@ -1,6 +1,8 @@
 #include "fdslam/backend/sparse_backend.hpp"
 
+#include <cmath>
 #include <exception>
+#include <string>
 
 #include "fdslam/backend/local_problem.hpp"
 #include "fdslam/core/error.hpp"
@@ -11,6 +13,9 @@ namespace fdslam::backend {
 void SparseBackendConfig::validate() const {
   ba.validate();
   if (local_window < 1) throw InputError("backend.local_window must be at least 1");
+  if (!(feature_sigma_scale > 0.0) || !std::isfinite(feature_sigma_scale))
+    throw InputError("backend.feature_sigma_scale must be positive and finite (got " +
+                     std::to_string(feature_sigma_scale) + ")");
   if (!(odometry_sigma_translation > 0.0) || !(odometry_sigma_rotation > 0.0))
     throw InputError("backend.odometry_sigma_translation and odometry_sigma_rotation must be positive");
 }
@@ -185,7 +190,7 @@ void SparseBackend::global_ba() {
 
 void SparseBackend::bundle_adjust(int first_variable, KeyframeReport& report) {
   const Stopwatch clock;
-  MapProblem problem = make_problem(map_, relative_, first_variable);
+  MapProblem problem = make_problem(map_, relative_, first_variable, config_.feature_sigma_scale);
   report.ba_keyframes = static_cast<int>(problem.keyframe_ids.size());
   report.ba_points = static_cast<int>(problem.point_ids.size());
   report.ba_observations = static_cast<int>(problem.problem.observations.size());
