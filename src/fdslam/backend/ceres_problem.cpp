@@ -118,14 +118,25 @@ void write_back(const BaState& s, BaProblem& p) {
   p.p_world = s.points;
 }
 
+namespace {
+
+/// Whitened residual of observation i at state s (depth row 0 for mono); false behind the camera.
+bool whitened_residual(const BaProblem& p, const BaConfig& c, const BaState& s, std::size_t i, double r[3]) {
+  const Observation& o = p.observations[i];
+  const std::unique_ptr<ceres::CostFunction> cost(make_reprojection_cost(p.camera, o, c));
+  const double* params[2] = {s.poses[o.keyframe].data(), s.points[o.point].data()};
+  r[0] = r[1] = r[2] = 0.0;
+  return cost->Evaluate(params, r, nullptr);
+}
+
+}  // namespace
+
 std::vector<bool> classify(const BaProblem& p, const BaConfig& c, const BaState& s, bool chi2_test) {
   std::vector<bool> inlier(p.observations.size());
   for (std::size_t i = 0; i < p.observations.size(); ++i) {
     const Observation& o = p.observations[i];
-    const std::unique_ptr<ceres::CostFunction> cost(make_reprojection_cost(p.camera, o, c));
-    const double* params[2] = {s.poses[o.keyframe].data(), s.points[o.point].data()};
-    double r[3] = {0.0, 0.0, 0.0};
-    const bool in_front = cost->Evaluate(params, r, nullptr);
+    double r[3];
+    const bool in_front = whitened_residual(p, c, s, i, r);
     const double chi2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     const double limit = o.has_depth() ? c.chi2_outlier_rgbd : c.chi2_outlier_mono;
     inlier[i] = in_front && (!chi2_test || chi2 <= limit);
@@ -138,15 +149,11 @@ WhitenedRms whitened_rms(const BaProblem& p, const BaConfig& c, const BaState& s
   double sum_pixel = 0.0, sum_depth = 0.0;
   int n_pixel = 0, n_depth = 0;
   for (std::size_t i = 0; i < p.observations.size(); ++i) {
-    if (!use[i]) continue;
-    const Observation& o = p.observations[i];
-    const std::unique_ptr<ceres::CostFunction> cost(make_reprojection_cost(p.camera, o, c));
-    const double* params[2] = {s.poses[o.keyframe].data(), s.points[o.point].data()};
-    double r[3] = {0.0, 0.0, 0.0};
-    if (!cost->Evaluate(params, r, nullptr)) continue;
+    double r[3];
+    if (!use[i] || !whitened_residual(p, c, s, i, r)) continue;
     sum_pixel += r[0] * r[0] + r[1] * r[1];
     n_pixel += 2;
-    if (o.has_depth()) {
+    if (p.observations[i].has_depth()) {
       sum_depth += r[2] * r[2];
       ++n_depth;
     }

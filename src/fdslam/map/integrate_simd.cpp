@@ -20,8 +20,8 @@ namespace {
 
 /// Per-block constants of integrate_voxel, broadcast to eight lanes.
 struct Lanes {
-  __m256 fx, fy, cx, cy, u_lo, u_hi, v_hi, u_clamp_hi, v_clamp_hi, half, one, z_min, min_depth, max_depth, mu,
-      minus_mu, weight, max_weight, tsdf_scale, inv_tsdf_scale, plus_half, minus_half;
+  __m256 fx, fy, cx, cy, u_hi, v_hi, u_clamp_hi, v_clamp_hi, half, minus_half, one, z_min, min_depth,
+      max_depth, mu, minus_mu, weight, max_weight, tsdf_scale, inv_tsdf_scale;
   __m256i stride, tsdf_one;
 };
 
@@ -31,7 +31,6 @@ __attribute__((target("avx2"))) Lanes lanes_of(const IntegrateParams& ip, const 
   l.fy = _mm256_set1_ps(ip.camera.fy);
   l.cx = _mm256_set1_ps(ip.camera.cx);
   l.cy = _mm256_set1_ps(ip.camera.cy);
-  l.u_lo = _mm256_set1_ps(-0.5f);
   l.u_hi = _mm256_set1_ps(ip.camera.width - 0.5f);
   l.v_hi = _mm256_set1_ps(ip.camera.height - 0.5f);
   l.u_clamp_hi = _mm256_set1_ps(ip.camera.width - 0.75f);
@@ -47,7 +46,6 @@ __attribute__((target("avx2"))) Lanes lanes_of(const IntegrateParams& ip, const 
   l.max_weight = _mm256_set1_ps(ip.max_weight);
   l.tsdf_scale = _mm256_set1_ps(kTsdfScale);
   l.inv_tsdf_scale = _mm256_set1_ps(1.0f / kTsdfScale);
-  l.plus_half = _mm256_set1_ps(0.5f);
   l.minus_half = _mm256_set1_ps(-0.5f);
   l.stride = _mm256_set1_epi32(f.depth_stride);
   l.tsdf_one = _mm256_set1_epi32(encode_tsdf(1.0f));
@@ -70,14 +68,14 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
   const __m256 u = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(l.fx, px), inv_z), l.cx);
   const __m256 w = _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(l.fy, py), inv_z), l.cy);
   __m256 in_image = _mm256_cmp_ps(pz, l.z_min, _CMP_GT_OQ);
-  in_image = _mm256_and_ps(in_image, _mm256_cmp_ps(u, l.u_lo, _CMP_GE_OQ));
-  in_image = _mm256_and_ps(in_image, _mm256_cmp_ps(w, l.u_lo, _CMP_GE_OQ));
+  in_image = _mm256_and_ps(in_image, _mm256_cmp_ps(u, l.minus_half, _CMP_GE_OQ));
+  in_image = _mm256_and_ps(in_image, _mm256_cmp_ps(w, l.minus_half, _CMP_GE_OQ));
   in_image = _mm256_and_ps(in_image, _mm256_cmp_ps(u, l.u_hi, _CMP_LT_OQ));
   in_image = _mm256_and_ps(in_image, _mm256_cmp_ps(w, l.v_hi, _CMP_LT_OQ));
   const __m256i ui =
-      _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_max_ps(u, l.u_lo), l.u_clamp_hi), l.half));
+      _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_max_ps(u, l.minus_half), l.u_clamp_hi), l.half));
   const __m256i vi =
-      _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_max_ps(w, l.u_lo), l.v_clamp_hi), l.half));
+      _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_max_ps(w, l.minus_half), l.v_clamp_hi), l.half));
   const __m256i pixel = _mm256_add_epi32(_mm256_mullo_epi32(vi, l.stride), ui);
   const __m256 d = _mm256_i32gather_ps(f.depth, pixel, 4);  // clamped: every lane reads the image
   const __m256 sdf = _mm256_sub_ps(d, z);
@@ -110,7 +108,7 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
   const __m256 fused =
       _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(w_old, t_dec), _mm256_mul_ps(l.weight, tsdf)), inv);
   const __m256 rounding =
-      _mm256_blendv_ps(l.minus_half, l.plus_half, _mm256_cmp_ps(fused, _mm256_setzero_ps(), _CMP_GE_OQ));
+      _mm256_blendv_ps(l.minus_half, l.half, _mm256_cmp_ps(fused, _mm256_setzero_ps(), _CMP_GE_OQ));
   const __m256i t_new = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(fused, l.tsdf_scale), rounding));
   const __m256i w_new =
       _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_add_ps(w_old, l.weight), l.max_weight), l.half));
