@@ -10,7 +10,6 @@
 
 #include "fdslam/core/timer.hpp"
 #include "fdslam/io/dataset.hpp"
-#include "fdslam/map/integrate_simd.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 
 namespace {
@@ -71,8 +70,7 @@ int main(int argc, char** argv) {
   }
   std::printf("frames %zu (stride %zu) of %s, voxel %.3f m, truncation %.3f m\n", count, stride,
               folder.c_str(), volume.config().voxel_size, volume.config().truncation);
-  integrate.print(volume.config().simd && map::avx2_integration_available() ? "integrate 640x480 avx2"
-                                                                            : "integrate 640x480");
+  integrate.print(volume.uses_avx2() ? "integrate 640x480 avx2" : "integrate 640x480");
   integrate_scalar.print("integrate (scalar)");
   ray_full.print("raycast 640x480");
   ray_half.print("raycast 320x240");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "fdslam/core/kernel_conversions.hpp"
 #include "fdslam/odometry/kernels.hpp"
 #include "fdslam/odometry/motion.hpp"
 #include "odometry_test_util.hpp"
@@ -49,12 +50,7 @@ TEST(Kernels, PhotometricJacobianMatchesNumeric) {
   auto Iu = [](double u, double v) { return 0.3 * 0.05 * std::cos(0.05 * u) * std::cos(0.07 * v); };
   auto Iv = [](double u, double v) { return -0.3 * 0.07 * std::sin(0.05 * u) * std::sin(0.07 * v); };
   const PinholeCamera cam = testing::small_camera();
-  const kernels::CameraF K{static_cast<float>(cam.fx),
-                               static_cast<float>(cam.fy),
-                               static_cast<float>(cam.cx),
-                               static_cast<float>(cam.cy),
-                               cam.width,
-                               cam.height};
+  const kernels::CameraF K = fdslam::kernels::to_camera_f(cam);
   const Vec3 p(0.4, -0.25, 1.8);
   const Vec2 uv = cam.project(p);
   float J[6];

@@ -1,6 +1,7 @@
 #include "fdslam/backend/bundle_adjustment.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "fdslam/backend/ceres_problem.hpp"
 #include "fdslam/core/timer.hpp"
@@ -56,11 +57,11 @@ BaSummary solve(BaProblem& problem, const BaConfig& config, const std::atomic<bo
   const std::vector<bool> used = run_passes(problem, config, cancel, state, out);
   if (out.usable) write_back(state, problem);
   out.unconstrained_points = count_unconstrained(problem, used);
-  out.observation_inlier = classify(problem, config, out.usable ? state : make_state(problem), true);
+  const BaState final_state = out.usable ? std::move(state) : make_state(problem);
+  out.observation_inlier = classify(problem, config, final_state, true);
   out.outliers =
       static_cast<int>(std::count(out.observation_inlier.begin(), out.observation_inlier.end(), false));
-  const WhitenedRms rms =
-      whitened_rms(problem, config, out.usable ? state : make_state(problem), out.observation_inlier);
+  const WhitenedRms rms = whitened_rms(problem, config, final_state, out.observation_inlier);
   out.rms_pixel_whitened = rms.pixel;
   out.rms_depth_whitened = rms.depth;
   out.solve_ms = watch.elapsed_ms();

@@ -22,7 +22,7 @@ struct MapProblem {
 /// the feature map); those touching a free keyframe enter. first_variable = 1 gives global BA. Each
 /// observation's sigma_px is its keypoint's times `feature_sigma_scale` (SparseBackendConfig).
 MapProblem make_problem(const features::FeatureMap& map, const std::vector<RelativePoseConstraint>& odometry,
-                        int first_variable, double feature_sigma_scale = 1.0);
+                        int first_variable, double feature_sigma_scale);
 
 /// Writes the optimised poses and points back and unlinks the observations the solve flagged as outliers.
 void apply_solution(const MapProblem& solved, const BaSummary& summary, features::FeatureMap& map);

@@ -80,10 +80,9 @@ KeyframeFeatures extract_features(const cv::Mat& rgb, const cv::Mat& points, con
   KeyframeFeatures out;
   out.scale_factor = config.scale_factor;
   orb->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
-  for (cv::KeyPoint& kp : out.keypoints)
-    kp.pt = full_resolution(kp.pt, kp.octave, config.scale_factor, grey.size());
   out.p_camera.reserve(out.keypoints.size());
-  for (const cv::KeyPoint& kp : out.keypoints) {
+  for (cv::KeyPoint& kp : out.keypoints) {
+    kp.pt = full_resolution(kp.pt, kp.octave, config.scale_factor, grey.size());
     const int u = static_cast<int>(std::lround(kp.pt.x)), v = static_cast<int>(std::lround(kp.pt.y));
     out.p_camera.push_back(reliable_point(points, u, v, config.max_depth_spread));
   }

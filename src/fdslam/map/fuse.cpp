@@ -21,15 +21,13 @@ namespace {
 /// observed source neighbours is among them (when the voxel sizes are equal).
 void emit_target_blocks(const VoxelBlock& block, const Eigen::Vector3i& b, const RigidF& T, float s,
                         KeyCollector& emit) {
-  const Float3 origin{float(b.x() * kBlockSize) * s, float(b.y() * kBlockSize) * s,
-                      float(b.z() * kBlockSize) * s};
-  const Float3 p0 = T.apply(origin), dx = s * T.column(0), dy = s * T.column(1), dz = s * T.column(2);
+  const BlockAxes axes = block_axes(b.x(), b.y(), b.z(), s, T);
   const Voxel* v = block.voxels;
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y)
       for (int x = 0; x < kBlockSize; ++x, ++v) {
         if (!v->weight) continue;
-        const Float3 q = p0 + float(x) * dx + float(y) * dy + float(z) * dz;
+        const Float3 q = axes.at(x, y, z);
         const int gx = floor_int(q.x), gy = floor_int(q.y), gz = floor_int(q.z);
         for (int bz = block_of(gz); bz <= block_of(gz + 1); ++bz)
           for (int by = block_of(gy); by <= block_of(gy + 1); ++by)
@@ -48,19 +46,14 @@ struct FuseParams {
 /// Unobserved source corners are left out of the interpolation (weights renormalised, at least half the
 /// trilinear weight observed), so the rim of the observed region is kept.
 void fuse_block(VoxelBlock& block, const Eigen::Vector3i& b, const VolumeView& source, const FuseParams& fp) {
-  const float s = fp.target_voxel_size;
-  const Float3 origin{float(b.x() * kBlockSize) * s, float(b.y() * kBlockSize) * s,
-                      float(b.z() * kBlockSize) * s};
-  const RigidF& T = fp.T_source_target;
-  const Float3 p0 = T.apply(origin), dx = s * T.column(0), dy = s * T.column(1), dz = s * T.column(2);
+  const BlockAxes axes = block_axes(b.x(), b.y(), b.z(), fp.target_voxel_size, fp.T_source_target);
   BlockCache cache;
   Voxel* v = block.voxels;
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y)
       for (int x = 0; x < kBlockSize; ++x, ++v) {
         TrilinearSample smp;
-        if (!sample_observed(source, p0 + float(x) * dx + float(y) * dy + float(z) * dz, cache, 0.5f, smp))
-          continue;
+        if (!sample_observed(source, axes.at(x, y, z), cache, 0.5f, smp)) continue;
         const float tsdf = std::clamp(smp.tsdf * fp.tsdf_scale, -1.0f, 1.0f);
         fuse_voxel(*v, tsdf, smp.weight * kWeightScale, smp.colour, true, fp.max_weight);
       }

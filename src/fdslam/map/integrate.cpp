@@ -89,7 +89,7 @@ void TsdfVolume::integrate(const cv::Mat& depth, const cv::Mat& colour, const Pi
   ip.min_depth = ap.min_depth;
   ip.max_depth = ap.max_depth;
   ip.max_weight = static_cast<float>(config_.max_weight) * kWeightScale;
-  const auto update = config_.simd && avx2_integration_available() ? integrate_block_avx2 : integrate_block;
+  const auto update = uses_avx2() ? integrate_block_avx2 : integrate_block;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched.size(), 8), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const Eigen::Vector3i& b = pool_.coord(touched[i]);

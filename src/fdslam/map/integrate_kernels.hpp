@@ -17,6 +17,12 @@ struct FrameView {
   int rgb_stride = 0;
 };
 
+/// RGB of pixel (u, v); f.rgb must be set.
+inline Float3 pixel_rgb(const FrameView& f, int u, int v) {
+  const std::uint8_t* c = f.rgb + v * f.rgb_stride + 3 * u;
+  return {float(c[0]), float(c[1]), float(c[2])};
+}
+
 struct IntegrateParams {
   RigidF T_camera_volume;
   CameraF camera;
@@ -29,15 +35,19 @@ struct IntegrateParams {
 /// Running weighted average (Curless & Levoy 1996, Eq. 2-3; Newcombe et al. 2011, Eq. 11-12) with w = 1:
 ///   F_k = (W_{k-1} F_{k-1} + w f_k) / (W_{k-1} + w),  W_k = min(W_{k-1} + w, W_max),
 /// and the colour averaged with the same weights.
+/// The colour part of fuse_voxel: rgb averaged in with weight `weight` against w_old, inv = 1 / (w_old +
+/// weight).
+inline void fuse_colour(Voxel& v, Float3 rgb, float w_old, float weight, float inv) {
+  v.r = to_u8((w_old * v.r + weight * rgb.x) * inv);
+  v.g = to_u8((w_old * v.g + weight * rgb.y) * inv);
+  v.b = to_u8((w_old * v.b + weight * rgb.z) * inv);
+}
+
 inline void fuse_voxel(Voxel& v, float tsdf, float weight, Float3 rgb, bool has_colour, float max_weight) {
   const float w_old = static_cast<float>(v.weight);
   const float inv = 1.0f / (w_old + weight);
   v.tsdf = encode_tsdf((w_old * decode_tsdf(v.tsdf) + weight * tsdf) * inv);
-  if (has_colour) {
-    v.r = to_u8((w_old * v.r + weight * rgb.x) * inv);
-    v.g = to_u8((w_old * v.g + weight * rgb.y) * inv);
-    v.b = to_u8((w_old * v.b + weight * rgb.z) * inv);
-  }
+  if (has_colour) fuse_colour(v, rgb, w_old, weight, inv);
   v.weight = static_cast<std::uint16_t>(std::min(w_old + weight, max_weight) + 0.5f);
 }
 
@@ -65,27 +75,20 @@ inline void integrate_voxel(Voxel& v, Float3 p, const IntegrateParams& ip, const
   // d in range also rejects 0 and NaN; a saturated free-space voxel would not change.
   if (!(in_image & (d >= ip.min_depth) & (d <= ip.max_depth) & (sdf >= -ip.truncation) & (band | !saturated)))
     return;
-  Float3 rgb;
   const bool colour = band & (f.rgb != nullptr);
-  if (colour) {
-    const std::uint8_t* c = f.rgb + vi * f.rgb_stride + 3 * ui;
-    rgb = {float(c[0]), float(c[1]), float(c[2])};
-  }
+  const Float3 rgb = colour ? pixel_rgb(f, ui, vi) : Float3{};
   fuse_voxel(v, band ? sdf / ip.truncation : 1.0f, kWeightScale, rgb, colour, ip.max_weight);
 }
 
 /// Updates all voxels of block (bx, by, bz); camera-frame voxel centres are stepped incrementally.
 inline void integrate_block(VoxelBlock& block, int bx, int by, int bz, const IntegrateParams& ip,
                             const FrameView& f) {
-  const float s = ip.voxel_size;
-  const Float3 origin{float(bx * kBlockSize) * s, float(by * kBlockSize) * s, float(bz * kBlockSize) * s};
-  const RigidF& T = ip.T_camera_volume;
-  const Float3 p0 = T.apply(origin), dx = s * T.column(0), dy = s * T.column(1), dz = s * T.column(2);
+  const BlockAxes axes = block_axes(bx, by, bz, ip.voxel_size, ip.T_camera_volume);
   Voxel* v = block.voxels;
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y) {
-      const Float3 row = p0 + float(y) * dy + float(z) * dz;
-      for (int x = 0; x < kBlockSize; ++x, ++v) integrate_voxel(*v, row + float(x) * dx, ip, f);
+      const Float3 row = axes.row(y, z);
+      for (int x = 0; x < kBlockSize; ++x, ++v) integrate_voxel(*v, row + float(x) * axes.dx, ip, f);
     }
 }
 

@@ -136,14 +136,9 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
 
 /// The colour part of fuse_voxel for the lanes in `bits` (scalar: a sixth of the voxels on RedKitchen).
 void fuse_row_colour(Voxel* v, int bits, const RowState& s, const FrameView& f) {
-  for (int i = 0; i < 8; ++i) {
-    if (!(bits & (1 << i))) continue;
-    const std::uint8_t* c = f.rgb + s.vi[i] * f.rgb_stride + 3 * s.ui[i];
-    const float w_old = s.w_old[i], inv = s.inv[i];
-    v[i].r = to_u8((w_old * v[i].r + kWeightScale * float(c[0])) * inv);
-    v[i].g = to_u8((w_old * v[i].g + kWeightScale * float(c[1])) * inv);
-    v[i].b = to_u8((w_old * v[i].b + kWeightScale * float(c[2])) * inv);
-  }
+  for (int i = 0; i < 8; ++i)
+    if (bits & (1 << i))
+      fuse_colour(v[i], pixel_rgb(f, s.ui[i], s.vi[i]), s.w_old[i], kWeightScale, s.inv[i]);
 }
 
 }  // namespace
@@ -153,10 +148,8 @@ __attribute__((target("avx2"))) void integrate_block_avx2(VoxelBlock& block, int
   static_assert(kBlockSize == 8 && sizeof(Voxel) == 8, "one block row is eight 8-byte voxels");
   assert(avx2_integration_available());
   // The same camera-frame voxel centres as integrate_block: row + float(x) * dx.
-  const float s = ip.voxel_size;
-  const Float3 origin{float(bx * kBlockSize) * s, float(by * kBlockSize) * s, float(bz * kBlockSize) * s};
-  const RigidF& T = ip.T_camera_volume;
-  const Float3 p0 = T.apply(origin), dx = s * T.column(0), dy = s * T.column(1), dz = s * T.column(2);
+  const BlockAxes axes = block_axes(bx, by, bz, ip.voxel_size, ip.T_camera_volume);
+  const Float3 dx = axes.dx;
   const __m256 xs = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256 ox = _mm256_mul_ps(xs, _mm256_set1_ps(dx.x)), oy = _mm256_mul_ps(xs, _mm256_set1_ps(dx.y)),
                oz = _mm256_mul_ps(xs, _mm256_set1_ps(dx.z));
@@ -166,7 +159,7 @@ __attribute__((target("avx2"))) void integrate_block_avx2(VoxelBlock& block, int
   Voxel* v = block.voxels;
   for (int z = 0; z < kBlockSize; ++z)
     for (int y = 0; y < kBlockSize; ++y, v += kBlockSize) {
-      const Float3 row = p0 + float(y) * dy + float(z) * dz;
+      const Float3 row = axes.row(y, z);
       const int colour_bits =
           integrate_row(v, _mm256_add_ps(_mm256_set1_ps(row.x), ox), _mm256_add_ps(_mm256_set1_ps(row.y), oy),
                         _mm256_add_ps(_mm256_set1_ps(row.z), oz), l, f, has_colour, state);

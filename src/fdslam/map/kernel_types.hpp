@@ -23,6 +23,20 @@ inline int ceil_int(float x) {
   return -floor_int(-x);
 }
 
+/// The voxel centres of block (bx, by, bz) mapped by T: voxel (x, y, z) sits at p0 + x dx + y dy + z dz
+/// (voxel centres at g * voxel_size, g = 8 b + (x, y, z)); kernels step through them incrementally.
+struct BlockAxes {
+  Float3 p0, dx, dy, dz;
+  /// Voxel (0, y, z): the start of row (y, z).
+  Float3 row(int y, int z) const { return p0 + float(y) * dy + float(z) * dz; }
+  Float3 at(int x, int y, int z) const { return p0 + float(x) * dx + float(y) * dy + float(z) * dz; }
+};
+inline BlockAxes block_axes(int bx, int by, int bz, float voxel_size, const RigidF& T) {
+  const float s = voxel_size;
+  const Float3 origin{float(bx * kBlockSize) * s, float(by * kBlockSize) * s, float(bz * kBlockSize) * s};
+  return {T.apply(origin), s * T.column(0), s * T.column(1), s * T.column(2)};
+}
+
 /// The volume as kernels see it: table + pool + voxel size.
 struct VolumeView {
   HashView hash;

@@ -52,10 +52,13 @@ std::vector<std::int32_t> TsdfVolume::allocate(const std::vector<std::vector<Blo
   return touched;
 }
 
+bool TsdfVolume::uses_avx2() const {
+  return config_.simd && avx2_integration_available();
+}
+
 void TsdfVolume::update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin,
                                       std::size_t end) {
-  const auto box_of =
-      config_.simd && avx2_integration_available() ? block_surface_box_avx2 : block_surface_box;
+  const auto box_of = uses_avx2() ? block_surface_box_avx2 : block_surface_box;
   for (std::size_t i = begin; i < end; ++i) {
     const auto b = static_cast<std::size_t>(blocks[i]);
     surface_box_[b] = box_of(pool_.block(blocks[i]));
