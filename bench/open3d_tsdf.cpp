@@ -1,5 +1,8 @@
 #include "open3d_tsdf.hpp"
 
+#include <string>
+#include <vector>
+
 #include <open3d/Open3D.h>
 
 namespace fdslam::bench {
@@ -56,9 +59,12 @@ void Open3dTsdf::integrate(const cv::Mat& depth_mm, const cv::Mat& rgb, const Pi
                         impl_->truncation_voxels);
 }
 
-void Open3dTsdf::raycast(const PinholeCamera& camera, const Pose& T_world_camera) {
+void Open3dTsdf::raycast(const PinholeCamera& camera, const Pose& T_world_camera, Outputs outputs) {
+  const std::vector<std::string> attributes = outputs == Outputs::DepthColour
+                                                  ? std::vector<std::string>{"depth", "color"}
+                                                  : std::vector<std::string>{"vertex", "normal", "color"};
   impl_->grid.RayCast(impl_->last_blocks, intrinsic_tensor(camera), extrinsic_tensor(T_world_camera),
-                      camera.width, camera.height, {"depth", "color"}, 1000.0f, 0.1f, impl_->max_depth, 3.0f,
+                      camera.width, camera.height, attributes, 1000.0f, 0.1f, impl_->max_depth, 3.0f,
                       impl_->truncation_voxels);
 }
 

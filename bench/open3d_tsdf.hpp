@@ -17,8 +17,12 @@ class Open3dTsdf {
   /// depth_mm CV_16UC1, rgb CV_8UC3; T_world_camera as everywhere in fdslam.
   void integrate(const cv::Mat& depth_mm, const cv::Mat& rgb, const PinholeCamera& camera,
                  const Pose& T_world_camera);
-  /// Ray-casts depth and colour over the blocks of the last integrated frame (as Open3D's own examples do).
-  void raycast(const PinholeCamera& camera, const Pose& T_world_camera);
+  /// What a ray-cast renders. fdslam's ray-cast gives points, normals and colour (intensity), so the
+  /// like-for-like comparison asks Open3D for vertex + normal + colour; depth + colour is what earlier
+  /// benches timed (Open3D then skips its normals, ~a third of its ray-cast).
+  enum class Outputs { DepthColour, VertexNormalColour };
+  /// Ray-casts over the blocks of the last integrated frame (as Open3D's own examples do).
+  void raycast(const PinholeCamera& camera, const Pose& T_world_camera, Outputs outputs);
   long num_blocks() const;
 
  private:

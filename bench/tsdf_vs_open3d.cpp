@@ -1,5 +1,6 @@
 // Integrate + ray-cast, fdslam's TSDF side by side with Open3D 0.16's VoxelBlockGrid on the same frames,
-// poses, voxel size, truncation and resolution. Prints medians and the ratio at 640x480 and 320x240.
+// poses, voxel size, truncation and resolution, both ray-casts rendering points, normals and colour. Prints
+// medians and the ratio at 640x480 and 320x240 (and Open3D's time for depth + colour only).
 //   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES]     (default: ../shared/data/7scenes_redkitchen, 200)
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +21,7 @@ using fdslam::Pose;
 using fdslam::Stopwatch;
 
 struct Timings {
-  std::vector<double> integrate, raycast;
+  std::vector<double> integrate, raycast, raycast_alt;
 };
 
 struct Frame {
@@ -50,8 +51,9 @@ std::vector<Frame> load(const fdslam::io::Dataset& dataset, std::size_t count, i
   return frames;
 }
 
-template <class Integrate, class Raycast>
-Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast raycast) {
+/// Per frame: integrate, ray-cast, and (when given) a second ray-cast variant from the same pose.
+template <class Integrate, class Raycast, class RaycastAlt>
+Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast raycast, RaycastAlt raycast_alt) {
   Timings t;
   for (const auto& f : frames) {
     Stopwatch clock;
@@ -60,6 +62,8 @@ Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast rayca
     clock.reset();
     raycast(f);
     t.raycast.push_back(clock.elapsed_ms());
+    clock.reset();
+    if (raycast_alt(f)) t.raycast_alt.push_back(clock.elapsed_ms());
   }
   return t;
 }
@@ -71,15 +75,20 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
   fdslam::map::TsdfVolume ours(config);
   const Timings a = run(
       frames, [&](const Frame& f) { ours.integrate(f.depth_m, f.rgb, camera, f.T_world_camera); },
-      [&](const Frame& f) { ours.raycast(camera, f.T_world_camera); });
+      [&](const Frame& f) { ours.raycast(camera, f.T_world_camera); }, [](const Frame&) { return false; });
   fdslam::bench::Open3dTsdf theirs(config.voxel_size, config.truncation / config.voxel_size,
                                    config.max_depth);
+  using Outputs = fdslam::bench::Open3dTsdf::Outputs;
   const Timings b = run(
       frames, [&](const Frame& f) { theirs.integrate(f.depth_mm, f.rgb, camera, f.T_world_camera); },
-      [&](const Frame& f) { theirs.raycast(camera, f.T_world_camera); });
+      [&](const Frame& f) { theirs.raycast(camera, f.T_world_camera, Outputs::VertexNormalColour); },
+      [&](const Frame& f) {
+        theirs.raycast(camera, f.T_world_camera, Outputs::DepthColour);
+        return true;
+      });
   using fdslam::eval::median;
   const double ai = median(a.integrate), ar = median(a.raycast), bi = median(b.integrate),
-               br = median(b.raycast);
+               br = median(b.raycast), br_depth = median(b.raycast_alt);
   std::printf("%dx%d, %zu frames, voxel %.3f m, truncation %.3f m\n", camera.width, camera.height,
               frames.size(), config.voxel_size, config.truncation);
   std::printf("  %-22s %10s %10s %10s\n", "median ms", "integrate", "ray-cast", "sum");
@@ -87,6 +96,10 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
   std::printf("  %-22s %10.2f %10.2f %10.2f   (%ld blocks of 16^3)\n", "Open3D VoxelBlockGrid", bi, br,
               bi + br, theirs.num_blocks());
   std::printf("  %-22s %10.1fx %9.1fx %9.1fx\n", "speed-up", bi / ai, br / ar, (bi + br) / (ai + ar));
+  std::printf(
+      "  (ray-casts render points, normals and colour on both sides; Open3D asked for depth + colour only:\n"
+      "   %.2f ms ray-cast, speed-up %.1fx ray-cast, %.1fx sum)\n",
+      br_depth, br_depth / ar, (bi + br_depth) / (ai + ar));
 }
 
 }  // namespace

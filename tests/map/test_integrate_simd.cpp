@@ -96,17 +96,17 @@ TEST(IntegrateSimd, ReproducesTheScalarKernelBitForBit) {
   EXPECT_EQ(differing_voxels(simd, scalar), 0u);
   EXPECT_EQ(differing_voxels(scalar, simd), 0u);
 
-  // The surface boxes, which ray-casting skips by, are the scalar ones too.
-  std::size_t with_surface = 0, box_differ = 0;
+  // The voxel signs, from which ray-casting's surface flags and crossing masks come, are the scalar ones too.
+  std::size_t with_surface = 0, signs_differ = 0;
   for (std::size_t i = 0; i < scalar.num_blocks(); ++i) {
     const VoxelBlock& block = scalar.pool().block(static_cast<std::int32_t>(i));
-    const SurfaceBox x = block_surface_box(block), y = block_surface_box_avx2(block);
-    with_surface += !x.empty();
-    box_differ += std::memcmp(x.lo, y.lo, 3) != 0 || std::memcmp(x.hi, y.hi, 3) != 0;
+    const BlockSigns x = block_signs(block), y = block_signs_avx2(block);
+    with_surface += has_negative(x);
+    signs_differ += std::memcmp(&x, &y, sizeof(BlockSigns)) != 0;
   }
   EXPECT_GT(with_surface, 20u);
   EXPECT_LT(with_surface, scalar.num_blocks());
-  EXPECT_EQ(box_differ, 0u);
+  EXPECT_EQ(signs_differ, 0u);
 }
 
 }  // namespace

@@ -92,29 +92,65 @@ inline void integrate_block(VoxelBlock& block, int bx, int by, int bz, const Int
     }
 }
 
-/// Bounding box (local voxel coordinates, inclusive) of a block's observed voxels with tsdf <= 0; empty
-/// (lo > hi) when there are none. Only such blocks can hold a + to - zero crossing: a crossing cell has a
-/// non-positive corner, so crossing cells lie within [8 b + lo - 1, 8 b + hi + 1].
-struct SurfaceBox {
-  std::uint8_t lo[3] = {kBlockSize, kBlockSize, kBlockSize};
-  std::uint8_t hi[3] = {0, 0, 0};
-  bool empty() const { return lo[0] > hi[0]; }
+/// The signs of a block's observed voxels, one byte per voxel row (y, z) of the block: bit x of
+/// negative[y + 8 z] is set when voxel (x, y, z) is observed (weight > 0) with tsdf <= 0, of positive[...]
+/// when it is observed with tsdf > 0. Unobserved voxels are in neither.
+struct BlockSigns {
+  std::uint8_t negative[kBlockSize * kBlockSize] = {};
+  std::uint8_t positive[kBlockSize * kBlockSize] = {};
 };
 
-inline SurfaceBox block_surface_box(const VoxelBlock& block) {
-  SurfaceBox box;
+inline BlockSigns block_signs(const VoxelBlock& block) {
+  BlockSigns s;
   const Voxel* v = block.voxels;
-  for (int z = 0; z < kBlockSize; ++z)
-    for (int y = 0; y < kBlockSize; ++y)
-      for (int x = 0; x < kBlockSize; ++x, ++v) {
-        if (!v->weight || v->tsdf > 0) continue;
-        const int p[3] = {x, y, z};
-        for (int a = 0; a < 3; ++a) {
-          box.lo[a] = static_cast<std::uint8_t>(std::min<int>(box.lo[a], p[a]));
-          box.hi[a] = static_cast<std::uint8_t>(std::max<int>(box.hi[a], p[a]));
+  for (int row = 0; row < kBlockSize * kBlockSize; ++row)
+    for (int x = 0; x < kBlockSize; ++x, ++v) {
+      if (!v->weight) continue;
+      std::uint8_t& bits = v->tsdf > 0 ? s.positive[row] : s.negative[row];
+      bits = static_cast<std::uint8_t>(bits | (1u << x));
+    }
+  return s;
+}
+
+/// Where in a block a + to - zero crossing of the trilinear TSDF can be: bit x of rows[y + 8 z] marks
+/// voxel (x, y, z). A crossing cell (its 8 corners observed, of both signs) has a corner n with tsdf <= 0
+/// next to a corner with tsdf > 0, so the crossing lies within one voxel of n on every axis. Marked are
+/// the voxels that can be such an n: observed with tsdf <= 0 and either an observed tsdf > 0 voxel among
+/// their 26 neighbours in the block, or on a face of the block (their neighbours beyond it are not
+/// looked at). Ray-casting splats the marked voxels to bound where rays can meet the surface.
+struct CrossingMask {
+  std::uint8_t rows[kBlockSize * kBlockSize] = {};
+};
+
+inline CrossingMask crossing_mask_of(const BlockSigns& s) {
+  constexpr int n = kBlockSize;
+  // Positive voxels dilated along x, then each row ORed with its 3x3 neighbourhood of rows in (y, z).
+  std::uint8_t pos_x[n * n];
+  for (int row = 0; row < n * n; ++row) {
+    const unsigned p = s.positive[row];
+    pos_x[row] = static_cast<std::uint8_t>(p | (p << 1) | (p >> 1));
+  }
+  CrossingMask m;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y) {
+      unsigned near_positive = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int yy = y + dy, zz = z + dz;
+          if (yy >= 0 && yy < n && zz >= 0 && zz < n) near_positive |= pos_x[yy + n * zz];
         }
-      }
-  return box;
+      const bool face_row = y == 0 || y == n - 1 || z == 0 || z == n - 1;
+      const unsigned face = face_row ? 0xFFu : (1u | (1u << (n - 1)));
+      m.rows[y + n * z] = static_cast<std::uint8_t>(s.negative[y + n * z] & (near_positive | face));
+    }
+  return m;
+}
+
+/// Whether any voxel of the block is observed with tsdf <= 0: only such blocks can hold a + to - crossing.
+inline bool has_negative(const BlockSigns& s) {
+  unsigned any = 0;
+  for (const std::uint8_t bits : s.negative) any |= bits;
+  return any != 0;
 }
 
 struct AllocateParams {

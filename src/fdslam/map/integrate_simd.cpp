@@ -167,36 +167,27 @@ __attribute__((target("avx2"))) void integrate_block_avx2(VoxelBlock& block, int
     }
 }
 
-__attribute__((target("avx2"))) SurfaceBox block_surface_box_avx2(const VoxelBlock& block) {
+__attribute__((target("avx2"))) BlockSigns block_signs_avx2(const VoxelBlock& block) {
   assert(avx2_integration_available());
   const __m256i to_planar = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-  unsigned x_bits = 0, y_bits = 0, z_bits = 0;
+  BlockSigns s;
   const Voxel* v = block.voxels;
-  for (int z = 0; z < kBlockSize; ++z)
-    for (int y = 0; y < kBlockSize; ++y, v += kBlockSize) {
-      const __m256i a =
-          _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(v)), to_planar);
-      const __m256i b =
-          _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(v + 4)), to_planar);
-      const __m256i tw = _mm256_permute2x128_si256(a, b, 0x20);
-      const __m256i tsdf = _mm256_srai_epi32(_mm256_slli_epi32(tw, 16), 16);
-      const __m256i unobserved = _mm256_cmpeq_epi32(_mm256_srli_epi32(tw, 16), _mm256_setzero_si256());
-      // Observed voxels with tsdf <= 0, as in block_surface_box.
-      const __m256i skip = _mm256_or_si256(_mm256_cmpgt_epi32(tsdf, _mm256_setzero_si256()), unobserved);
-      const unsigned bits = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(skip))) & 0xFFu;
-      if (!bits) continue;
-      x_bits |= bits;
-      y_bits |= 1u << y;
-      z_bits |= 1u << z;
-    }
-  SurfaceBox box;
-  if (!x_bits) return box;
-  const unsigned axis_bits[3] = {x_bits, y_bits, z_bits};
-  for (int i = 0; i < 3; ++i) {
-    box.lo[i] = static_cast<std::uint8_t>(__builtin_ctz(axis_bits[i]));
-    box.hi[i] = static_cast<std::uint8_t>(31 - __builtin_clz(axis_bits[i]));
+  for (int row = 0; row < kBlockSize * kBlockSize; ++row, v += kBlockSize) {
+    const __m256i a =
+        _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(v)), to_planar);
+    const __m256i b =
+        _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(v + 4)), to_planar);
+    const __m256i tw = _mm256_permute2x128_si256(a, b, 0x20);  // lane x: tsdf (low 16) | weight (high 16)
+    const __m256i tsdf = _mm256_srai_epi32(_mm256_slli_epi32(tw, 16), 16);
+    const __m256i unobserved = _mm256_cmpeq_epi32(_mm256_srli_epi32(tw, 16), _mm256_setzero_si256());
+    const __m256i positive = _mm256_cmpgt_epi32(tsdf, _mm256_setzero_si256());
+    const unsigned observed =
+        ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(unobserved))) & 0xFFu;
+    const unsigned pos = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(positive)));
+    s.positive[row] = static_cast<std::uint8_t>(observed & pos);
+    s.negative[row] = static_cast<std::uint8_t>(observed & ~pos);
   }
-  return box;
+  return s;
 }
 
 #else  // no AVX2 kernel on this platform
@@ -211,9 +202,9 @@ void integrate_block_avx2(VoxelBlock& block, int bx, int by, int bz, const Integ
   integrate_block(block, bx, by, bz, ip, f);
 }
 
-SurfaceBox block_surface_box_avx2(const VoxelBlock& block) {
-  assert(false && "block_surface_box_avx2 without AVX2");
-  return block_surface_box(block);
+BlockSigns block_signs_avx2(const VoxelBlock& block) {
+  assert(false && "block_signs_avx2 without AVX2");
+  return block_signs(block);
 }
 
 #endif

@@ -14,7 +14,7 @@ bool avx2_integration_available();
 void integrate_block_avx2(VoxelBlock& block, int bx, int by, int bz, const IntegrateParams& ip,
                           const FrameView& f);
 
-/// block_surface_box with AVX2 (the same box). Precondition: avx2_integration_available().
-SurfaceBox block_surface_box_avx2(const VoxelBlock& block);
+/// block_signs with AVX2 (the same bits). Precondition: avx2_integration_available().
+BlockSigns block_signs_avx2(const VoxelBlock& block);
 
 }  // namespace fdslam::map

@@ -1,6 +1,8 @@
 #include "fdslam/map/range_image.hpp"
 
 #include <algorithm>
+#include <cassert>
+#include <cmath>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -61,23 +63,9 @@ bool outside(const Footprint& fp, const CameraF& cam, float z_far) {
   return fp.u1 < -0.5f || fp.v1 < -0.5f || fp.u0 > cam.width - 0.5f || fp.v0 > cam.height - 0.5f;
 }
 
-/// Widens the bounds of the tiles the footprint covers.
-void splat(const Footprint& fp, RangeImage& r) {
-  const int tx0 = std::max(0, floor_int((fp.u0 + 0.5f) / r.tile));
-  const int ty0 = std::max(0, floor_int((fp.v0 + 0.5f) / r.tile));
-  const int tx1 = std::min(r.tiles_x - 1, floor_int((fp.u1 + 0.5f) / r.tile));
-  const int ty1 = std::min(r.tiles_y - 1, floor_int((fp.v1 + 0.5f) / r.tile));
-  for (int ty = ty0; ty <= ty1; ++ty)
-    for (int tx = tx0; tx <= tx1; ++tx) {
-      const int i = ty * r.tiles_x + tx;
-      r.z_min[i] = std::min(r.z_min[i], fp.z0);
-      r.z_max[i] = std::max(r.z_max[i], fp.z1);
-    }
-}
-
 RangeImage empty_range(const CameraF& cam) {
   RangeImage r;
-  r.tile = cam.width > 400 ? 8 : 4;
+  r.tile = std::max(1, (cam.width + 80) / 160);  // 4 px at 640x480, 2 px at 320x240
   r.tiles_x = (cam.width + r.tile - 1) / r.tile;
   r.tiles_y = (cam.height + r.tile - 1) / r.tile;
   r.z_min.assign(static_cast<std::size_t>(r.tiles_x * r.tiles_y), 1e30f);
@@ -85,40 +73,86 @@ RangeImage empty_range(const CameraF& cam) {
   return r;
 }
 
+/// Widens the bounds of the tiles holding the pixel centres in [u0, u1] x [v0, v1] to [z0, z1].
+void widen(RangeImage& r, float u0, float v0, float u1, float v1, float z0, float z1) {
+  if (!(u1 >= 0.0f && v1 >= 0.0f)) return;
+  const int px0 = std::max(0, ceil_int(u0)), py0 = std::max(0, ceil_int(v0));
+  const int px1 = floor_int(std::min(u1, 1e6f)), py1 = floor_int(std::min(v1, 1e6f));
+  if (px0 > px1 || py0 > py1) return;
+  const int tx0 = px0 / r.tile, ty0 = py0 / r.tile;
+  const int tx1 = std::min(r.tiles_x - 1, px1 / r.tile), ty1 = std::min(r.tiles_y - 1, py1 / r.tile);
+  for (int ty = ty0; ty <= ty1; ++ty) {
+    float* lo = &r.z_min[static_cast<std::size_t>(ty * r.tiles_x)];
+    float* hi = &r.z_max[static_cast<std::size_t>(ty * r.tiles_x)];
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      lo[tx] = std::min(lo[tx], z0);
+      hi[tx] = std::max(hi[tx], z1);
+    }
+  }
+}
+
+/// Splats the crossing voxels of one block (see CrossingMask) in groups of 2x2x2: a crossing that a voxel n
+/// stands for lies in the cube n +- 1 voxel, so one near a marked voxel of the group with centre c lies in
+/// the cube c +- 1.5 voxels, inside the sphere of radius r = 1.5 sqrt(3) voxels around c. A point p = c + e
+/// of that sphere with p_z >= z_lo > 0 projects within
+///   |u(p) - u(c)| = f |c_z e_x - c_x e_z| / (c_z p_z) <= f r (c_z + |c_x|) / (c_z z_lo)
+/// of c's pixel (and likewise in v), at a z-depth in [c_z - r, c_z + r].
+void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF& cam, float r, float z_near,
+                 float z_far, RangeImage& out) {
+  constexpr int n = kBlockSize;
+  for (int gz = 0; gz < n; gz += 2)
+    for (int gy = 0; gy < n; gy += 2) {
+      const int row = gy + n * gz;
+      const unsigned bits = mask.rows[row] | mask.rows[row + 1] | mask.rows[row + n] | mask.rows[row + n + 1];
+      const unsigned pairs = (bits | (bits >> 1)) & 0x55u;  // bit 2 g: the group at x = 2 g, 2 g + 1
+      if (!pairs) continue;
+      const Float3 start = axes.row(gy, gz) + 0.5f * (axes.dx + axes.dy + axes.dz);
+      for (unsigned m = pairs; m; m &= m - 1) {
+        const Float3 c = start + float(__builtin_ctz(m)) * axes.dx;
+        if (c.z + r < z_near || c.z - r > z_far) continue;
+        const float z_lo = std::max(c.z - r, z_near);
+        const float inv_z = 1.0f / c.z, k = r * inv_z / z_lo;
+        const float u = cam.fx * c.x * inv_z + cam.cx, v = cam.fy * c.y * inv_z + cam.cy;
+        const float du = cam.fx * k * (c.z + std::fabs(c.x)), dv = cam.fy * k * (c.z + std::fabs(c.y));
+        widen(out, u - du, v - dv, u + du, v + dv, c.z - r, c.z + r);
+      }
+    }
+}
+
 }  // namespace
 
 RangeImage compute_range_image(const TsdfVolume& volume, const CameraF& cam, const RigidF& T, float z_near,
                                float z_far) {
-  const float s = volume.voxel_size();
-  // A chunk's samples use voxels [64 c - 1, 64 c + 64]; a block's crossings lie in its surface box +-1 voxel.
-  const float chunk_extent = (kBlockSize * kBlockSize + 1) * s;
+  const float s = volume.voxel_size(), r = 1.5f * std::sqrt(3.0f) * s;
+  assert(z_near > r && "the splat bound needs crossing spheres in front of the camera centre");
+  // A chunk's or block's crossing voxels lie inside it, their spheres within 2 voxels (> sqrt(3)) of it.
+  const float chunk_extent = (kBlockSize * kBlockSize + 4) * s, block_extent = (kBlockSize + 3) * s;
   tbb::enumerable_thread_specific<RangeImage> partial([&] { return empty_range(cam); });
   const auto& chunks = volume.chunks();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks.size()), [&](const auto& range) {
-    RangeImage& r = partial.local();
+    RangeImage& image = partial.local();
     for (std::size_t c = range.begin(); c < range.end(); ++c) {
       const Eigen::Vector3i lo = volume.chunk_coord(c) * (kBlockSize * kBlockSize);
-      const Float3 lo_m{(lo.x() - 1) * s, (lo.y() - 1) * s, (lo.z() - 1) * s};
+      const Float3 lo_m{(lo.x() - 2) * s, (lo.y() - 2) * s, (lo.z() - 2) * s};
       const Float3 chunk_size{chunk_extent, chunk_extent, chunk_extent};
       if (outside(project_box(cam, T, lo_m, chunk_size, z_near), cam, z_far)) continue;
       for (const std::int32_t b : chunks[c]) {
         if (!volume.has_surface(b)) continue;
-        const SurfaceBox& box = volume.surface_box(b);
-        const Eigen::Vector3i g = volume.pool().coord(b) * kBlockSize;
-        const Float3 box_lo{(g.x() + box.lo[0] - 1) * s, (g.y() + box.lo[1] - 1) * s,
-                            (g.z() + box.lo[2] - 1) * s};
-        const Float3 box_size{(box.hi[0] - box.lo[0] + 2) * s, (box.hi[1] - box.lo[1] + 2) * s,
-                              (box.hi[2] - box.lo[2] + 2) * s};
-        const Footprint fp = project_box(cam, T, box_lo, box_size, z_near);
-        if (!outside(fp, cam, z_far)) splat(fp, r);
+        const Eigen::Vector3i coord = volume.pool().coord(b);
+        const Eigen::Vector3i g = coord * kBlockSize;
+        const Float3 block_lo{(g.x() - 2) * s, (g.y() - 2) * s, (g.z() - 2) * s};
+        const Float3 block_size{block_extent, block_extent, block_extent};
+        if (outside(project_box(cam, T, block_lo, block_size, z_near), cam, z_far)) continue;
+        splat_block(block_axes(coord.x(), coord.y(), coord.z(), s, T), volume.crossing_mask(b), cam, r,
+                    z_near, z_far, image);
       }
     }
   });
   RangeImage out = empty_range(cam);
-  for (const RangeImage& r : partial)
+  for (const RangeImage& image : partial)
     for (std::size_t i = 0; i < out.z_min.size(); ++i) {
-      out.z_min[i] = std::min(out.z_min[i], r.z_min[i]);
-      out.z_max[i] = std::max(out.z_max[i], r.z_max[i]);
+      out.z_min[i] = std::min(out.z_min[i], image.z_min[i]);
+      out.z_max[i] = std::max(out.z_max[i], image.z_max[i]);
     }
   return out;
 }

@@ -28,7 +28,7 @@ std::int32_t TsdfVolume::find_or_add(BlockKey key) {
   pool_.add(coord);
   stamp_.push_back(epoch_ - 1);
   surface_.push_back(0);
-  surface_box_.emplace_back();
+  crossing_.emplace_back();
   const auto [chunk, new_chunk] =
       chunk_hash_.insert(chunk_key(coord), static_cast<std::int32_t>(chunk_blocks_.size()));
   if (new_chunk) {
@@ -58,11 +58,12 @@ bool TsdfVolume::uses_avx2() const {
 
 void TsdfVolume::update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin,
                                       std::size_t end) {
-  const auto box_of = uses_avx2() ? block_surface_box_avx2 : block_surface_box;
+  const auto signs_of = uses_avx2() ? block_signs_avx2 : block_signs;
   for (std::size_t i = begin; i < end; ++i) {
     const auto b = static_cast<std::size_t>(blocks[i]);
-    surface_box_[b] = box_of(pool_.block(blocks[i]));
-    surface_[b] = surface_box_[b].empty() ? 0 : 1;
+    const BlockSigns signs = signs_of(pool_.block(blocks[i]));
+    surface_[b] = has_negative(signs) ? 1 : 0;
+    crossing_[b] = crossing_mask_of(signs);
   }
 }
 
@@ -70,7 +71,7 @@ std::size_t TsdfVolume::memory_bytes() const {
   std::size_t chunk_bytes = chunk_hash_.memory_bytes() + chunk_coords_.capacity() * sizeof(Eigen::Vector3i);
   for (const auto& c : chunk_blocks_) chunk_bytes += sizeof(c) + c.capacity() * sizeof(std::int32_t);
   return pool_.memory_bytes() + hash_.memory_bytes() + stamp_.capacity() * sizeof(std::uint32_t) +
-         surface_.capacity() + surface_box_.capacity() * sizeof(SurfaceBox) + chunk_bytes;
+         surface_.capacity() + crossing_.capacity() * sizeof(CrossingMask) + chunk_bytes;
 }
 
 void TsdfVolume::clear() {
@@ -78,7 +79,7 @@ void TsdfVolume::clear() {
   pool_.clear();
   stamp_.clear();
   surface_.clear();
-  surface_box_.clear();
+  crossing_.clear();
   chunk_hash_.clear();
   chunk_blocks_.clear();
   chunk_coords_.clear();

@@ -42,7 +42,7 @@ struct VoxelSample {
 class TsdfVolume {
  public:
   /// Bytes of one block: 512 voxels x 8 bytes. Per block the table (load <= 1/2), coordinates, flags,
-  /// surface box and chunk index add ~50-80 bytes more (memory_bytes() counts them).
+  /// crossing mask (64 bytes) and chunk index add ~110-140 bytes more (memory_bytes() counts them).
   static constexpr std::size_t kBytesPerBlock = sizeof(VoxelBlock);
 
   /// Throws InputError when the config is invalid.
@@ -100,9 +100,10 @@ class TsdfVolume {
   /// Whether block i may hold a zero crossing (an observed voxel with tsdf <= 0); kept up to date by
   /// integrate and fuse_into, used to bound ray-casting.
   bool has_surface(std::int32_t i) const { return surface_[static_cast<std::size_t>(i)] != 0; }
-  /// Where in block i a zero crossing may be (see SurfaceBox).
-  const SurfaceBox& surface_box(std::int32_t i) const { return surface_box_[static_cast<std::size_t>(i)]; }
-  /// Recomputes has_surface for the given blocks (after modifying them). Thread-safe for distinct blocks.
+  /// The voxels of block i within one voxel of which a zero crossing may be (see CrossingMask).
+  const CrossingMask& crossing_mask(std::int32_t i) const { return crossing_[static_cast<std::size_t>(i)]; }
+  /// Recomputes has_surface and the crossing masks for the given blocks (after modifying them). Thread-safe
+  /// for distinct blocks.
   void update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin, std::size_t end);
 
  private:
@@ -111,9 +112,9 @@ class TsdfVolume {
   TsdfConfig config_;
   BlockHash hash_;
   BlockPool pool_;
-  std::vector<std::uint8_t> surface_;  ///< per block: has_surface
-  std::vector<SurfaceBox> surface_box_;
-  std::vector<std::uint32_t> stamp_;  ///< per block: the last allocate() call that returned it
+  std::vector<std::uint8_t> surface_;   ///< per block: has_surface
+  std::vector<CrossingMask> crossing_;  ///< per block
+  std::vector<std::uint32_t> stamp_;    ///< per block: the last allocate() call that returned it
   std::uint32_t epoch_ = 0;
   BlockHash chunk_hash_;
   std::vector<std::vector<std::int32_t>> chunk_blocks_;
