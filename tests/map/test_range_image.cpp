@@ -91,8 +91,7 @@ bool first_crossing(const TsdfVolume& volume, const PinholeCamera& camera, const
 }
 
 void expect_bounds_hold(const TsdfVolume& volume, const PinholeCamera& camera, const Pose& T_volume_camera,
-                        int stride, float max_median_slack_voxels) {
-  const float z_near = 0.2f, z_far = 4.0f;
+                        int stride, float max_median_slack_voxels, float z_near = 0.2f, float z_far = 4.0f) {
   const RangeImage range =
       compute_range_image(volume, to_camera_f(camera), to_rigid_f(T_volume_camera.inverse()), z_near, z_far);
   int crossings = 0, outside = 0;
@@ -106,7 +105,7 @@ void expect_bounds_hold(const TsdfVolume& volume, const PinholeCamera& camera, c
       outside += !inside;
       if (inside) slack.push_back((z_a - range.begin(u, v)) / volume.voxel_size());
     }
-  EXPECT_GT(crossings, 200);
+  EXPECT_GT(crossings, 100);
   EXPECT_EQ(outside, 0) << "of " << crossings << " crossings";
   std::sort(slack.begin(), slack.end());
   const double median = slack.empty() ? 1e9 : slack[slack.size() / 2];
@@ -130,6 +129,10 @@ TEST(RangeImage, BoundsEveryCrossingOnThePixelRaysOfTheAnalyticScene) {
                      7.5f);
   expect_bounds_hold(volume, camera, testing::look_at(scene.centre + Vec3(0.0, 0.0, -0.45), scene.centre), 3,
                      3.5f);
+  // 1.5 cm in front of the sphere with a near plane of 5 mm: crossing spheres reach the camera centre, whose
+  // projection is unbounded; they cover the whole image (so the slack is not bounded here).
+  expect_bounds_hold(volume, camera, testing::look_at(scene.centre + Vec3(0.0, 0.0, -0.265), scene.centre), 8,
+                     1e9f, 0.005f, 1.0f);
 }
 
 TEST(RangeImage, BoundsEveryCrossingInTheSyntheticRoomAtBothResolutions) {

@@ -96,7 +96,8 @@ void widen(RangeImage& r, float u0, float v0, float u1, float v1, float z0, floa
 /// the cube c +- 1.5 voxels, inside the sphere of radius r = 1.5 sqrt(3) voxels around c. A point p = c + e
 /// of that sphere with p_z >= z_lo > 0 projects within
 ///   |u(p) - u(c)| = f |c_z e_x - c_x e_z| / (c_z p_z) <= f r (c_z + |c_x|) / (c_z z_lo)
-/// of c's pixel (and likewise in v), at a z-depth in [c_z - r, c_z + r].
+/// of c's pixel (and likewise in v), at a z-depth in [c_z - r, c_z + r]. A sphere within 2 r of the camera
+/// (only with min_depth < 2 r) covers the whole image.
 void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF& cam, float r, float z_near,
                  float z_far, RangeImage& out) {
   constexpr int n = kBlockSize;
@@ -110,6 +111,10 @@ void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF&
       for (unsigned m = pairs; m; m &= m - 1) {
         const Float3 c = start + float(__builtin_ctz(m)) * axes.dx;
         if (c.z + r < z_near || c.z - r > z_far) continue;
+        if (c.z < 2.0f * r) {  // the sphere nearly reaches the camera centre: it may project anywhere
+          widen(out, 0.0f, 0.0f, 1e6f, 1e6f, z_near, c.z + r);
+          continue;
+        }
         const float z_lo = std::max(c.z - r, z_near);
         const float inv_z = 1.0f / c.z, k = r * inv_z / z_lo;
         const float u = cam.fx * c.x * inv_z + cam.cx, v = cam.fy * c.y * inv_z + cam.cy;
@@ -124,7 +129,7 @@ void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF&
 RangeImage compute_range_image(const TsdfVolume& volume, const CameraF& cam, const RigidF& T, float z_near,
                                float z_far) {
   const float s = volume.voxel_size(), r = 1.5f * std::sqrt(3.0f) * s;
-  assert(z_near > r && "the splat bound needs crossing spheres in front of the camera centre");
+  assert(z_near > 0.0f);
   // A chunk's or block's crossing voxels lie inside it, their spheres within 2 voxels (> sqrt(3)) of it.
   const float chunk_extent = (kBlockSize * kBlockSize + 4) * s, block_extent = (kBlockSize + 3) * s;
   tbb::enumerable_thread_specific<RangeImage> partial([&] { return empty_range(cam); });

@@ -22,7 +22,7 @@ struct RangeImage {
 
 /// Bounds for `camera` at T_camera_volume from the crossing voxels of the blocks in view between z_near
 /// and z_far (m): every + to - crossing at a z-depth in [z_near, z_far] on the ray of a pixel centre lies
-/// within its tile's [z_min, z_max]. Requires z_near > sqrt(3) voxels.
+/// within its tile's [z_min, z_max]. Requires z_near > 0.
 RangeImage compute_range_image(const TsdfVolume& volume, const CameraF& camera, const RigidF& T_camera_volume,
                                float z_near, float z_far);
 
