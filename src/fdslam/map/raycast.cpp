@@ -65,7 +65,6 @@ void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& T_volume_camer
   const RangeImage range =
       compute_range_image(*this, rp.camera, to_rigid_f(T_volume_camera.inverse()), z_near, z_far);
   const VolumeView vol = view();
-  const float margin = 1.5f * voxel_size();
   tbb::parallel_for(tbb::blocked_range<int>(0, camera.height, 2), [&](const tbb::blocked_range<int>& rows) {
     BlockCache cache;
     for (int v = rows.begin(); v < rows.end(); ++v) {
@@ -73,8 +72,10 @@ void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& T_volume_camer
       auto* normals = out.normals.ptr<cv::Vec3f>(v);
       auto* intensity = out.intensity.ptr<float>(v);
       for (int u = 0; u < camera.width; ++u) {
-        // Start a little ahead of the first possible crossing cell (the kernel also looks one voxel back).
-        const float z0 = std::max(z_near, range.begin(u, v) - margin), z1 = std::min(z_far, range.end(u, v));
+        // The tile's bounds hold every crossing on this ray (range_image.hpp), so the march starts at the
+        // bound: a nearest voxel that is already negative there is confirmed on trilinear samples, looking
+        // back one voxel and more (raycast_kernels.hpp).
+        const float z0 = std::max(z_near, range.begin(u, v)), z1 = std::min(z_far, range.end(u, v));
         float z = 0.0f;
         TrilinearSample s;
         if (z0 <= z1 && raycast_ray(vol, rp, float(u), float(v), z0, z1, cache, z, s))
