@@ -122,15 +122,15 @@ TEST(RangeImage, BoundsEveryCrossingOnThePixelRaysOfTheAnalyticScene) {
     volume.integrate(f.depth, f.colour, camera, T);
   }
   // A view between the integrated ones, one from a side (grazing plane), one close to the sphere.
-  // Median slacks measured: 3.0, 5.1, 2.1 voxels (the old per-block boxes: ~20 on RedKitchen).
+  // Median slacks measured: 1.7, 3.6, 1.0 voxels (the old per-block boxes: ~20 on RedKitchen).
   expect_bounds_hold(volume, camera, testing::look_at(scene.centre + Vec3(0.15, 0.05, -0.9), scene.centre), 3,
-                     4.5f);
+                     2.5f);
   expect_bounds_hold(volume, camera, testing::look_at(scene.centre + Vec3(0.8, 0.0, -0.5), scene.centre), 3,
-                     7.5f);
+                     5.5f);
   expect_bounds_hold(volume, camera, testing::look_at(scene.centre + Vec3(0.0, 0.0, -0.45), scene.centre), 3,
-                     3.5f);
-  // 1.5 cm in front of the sphere with a near plane of 5 mm: crossing spheres reach the camera centre, whose
-  // projection is unbounded; they cover the whole image (so the slack is not bounded here).
+                     1.5f);
+  // 1.5 cm in front of the sphere with a near plane of 5 mm: the groups' boxes reach in front of the near
+  // plane and project wide (the slack is not bounded here).
   expect_bounds_hold(volume, camera, testing::look_at(scene.centre + Vec3(0.0, 0.0, -0.265), scene.centre), 8,
                      1e9f, 0.005f, 1.0f);
 }
@@ -144,9 +144,9 @@ TEST(RangeImage, BoundsEveryCrossingInTheSyntheticRoomAtBothResolutions) {
   TsdfVolume volume;
   for (int i = 0; i < 8; ++i)
     volume.integrate(sim::render_frame(scene, camera, poses[i], false, 1), camera, poses[i]);
-  // Median slacks measured: 7.4 and 6.5 voxels.
-  expect_bounds_hold(volume, camera, poses[4], 9, 10.0f);             // 640x480: tiles of 4 px
-  expect_bounds_hold(volume, camera.scaled(0.5), poses[9], 5, 9.0f);  // 320x240, tiles of 2 px, a new pose
+  // Median slacks measured: 5.3 and 5.8 voxels.
+  expect_bounds_hold(volume, camera, poses[4], 9, 8.0f);              // 640x480: tiles of 4 px
+  expect_bounds_hold(volume, camera.scaled(0.5), poses[9], 5, 8.5f);  // 320x240, tiles of 2 px, a new pose
 }
 
 }  // namespace

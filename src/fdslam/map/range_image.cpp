@@ -93,14 +93,20 @@ void widen(RangeImage& r, float u0, float v0, float u1, float v1, float z0, floa
 
 /// Splats the crossing voxels of one block (see CrossingMask) in groups of 2x2x2: a crossing that a voxel n
 /// stands for lies in the cube n +- 1 voxel, so one near a marked voxel of the group with centre c lies in
-/// the cube c +- 1.5 voxels, inside the sphere of radius r = 1.5 sqrt(3) voxels around c. A point p = c + e
-/// of that sphere with p_z >= z_lo > 0 projects within
-///   |u(p) - u(c)| = f |c_z e_x - c_x e_z| / (c_z p_z) <= f r (c_z + |c_x|) / (c_z z_lo)
-/// of c's pixel (and likewise in v), at a z-depth in [c_z - r, c_z + r]. A sphere within 2 r of the camera
-/// (only with min_depth < 2 r) covers the whole image.
-void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF& cam, float r, float z_near,
-                 float z_far, RangeImage& out) {
+/// the cube c +- 1.5 voxels. In the camera frame that cube lies inside the box c +- h, h_i = 1.5 voxels *
+/// sum_j |R_ij| (`half`, the same for every group). Its part with p_z >= z_lo = max(c_z - h_z, z_near) > 0
+/// projects within u in f [min (c_x - h_x) / p_z, max (c_x + h_x) / p_z] + c_u over p_z in
+/// [z_lo, c_z + h_z] (and likewise in v), at a z-depth in [c_z - h_z, c_z + h_z].
+void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF& cam, Float3 half,
+                 float z_near, float z_far, RangeImage& out) {
   constexpr int n = kBlockSize;
+  // Extremes of x / z over x in [x0, x1], z in [z0, z1] (0 < z0 <= z1).
+  const auto lowest = [](float x0, float inv_z0, float inv_z1) {
+    return x0 * (x0 >= 0.0f ? inv_z1 : inv_z0);
+  };
+  const auto highest = [](float x1, float inv_z0, float inv_z1) {
+    return x1 * (x1 >= 0.0f ? inv_z0 : inv_z1);
+  };
   for (int gz = 0; gz < n; gz += 2)
     for (int gy = 0; gy < n; gy += 2) {
       const int row = gy + n * gz;
@@ -110,16 +116,14 @@ void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF&
       const Float3 start = axes.row(gy, gz) + 0.5f * (axes.dx + axes.dy + axes.dz);
       for (unsigned m = pairs; m; m &= m - 1) {
         const Float3 c = start + float(__builtin_ctz(m)) * axes.dx;
-        if (c.z + r < z_near || c.z - r > z_far) continue;
-        if (c.z < 2.0f * r) {  // the sphere nearly reaches the camera centre: it may project anywhere
-          widen(out, 0.0f, 0.0f, 1e6f, 1e6f, z_near, c.z + r);
-          continue;
-        }
-        const float z_lo = std::max(c.z - r, z_near);
-        const float inv_z = 1.0f / c.z, k = r * inv_z / z_lo;
-        const float u = cam.fx * c.x * inv_z + cam.cx, v = cam.fy * c.y * inv_z + cam.cy;
-        const float du = cam.fx * k * (c.z + std::fabs(c.x)), dv = cam.fy * k * (c.z + std::fabs(c.y));
-        widen(out, u - du, v - dv, u + du, v + dv, c.z - r, c.z + r);
+        const float z0 = c.z - half.z, z1 = c.z + half.z;
+        if (z1 < z_near || z0 > z_far) continue;
+        const float inv_lo = 1.0f / std::max(z0, z_near), inv_hi = 1.0f / z1;
+        const float u0 = cam.fx * lowest(c.x - half.x, inv_lo, inv_hi) + cam.cx;
+        const float u1 = cam.fx * highest(c.x + half.x, inv_lo, inv_hi) + cam.cx;
+        const float v0 = cam.fy * lowest(c.y - half.y, inv_lo, inv_hi) + cam.cy;
+        const float v1 = cam.fy * highest(c.y + half.y, inv_lo, inv_hi) + cam.cy;
+        widen(out, u0, v0, u1, v1, z0, z1);
       }
     }
 }
@@ -128,9 +132,14 @@ void splat_block(const BlockAxes& axes, const CrossingMask& mask, const CameraF&
 
 RangeImage compute_range_image(const TsdfVolume& volume, const CameraF& cam, const RigidF& T, float z_near,
                                float z_far) {
-  const float s = volume.voxel_size(), r = 1.5f * std::sqrt(3.0f) * s;
+  const float s = volume.voxel_size();
   assert(z_near > 0.0f);
-  // A chunk's or block's crossing voxels lie inside it, their spheres within 2 voxels (> sqrt(3)) of it.
+  // Half extents, in the camera frame, of a group's cube of +-1.5 voxels (see splat_block).
+  const auto extent = [&](int i) {
+    return 1.5f * s * (std::fabs(T.r[3 * i]) + std::fabs(T.r[3 * i + 1]) + std::fabs(T.r[3 * i + 2]));
+  };
+  const Float3 half{extent(0), extent(1), extent(2)};
+  // A chunk's or block's crossing voxels lie inside it, their groups' cubes within 2 voxels of it.
   const float chunk_extent = (kBlockSize * kBlockSize + 4) * s, block_extent = (kBlockSize + 3) * s;
   tbb::enumerable_thread_specific<RangeImage> partial([&] { return empty_range(cam); });
   const auto& chunks = volume.chunks();
@@ -148,7 +157,7 @@ RangeImage compute_range_image(const TsdfVolume& volume, const CameraF& cam, con
         const Float3 block_lo{(g.x() - 2) * s, (g.y() - 2) * s, (g.z() - 2) * s};
         const Float3 block_size{block_extent, block_extent, block_extent};
         if (outside(project_box(cam, T, block_lo, block_size, z_near), cam, z_far)) continue;
-        splat_block(block_axes(coord.x(), coord.y(), coord.z(), s, T), volume.crossing_mask(b), cam, r,
+        splat_block(block_axes(coord.x(), coord.y(), coord.z(), s, T), volume.crossing_mask(b), cam, half,
                     z_near, z_far, image);
       }
     }
