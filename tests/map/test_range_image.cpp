@@ -9,9 +9,8 @@
 #include "fdslam/map/range_image.hpp"
 #include "fdslam/map/sample_kernels.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
-#include "fdslam/sim/render.hpp"
-#include "fdslam/sim/trajectory.hpp"
 #include "map_test_util.hpp"
+#include "room_test_util.hpp"
 
 namespace fdslam::map {
 namespace {
@@ -136,17 +135,13 @@ TEST(RangeImage, BoundsEveryCrossingOnThePixelRaysOfTheAnalyticScene) {
 }
 
 TEST(RangeImage, BoundsEveryCrossingInTheSyntheticRoomAtBothResolutions) {
-  const sim::Scene scene = sim::make_default_scene(1);
+  const testing::SyntheticRoom room;
   const PinholeCamera camera = PinholeCamera{};
-  sim::SynthConfig config;
-  config.frames = 40;
-  const auto poses = sim::trajectory(config);
-  TsdfVolume volume;
-  for (int i = 0; i < 8; ++i)
-    volume.integrate(sim::render_frame(scene, camera, poses[i], false, 1), camera, poses[i]);
+  const TsdfVolume volume = room.fuse(camera, 8);
   // Median slacks measured: 5.3 and 5.8 voxels.
-  expect_bounds_hold(volume, camera, poses[4], 9, 8.0f);              // 640x480: tiles of 4 px
-  expect_bounds_hold(volume, camera.scaled(0.5), poses[9], 5, 8.5f);  // 320x240, tiles of 2 px, a new pose
+  expect_bounds_hold(volume, camera, room.poses[4], 9, 8.0f);  // 640x480: tiles of 4 px
+  expect_bounds_hold(volume, camera.scaled(0.5), room.poses[9], 5,
+                     8.5f);  // 320x240, tiles of 2 px, a new pose
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/sim/render.hpp"
-#include "fdslam/sim/trajectory.hpp"
 #include "map_test_util.hpp"
+#include "room_test_util.hpp"
 
 namespace fdslam::map {
 namespace {
@@ -135,16 +135,11 @@ TEST(Raycast, EmptyVolumeGivesNoSurface) {
 }
 
 TEST(Raycast, SyntheticRoomDepthMatchesTheRenderer) {
-  const sim::Scene scene = sim::make_default_scene(1);
+  const testing::SyntheticRoom room;
   const PinholeCamera camera = PinholeCamera{}.scaled(0.5);
-  sim::SynthConfig config;
-  config.frames = 40;
-  const auto poses = sim::trajectory(config);
-  TsdfVolume volume;
-  for (int i = 0; i < 6; ++i)
-    volume.integrate(sim::render_frame(scene, camera, poses[i], false, 1), camera, poses[i]);
-  const Pose& T = poses[3];
-  const RgbdFrame truth = sim::render_frame(scene, camera.scaled(0.5), T, false, 1);
+  const TsdfVolume volume = room.fuse(camera, 6);
+  const Pose& T = room.poses[3];
+  const RgbdFrame truth = sim::render_frame(room.scene, camera.scaled(0.5), T, false, 1);
   const SurfaceImage image = volume.raycast(camera.scaled(0.5), T);
   std::vector<double> errors;
   int expected = 0;
