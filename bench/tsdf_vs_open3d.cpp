@@ -4,6 +4,7 @@
 //   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES]     (default: ../shared/data/7scenes_redkitchen, 200)
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,9 @@ std::vector<Frame> load(const fdslam::io::Dataset& dataset, std::size_t count, i
 }
 
 /// Per frame: integrate, ray-cast, and (when given) a second ray-cast variant from the same pose.
-template <class Integrate, class Raycast, class RaycastAlt>
-Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast raycast, RaycastAlt raycast_alt) {
+template <class Integrate, class Raycast>
+Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast raycast,
+            const std::function<void(const Frame&)>& raycast_alt = {}) {
   Timings t;
   for (const auto& f : frames) {
     Stopwatch clock;
@@ -62,8 +64,10 @@ Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast rayca
     clock.reset();
     raycast(f);
     t.raycast.push_back(clock.elapsed_ms());
+    if (!raycast_alt) continue;
     clock.reset();
-    if (raycast_alt(f)) t.raycast_alt.push_back(clock.elapsed_ms());
+    raycast_alt(f);
+    t.raycast_alt.push_back(clock.elapsed_ms());
   }
   return t;
 }
@@ -75,17 +79,14 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
   fdslam::map::TsdfVolume ours(config);
   const Timings a = run(
       frames, [&](const Frame& f) { ours.integrate(f.depth_m, f.rgb, camera, f.T_world_camera); },
-      [&](const Frame& f) { ours.raycast(camera, f.T_world_camera); }, [](const Frame&) { return false; });
+      [&](const Frame& f) { ours.raycast(camera, f.T_world_camera); });
   fdslam::bench::Open3dTsdf theirs(config.voxel_size, config.truncation / config.voxel_size,
                                    config.max_depth);
   using Outputs = fdslam::bench::Open3dTsdf::Outputs;
   const Timings b = run(
       frames, [&](const Frame& f) { theirs.integrate(f.depth_mm, f.rgb, camera, f.T_world_camera); },
       [&](const Frame& f) { theirs.raycast(camera, f.T_world_camera, Outputs::VertexNormalColour); },
-      [&](const Frame& f) {
-        theirs.raycast(camera, f.T_world_camera, Outputs::DepthColour);
-        return true;
-      });
+      [&](const Frame& f) { theirs.raycast(camera, f.T_world_camera, Outputs::DepthColour); });
   using fdslam::eval::median;
   const double ai = median(a.integrate), ar = median(a.raycast), bi = median(b.integrate),
                br = median(b.raycast), br_depth = median(b.raycast_alt);
