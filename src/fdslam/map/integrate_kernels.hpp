@@ -32,9 +32,6 @@ struct IntegrateParams {
   float max_weight = 64.0f * kWeightScale;  ///< W_max in stored (fixed-point) units
 };
 
-/// Running weighted average (Curless & Levoy 1996, Eq. 2-3; Newcombe et al. 2011, Eq. 11-12) with w = 1:
-///   F_k = (W_{k-1} F_{k-1} + w f_k) / (W_{k-1} + w),  W_k = min(W_{k-1} + w, W_max),
-/// and the colour averaged with the same weights.
 /// The colour part of fuse_voxel: rgb averaged in with weight `weight` against w_old, inv = 1 / (w_old +
 /// weight).
 inline void fuse_colour(Voxel& v, Float3 rgb, float w_old, float weight, float inv) {
@@ -43,6 +40,9 @@ inline void fuse_colour(Voxel& v, Float3 rgb, float w_old, float weight, float i
   v.b = to_u8((w_old * v.b + weight * rgb.z) * inv);
 }
 
+/// Running weighted average (Curless & Levoy 1996, Eq. 2-3; Newcombe et al. 2011, Eq. 11-12) with w = 1:
+///   F_k = (W_{k-1} F_{k-1} + w f_k) / (W_{k-1} + w),  W_k = min(W_{k-1} + w, W_max),
+/// and the colour averaged with the same weights.
 inline void fuse_voxel(Voxel& v, float tsdf, float weight, Float3 rgb, bool has_colour, float max_weight) {
   const float w_old = static_cast<float>(v.weight);
   const float inv = 1.0f / (w_old + weight);
