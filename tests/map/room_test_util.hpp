@@ -17,12 +17,14 @@ struct SyntheticRoom {
     return sim::trajectory(config);
   }();
 
-  /// The first `frames` noise-free frames seen by `camera`, fused at their true poses.
-  TsdfVolume fuse(const PinholeCamera& camera, int frames) const {
-    TsdfVolume volume;
+  /// The first `frames` frames seen by `camera` (noise-free unless `noise`), fused at their true poses.
+  TsdfVolume fuse(const PinholeCamera& camera, int frames, const TsdfConfig& config = {},
+                  bool noise = false) const {
+    TsdfVolume volume(config);
     for (int i = 0; i < frames; ++i)
-      volume.integrate(sim::render_frame(scene, camera, poses[static_cast<std::size_t>(i)], false, 1), camera,
-                       poses[static_cast<std::size_t>(i)]);
+      volume.integrate(sim::render_frame(scene, camera, poses[static_cast<std::size_t>(i)], noise,
+                                         static_cast<std::uint64_t>(i + 1)),
+                       camera, poses[static_cast<std::size_t>(i)]);
     return volume;
   }
 };

@@ -9,6 +9,7 @@
 #include "fdslam/core/se3.hpp"
 #include "fdslam/map/range_image.hpp"
 #include "fdslam/map/raycast_kernels.hpp"
+#include "fdslam/map/raycast_simd.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 
 namespace fdslam::map {
@@ -42,6 +43,47 @@ void write_hit(const RaycastParams& rp, Float3 k, float z, const TrilinearSample
   intensity = (0.299f * s.colour.x + 0.587f * s.colour.y + 0.114f * s.colour.z) / 255.0f;
 }
 
+/// The output pointers of one image row.
+struct RowOutput {
+  cv::Vec3f* points;
+  cv::Vec3f* normals;
+  float* intensity;
+  void miss(int u) const {
+    points[u] = normals[u] = cv::Vec3f(kNaN, kNaN, kNaN);
+    intensity[u] = kNaN;
+  }
+};
+
+/// raycast_ray from state s, writing pixel (u, v) on a hit; false on a miss (nothing written).
+bool march(const VolumeView& vol, const RaycastParams& rp, const Ray& ray, MarchState s, float z_end,
+           BlockCache& cache, int u, int v, const RowOutput& row) {
+  float z = 0.0f;
+  TrilinearSample hit;
+  if (!raycast_ray(vol, rp, ray, s, z_end, cache, z, hit)) return false;
+  write_hit(rp, rp.camera.ray(float(u), float(v)), z, hit, row.points[u], row.normals[u], row.intensity[u]);
+  return true;
+}
+
+/// Pixels u .. u + 7 of row v: the packet march to each ray's first negative voxel, then raycast_ray from
+/// there (raycast_simd.hpp; the same image as the scalar loop).
+void raycast_packet(const VolumeView& vol, const RaycastParams& rp, const RangeImage& range, float z_near,
+                    float z_far, int u, int v, BlockCache& cache, const RowOutput& row) {
+  Ray rays[kPacketLanes];
+  MarchState states[kPacketLanes];
+  float z_end[kPacketLanes];
+  for (int i = 0; i < kPacketLanes; ++i) {
+    // A lane with z0 > z1 has nothing to march: the packet loop never moves it.
+    const float z0 = std::max(z_near, range.begin(u + i, v));
+    z_end[i] = std::min(z_far, range.end(u + i, v));
+    rays[i] = ray_of(rp, float(u + i), float(v));
+    states[i] = march_start(rays[i], z0);
+  }
+  bool resume[kPacketLanes];
+  march_packet_avx2(vol, rp, rays, z_end, cache, states, resume);
+  for (int i = 0; i < kPacketLanes; ++i)
+    if (!resume[i] || !march(vol, rp, rays[i], states[i], z_end[i], cache, u + i, v, row)) row.miss(u + i);
+}
+
 }  // namespace
 
 SurfaceImage TsdfVolume::raycast(const PinholeCamera& camera, const Pose& T_volume_camera) const {
@@ -65,25 +107,23 @@ void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& T_volume_camer
   const RangeImage range =
       compute_range_image(*this, rp.camera, to_rigid_f(T_volume_camera.inverse()), z_near, z_far);
   const VolumeView vol = view();
+  const bool packets = uses_avx2();
   tbb::parallel_for(tbb::blocked_range<int>(0, camera.height, 2), [&](const tbb::blocked_range<int>& rows) {
     BlockCache cache;
     for (int v = rows.begin(); v < rows.end(); ++v) {
-      auto* points = out.points.ptr<cv::Vec3f>(v);
-      auto* normals = out.normals.ptr<cv::Vec3f>(v);
-      auto* intensity = out.intensity.ptr<float>(v);
-      for (int u = 0; u < camera.width; ++u) {
+      RowOutput row{out.points.ptr<cv::Vec3f>(v), out.normals.ptr<cv::Vec3f>(v), out.intensity.ptr<float>(v)};
+      int u = 0;
+      if (packets)
+        for (; u + kPacketLanes <= camera.width; u += kPacketLanes)
+          raycast_packet(vol, rp, range, z_near, z_far, u, v, cache, row);
+      for (; u < camera.width; ++u) {
         // The tile's bounds hold every crossing on this ray (range_image.hpp), so the march starts at the
         // bound: a nearest voxel that is already negative there is confirmed on trilinear samples, looking
         // back one voxel and more (raycast_kernels.hpp).
         const float z0 = std::max(z_near, range.begin(u, v)), z1 = std::min(z_far, range.end(u, v));
-        float z = 0.0f;
-        TrilinearSample s;
-        if (z0 <= z1 && raycast_ray(vol, rp, float(u), float(v), z0, z1, cache, z, s))
-          write_hit(rp, rp.camera.ray(float(u), float(v)), z, s, points[u], normals[u], intensity[u]);
-        else {
-          points[u] = normals[u] = cv::Vec3f(kNaN, kNaN, kNaN);
-          intensity[u] = kNaN;
-        }
+        const Ray ray = ray_of(rp, float(u), float(v));
+        const bool hit = z0 <= z1 && march(vol, rp, ray, march_start(ray, z0), z1, cache, u, v, row);
+        if (!hit) row.miss(u);
       }
     }
   });

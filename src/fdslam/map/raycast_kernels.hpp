@@ -76,35 +76,64 @@ inline Bracket bracket_crossing(const VolumeView& vol, Float3 o, Float3 d, float
   return Bracket::Hit;
 }
 
-/// Marches the ray of pixel (u, v) from z_begin to z_end (m, z-depth) and finds the first + to - zero
-/// crossing of the TSDF. Unallocated blocks are skipped to their exit and blocks without a zero crossing to
-/// their last voxel layer; the march reads the nearest voxel and steps step_factor * tsdf * mu (>= 1 voxel)
-/// in observed space, mu / 2 in unobserved space; a sign change is then confirmed and refined on trilinear
-/// samples. On a hit returns true with z_hit and the gradient and colour there (sample_surface: central
-/// differences (+-1 voxel) of the trilinear TSDF where the voxels they read are observed).
-inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, float u, float v, float z_begin,
+/// The ray of pixel (u, v) in voxel units: q(z) = o + z d, z the camera z-depth (m).
+struct Ray {
+  Float3 o;           ///< camera centre
+  Float3 o_nearest;   ///< o + 0.5: floor(o_nearest + z d) is the nearest voxel of q(z)
+  Float3 d;           ///< R K^-1 (u, v, 1) / voxel_size
+  float z_per_voxel;  ///< z advance per voxel of distance along the ray
+  float eps;          ///< 1e-3 voxel in z: past a box's exit plane
+};
+
+inline Ray ray_of(const RaycastParams& rp, float u, float v) {
+  Ray r;
+  r.o = rp.inv_voxel_size * Float3{rp.T_volume_camera.t[0], rp.T_volume_camera.t[1], rp.T_volume_camera.t[2]};
+  r.d = rp.inv_voxel_size * rp.T_volume_camera.rotate(rp.camera.ray(u, v));
+  r.z_per_voxel = 1.0f / std::sqrt(dot(r.d, r.d));
+  r.eps = 1e-3f * r.z_per_voxel;
+  r.o_nearest = r.o + Float3{0.5f, 0.5f, 0.5f};
+  return r;
+}
+
+/// Where a march stands: the z it visits next, the z it visited last and whether that voxel was positive.
+/// Every variable the march loop changes is here, so a march can stop and resume (raycast_simd.hpp marches
+/// eight rays at once up to their first negative voxel and resumes them here).
+struct MarchState {
+  float z = 0.0f;
+  float z_prev = 0.0f;
+  bool prev_positive = true;
+};
+
+/// The state at z_begin: before it there is no crossing cell, so nothing negative either.
+inline MarchState march_start(const Ray& r, float z_begin) {
+  return {z_begin, z_begin - r.z_per_voxel, true};
+}
+
+/// Marches the ray from state s to z_end (m, z-depth) and finds the first + to - zero crossing of the TSDF.
+/// Unallocated blocks are skipped to their exit and blocks without a zero crossing to their last voxel layer;
+/// the march reads the nearest voxel and steps step_factor * tsdf * mu (>= 1 voxel) in observed space, mu / 2
+/// in unobserved space; a sign change is then confirmed and refined on trilinear samples. On a hit returns
+/// true with z_hit and the gradient and colour there (sample_surface: central differences (+-1 voxel) of the
+/// trilinear TSDF where the voxels they read are observed).
+inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ray& r, MarchState s,
                         float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
-  const Float3 o =
-      rp.inv_voxel_size * Float3{rp.T_volume_camera.t[0], rp.T_volume_camera.t[1], rp.T_volume_camera.t[2]};
-  const Float3 d = rp.inv_voxel_size * rp.T_volume_camera.rotate(rp.camera.ray(u, v));
-  const float z_per_voxel = 1.0f / std::sqrt(dot(d, d));  // z advance per voxel of distance along the ray
-  const float eps = 1e-3f * z_per_voxel;
-  float z = z_begin, z_prev = z_begin - z_per_voxel;
-  bool prev_positive = true;  // before z_begin there is no crossing cell, so nothing negative either
-  const Float3 o_nearest = o + Float3{0.5f, 0.5f, 0.5f};  // q + 0.5: floor gives the nearest voxel
+  const Float3 o = r.o, d = r.d;
+  const float z_per_voxel = r.z_per_voxel, eps = r.eps;
+  float z = s.z, z_prev = s.z_prev;
+  bool prev_positive = s.prev_positive;
   while (z <= z_end) {
-    const Float3 q = o_nearest + z * d;
+    const Float3 q = r.o_nearest + z * d;
     const int gx = floor_int(q.x), gy = floor_int(q.y), gz = floor_int(q.z);
     const int bx = block_of(gx), by = block_of(gy), bz = block_of(gz);
     const VoxelBlock* block = find_block(vol, bx, by, bz, cache);
     if (!block) {  // every cell with this nearest voxel has an unallocated corner
-      z = std::max(z, box_exit_z(o_nearest, d, bx, by, bz, 0.0f, kBlockSize)) + eps;
+      z = std::max(z, box_exit_z(r.o_nearest, d, bx, by, bz, 0.0f, kBlockSize)) + eps;
       prev_positive = false;
       continue;
     }
     if (!vol.surface[cache.index] && in_block_interior(gx, gy, gz)) {  // no crossing cell here
       z_prev = z;
-      z = std::max(z, box_exit_z(o_nearest, d, bx, by, bz, 1.0f, kBlockMask)) + eps;
+      z = std::max(z, box_exit_z(r.o_nearest, d, bx, by, bz, 1.0f, kBlockMask)) + eps;
       prev_positive = true;
       continue;
     }
@@ -135,6 +164,13 @@ inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, float u,
          z_per_voxel;
   }
   return false;
+}
+
+/// raycast_ray for pixel (u, v) from z_begin.
+inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, float u, float v, float z_begin,
+                        float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
+  const Ray r = ray_of(rp, u, v);
+  return raycast_ray(vol, rp, r, march_start(r, z_begin), z_end, cache, z_hit, hit);
 }
 
 }  // namespace fdslam::map

@@ -78,7 +78,7 @@ class TsdfVolume {
   /// Bytes held by blocks, table, coordinates and chunk index.
   std::size_t memory_bytes() const;
   const TsdfConfig& config() const { return config_; }
-  /// True when integration runs the AVX2 kernels: config().simd and a CPU that has AVX2.
+  /// True when integration and ray-casting run the AVX2 kernels: config().simd and a CPU that has AVX2.
   bool uses_avx2() const;
   float voxel_size() const { return static_cast<float>(config_.voxel_size); }
   float truncation() const { return static_cast<float>(config_.truncation); }

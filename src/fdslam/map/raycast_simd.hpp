@@ -1,0 +1,26 @@
+#pragma once
+// An AVX2 march of eight rays at once for x86-64 CPUs that have it, chosen at run time so the default build
+// stays portable. Each lane runs exactly the loop of raycast_ray (raycast_kernels.hpp), bit for bit (the
+// same IEEE operations in the same order, no FMA), through free, unobserved and unallocated space, up to the
+// first observed voxel with tsdf <= 0; there it stops with its MarchState, and raycast_ray resumes it from
+// that state (bracket, refinement, surface sample), so a ray-cast with the packet march writes the very
+// same image as one without. The scalar kernel stays the reference and the one other back-ends share.
+#include "fdslam/map/raycast_kernels.hpp"
+
+namespace fdslam::map {
+
+/// True when this CPU runs march_packet_avx2 (AVX2; checked once).
+bool avx2_raycast_available();
+
+inline constexpr int kPacketLanes = 8;
+
+/// Advances lane i from states[i] as raycast_ray's loop would, until it passes z_end[i] (resume[i] = false:
+/// no crossing on this ray) or it reaches an observed voxel with tsdf <= 0 (resume[i] = true, states[i] is
+/// where raycast_ray goes on). A lane may also stop early with resume[i] = true when few lanes are left
+/// marching: the scalar loop finishes it from its state. `cache` is the calling thread's. Precondition:
+/// avx2_raycast_available().
+void march_packet_avx2(const VolumeView& vol, const RaycastParams& rp, const Ray rays[kPacketLanes],
+                       const float z_end[kPacketLanes], BlockCache& cache, MarchState states[kPacketLanes],
+                       bool resume[kPacketLanes]);
+
+}  // namespace fdslam::map
