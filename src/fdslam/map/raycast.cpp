@@ -64,8 +64,10 @@ bool march(const VolumeView& vol, const RaycastParams& rp, const Ray& ray, March
   return true;
 }
 
-/// Pixels u .. u + 7 of row v: the packet march to each ray's first negative voxel, then raycast_ray from
-/// there (raycast_simd.hpp; the same image as the scalar loop).
+/// Pixels u .. u + 7 of row v (raycast_simd.hpp; the same image as the scalar loop): the packet march to each
+/// ray's first negative voxel, march_to_crossing from there (bracket, refinement), then the gradient and
+/// colour of all crossings as a packet (sample_surface's cell gradient for the lanes where the central
+/// differences cannot be read).
 void raycast_packet(const VolumeView& vol, const RaycastParams& rp, const RangeImage& range, float z_near,
                     float z_far, int u, int v, BlockCache& cache, const RowOutput& row) {
   Ray rays[kPacketLanes];
@@ -80,8 +82,28 @@ void raycast_packet(const VolumeView& vol, const RaycastParams& rp, const RangeI
   }
   bool resume[kPacketLanes];
   march_packet_avx2(vol, rp, rays, z_end, cache, states, resume);
+  float z_hit[kPacketLanes];
+  Float3 q[kPacketLanes];
+  int crossings = 0;  // bit i: lane i has a crossing at z_hit[i], q[i]
   for (int i = 0; i < kPacketLanes; ++i)
-    if (!resume[i] || !march(vol, rp, rays[i], states[i], z_end[i], cache, u + i, v, row)) row.miss(u + i);
+    if (resume[i] && march_to_crossing(vol, rp, rays[i], states[i], z_end[i], cache, z_hit[i])) {
+      crossings |= 1 << i;
+      q[i] = rays[i].o + z_hit[i] * rays[i].d;
+    }
+  Float3 gradient[kPacketLanes], colour[kPacketLanes];
+  bool sampled[kPacketLanes];
+  surface_packet_avx2(vol, q, crossings, cache, gradient, colour, sampled);
+  for (int i = 0; i < kPacketLanes; ++i) {
+    const int x = u + i;
+    TrilinearSample s;
+    s.gradient = gradient[i];
+    s.colour = colour[i];
+    if (((crossings >> i) & 1) && (sampled[i] || sample_surface(vol, q[i], cache, s)))
+      write_hit(rp, rp.camera.ray(float(x), float(v)), z_hit[i], s, row.points[x], row.normals[x],
+                row.intensity[x]);
+    else
+      row.miss(x);
+  }
 }
 
 }  // namespace

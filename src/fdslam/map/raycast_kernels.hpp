@@ -112,11 +112,10 @@ inline MarchState march_start(const Ray& r, float z_begin) {
 /// Marches the ray from state s to z_end (m, z-depth) and finds the first + to - zero crossing of the TSDF.
 /// Unallocated blocks are skipped to their exit and blocks without a zero crossing to their last voxel layer;
 /// the march reads the nearest voxel and steps step_factor * tsdf * mu (>= 1 voxel) in observed space, mu / 2
-/// in unobserved space; a sign change is then confirmed and refined on trilinear samples. On a hit returns
-/// true with z_hit and the gradient and colour there (sample_surface: central differences (+-1 voxel) of the
-/// trilinear TSDF where the voxels they read are observed).
-inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ray& r, MarchState s,
-                        float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
+/// in unobserved space; a sign change is then confirmed and refined on trilinear samples. Returns true with
+/// z_hit at the first crossing.
+inline bool march_to_crossing(const VolumeView& vol, const RaycastParams& rp, const Ray& r, MarchState s,
+                              float z_end, BlockCache& cache, float& z_hit) {
   const Float3 o = r.o, d = r.d;
   const float z_per_voxel = r.z_per_voxel, eps = r.eps;
   float z = s.z, z_prev = s.z_prev;
@@ -148,7 +147,7 @@ inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ra
       const float z_a = prev_positive ? z_prev : z - z_per_voxel;
       switch (bracket_crossing(vol, o, d, z_a, z, z_per_voxel, cache, z_hit)) {
         case Bracket::Hit:
-          return sample_surface(vol, o + z_hit * d, cache, hit);
+          return true;
         case Bracket::Positive:  // the nearest voxel is across the surface, the ray not yet: half a voxel on
           prev_positive = true;
           z_prev = z;
@@ -164,6 +163,14 @@ inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ra
          z_per_voxel;
   }
   return false;
+}
+
+/// march_to_crossing, then the gradient and colour at the crossing (sample_surface: central differences
+/// (+-1 voxel) of the trilinear TSDF where the voxels they read are observed); false on a miss.
+inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ray& r, MarchState s,
+                        float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
+  return march_to_crossing(vol, rp, r, s, z_end, cache, z_hit) &&
+         sample_surface(vol, r.o + z_hit * r.d, cache, hit);
 }
 
 /// raycast_ray for pixel (u, v) from z_begin.

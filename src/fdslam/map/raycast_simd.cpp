@@ -210,6 +210,182 @@ FDSLAM_AVX2 void march_packet_avx2(const VolumeView& vol, const RaycastParams& r
   }
 }
 
+namespace {
+
+/// The 4x4x4 neighbourhood of central_gradient_colour on eight lanes: per axis a and offset i (0..3) the
+/// voxel index part of voxel g_a + i and, per half of the lanes, whether it lies in the next block (64-bit
+/// masks); and the blocks each lane's neighbourhood spans.
+struct Neighbourhood {
+  __m256i part[3][4];
+  __m256i next[3][4][2];
+  alignas(32) long long block[8][kPacketLanes] = {};  // [x | 2 y | 4 z block offset][lane]
+};
+
+FDSLAM_AVX2 __m256i select(__m256i a, __m256i b, __m256i take_b) {
+  return _mm256_castpd_si256(
+      _mm256_blendv_pd(_mm256_castsi256_pd(a), _mm256_castsi256_pd(b), _mm256_castsi256_pd(take_b)));
+}
+
+/// Lanes 4 h .. 4 h + 3 of the blocks at offset o.
+__attribute__((target("avx2"), always_inline)) inline __m256i half_lanes(const Neighbourhood& n, int o,
+                                                                         int h) {
+  return _mm256_load_si256(reinterpret_cast<const __m256i*>(&n.block[o][4 * h]));
+}
+
+/// Voxel (x, y, z) of the neighbourhood (offsets 0..3) in the lanes of `mask`: tsdf | weight << 16 in `word`,
+/// r | g << 8 | b << 16 in `rgb`.
+__attribute__((target("avx2"), always_inline)) inline void gather_neighbour(const Neighbourhood& n, int x,
+                                                                            int y, int z, __m256i mask,
+                                                                            __m256i& word, __m256i& rgb) {
+  const __m256i index = _mm256_add_epi32(_mm256_add_epi32(n.part[0][x], n.part[1][y]), n.part[2][z]);
+  __m256i voxel[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m256i mx = n.next[0][x][h], my = n.next[1][y][h], mz = n.next[2][z][h];
+    const __m256i y0 = select(select(half_lanes(n, 0, h), half_lanes(n, 1, h), mx),
+                              select(half_lanes(n, 2, h), half_lanes(n, 3, h), mx), my);
+    const __m256i y1 = select(select(half_lanes(n, 4, h), half_lanes(n, 5, h), mx),
+                              select(half_lanes(n, 6, h), half_lanes(n, 7, h), mx), my);
+    const __m256i block = select(y0, y1, mz);
+    const __m128i i = h ? _mm256_extracti128_si256(index, 1) : _mm256_castsi256_si128(index);
+    const __m256i m =
+        _mm256_cvtepi32_epi64(h ? _mm256_extracti128_si256(mask, 1) : _mm256_castsi256_si128(mask));
+    const __m256i addr = _mm256_add_epi64(block, _mm256_slli_epi64(_mm256_cvtepi32_epi64(i), 3));
+    voxel[h] = _mm256_mask_i64gather_epi64(_mm256_setzero_si256(), static_cast<const long long*>(nullptr),
+                                           addr, m, 1);
+  }
+  // Each 64-bit voxel: low dword tsdf | weight, high dword rgb. Split them into eight-lane registers.
+  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  const __m256i lo = _mm256_permutevar8x32_epi32(voxel[0], split),
+                hi = _mm256_permutevar8x32_epi32(voxel[1], split);
+  word = _mm256_permute2x128_si256(lo, hi, 0x20);
+  rgb = _mm256_permute2x128_si256(lo, hi, 0x31);
+}
+
+FDSLAM_AVX2 __m256 raw_tsdf(__m256i word) {
+  return _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(word, 16), 16));
+}
+
+FDSLAM_AVX2 __m256i observed(__m256i word) {
+  return _mm256_xor_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(word, 16), _mm256_setzero_si256()),
+                          _mm256_set1_epi32(-1));
+}
+
+FDSLAM_AVX2 __m256 channel(__m256i rgb, int shift) {
+  return _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(rgb, shift), _mm256_set1_epi32(0xff)));
+}
+
+/// Sets up the size^3 neighbourhood (size <= 4) with minimum corner g in the lanes of `lanes` (bit mask)
+/// and looks up the blocks it spans (scalar look-ups, as central_gradient_colour makes them). Returns the
+/// lanes whose blocks are all allocated, as a lane mask.
+FDSLAM_AVX2 __m256i neighbourhood_of(const VolumeView& vol, const __m256i g[3], int size, int lanes,
+                                     BlockCache& cache, Neighbourhood& n) {
+  alignas(32) int origin[3][kPacketLanes], spans[3][kPacketLanes];
+  for (int a = 0; a < 3; ++a) {
+    const __m256i l = _mm256_and_si256(g[a], _mm256_set1_epi32(kBlockMask));
+    for (int i = 0; i < size; ++i) {
+      const __m256i li = _mm256_add_epi32(l, _mm256_set1_epi32(i));
+      const __m256i next = _mm256_cmpgt_epi32(li, _mm256_set1_epi32(kBlockMask));
+      n.next[a][i][0] = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(next));
+      n.next[a][i][1] = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(next, 1));
+      n.part[a][i] = _mm256_sllv_epi32(_mm256_and_si256(li, _mm256_set1_epi32(kBlockMask)),
+                                       _mm256_set1_epi32(kBlockShift * a));
+      if (i == size - 1) _mm256_store_si256(reinterpret_cast<__m256i*>(spans[a]), next);
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(origin[a]), g[a]);
+  }
+  alignas(32) int found[kPacketLanes] = {};
+  for (int i = 0; i < kPacketLanes; ++i) {
+    if (!((lanes >> i) & 1)) continue;
+    found[i] = -1;
+    for (int o = 0; o < 8 && found[i]; ++o) {
+      const int ox = o & 1, oy = (o >> 1) & 1, oz = (o >> 2) & 1;
+      if ((ox && !spans[0][i]) || (oy && !spans[1][i]) || (oz && !spans[2][i])) continue;
+      const VoxelBlock* block = find_block(vol, block_of(origin[0][i]) + ox, block_of(origin[1][i]) + oy,
+                                           block_of(origin[2][i]) + oz, cache);
+      if (!block) found[i] = 0;
+      n.block[o][i] = static_cast<long long>(reinterpret_cast<std::uintptr_t>(block));
+    }
+  }
+  return load_lanes(found);
+}
+
+/// trilinear_weights on eight lanes.
+FDSLAM_AVX2 void trilinear_lanes(const __m256 f[3], __m256 w[8]) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 wx[2] = {_mm256_sub_ps(one, f[0]), f[0]}, wy[2] = {_mm256_sub_ps(one, f[1]), f[1]},
+               wz[2] = {_mm256_sub_ps(one, f[2]), f[2]};
+  for (int c = 0; c < 8; ++c)
+    w[c] = _mm256_mul_ps(_mm256_mul_ps(wx[c & 1], wy[(c >> 1) & 1]), wz[(c >> 2) & 1]);
+}
+
+}  // namespace
+
+// central_gradient_colour on eight lanes, the same operations in the same order.
+FDSLAM_AVX2 void surface_packet_avx2(const VolumeView& vol, const Float3 q[kPacketLanes], int lanes,
+                                     BlockCache& cache, Float3 gradient[kPacketLanes],
+                                     Float3 colour[kPacketLanes], bool ok[kPacketLanes]) {
+  alignas(32) float qc[3][kPacketLanes] = {};
+  for (int i = 0; i < kPacketLanes; ++i)
+    if ((lanes >> i) & 1) {
+      qc[0][i] = q[i].x;
+      qc[1][i] = q[i].y;
+      qc[2][i] = q[i].z;
+    }
+  Neighbourhood n;
+  __m256i g[3];
+  __m256 f[3];
+  for (int a = 0; a < 3; ++a) {
+    const __m256 qa = _mm256_load_ps(qc[a]);
+    g[a] = _mm256_sub_epi32(floor_lanes(qa), _mm256_set1_epi32(1));  // neighbourhood origin
+    f[a] = _mm256_sub_ps(qa, _mm256_cvtepi32_ps(_mm256_add_epi32(g[a], _mm256_set1_epi32(1))));
+  }
+  const __m256i mask = neighbourhood_of(vol, g, 4, lanes, cache, n);
+  __m256i seen = mask;
+  // Per corner c: its TSDF t[c] and its outer neighbours' on each axis (raw int16 as float), and its colour.
+  __m256 t[8], outer[8][3], rgb[8][3];
+  for (int c = 0; c < 8; ++c) {
+    const int cx = c & 1, cy = (c >> 1) & 1, cz = (c >> 2) & 1, x = 1 + cx, y = 1 + cy, z = 1 + cz;
+    __m256i word, colour_word, unused;
+    gather_neighbour(n, x, y, z, mask, word, colour_word);
+    seen = _mm256_and_si256(seen, observed(word));
+    t[c] = raw_tsdf(word);
+    for (int k = 0; k < 3; ++k) rgb[c][k] = channel(colour_word, 8 * k);
+    const int nb[3][3] = {{3 * cx, y, z}, {x, 3 * cy, z}, {x, y, 3 * cz}};
+    for (int a = 0; a < 3; ++a) {
+      gather_neighbour(n, nb[a][0], nb[a][1], nb[a][2], mask, word, unused);
+      seen = _mm256_and_si256(seen, observed(word));
+      outer[c][a] = raw_tsdf(word);
+    }
+  }
+  // trilinear_weights, then the sums of central_gradient_colour in corner order.
+  __m256 weights[8];
+  trilinear_lanes(f, weights);
+  __m256 grad[3] = {_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps()};
+  __m256 sum[3] = {_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps()};
+  for (int c = 0; c < 8; ++c) {
+    const __m256 w = weights[c];
+    for (int a = 0; a < 3; ++a) {
+      const __m256 other = t[c ^ (1 << a)];
+      const __m256 diff =
+          ((c >> a) & 1) ? _mm256_sub_ps(outer[c][a], other) : _mm256_sub_ps(other, outer[c][a]);
+      grad[a] = _mm256_add_ps(grad[a], _mm256_mul_ps(w, diff));
+    }
+    for (int k = 0; k < 3; ++k) sum[k] = _mm256_add_ps(sum[k], _mm256_mul_ps(w, rgb[c][k]));
+  }
+  const __m256 scale = _mm256_set1_ps(0.5f / kTsdfScale);
+  alignas(32) float out[6][kPacketLanes];
+  for (int a = 0; a < 3; ++a) {
+    _mm256_store_ps(out[a], _mm256_mul_ps(scale, grad[a]));
+    _mm256_store_ps(out[3 + a], sum[a]);
+  }
+  const int good = _mm256_movemask_ps(_mm256_castsi256_ps(seen));
+  for (int i = 0; i < kPacketLanes; ++i) {
+    ok[i] = (good >> i) & 1;
+    gradient[i] = {out[0][i], out[1][i], out[2][i]};
+    colour[i] = {out[3][i], out[4][i], out[5][i]};
+  }
+}
+
 #else
 
 bool avx2_raycast_available() {
@@ -219,6 +395,10 @@ bool avx2_raycast_available() {
 void march_packet_avx2(const VolumeView&, const RaycastParams&, const Ray*, const float*, BlockCache&,
                        MarchState*, bool*) {
   assert(false && "march_packet_avx2 without AVX2");
+}
+
+void surface_packet_avx2(const VolumeView&, const Float3*, int, BlockCache&, Float3*, Float3*, bool*) {
+  assert(false && "surface_packet_avx2 without AVX2");
 }
 
 #endif

@@ -3,8 +3,9 @@
 // stays portable. Each lane runs exactly the loop of raycast_ray (raycast_kernels.hpp), bit for bit (the
 // same IEEE operations in the same order, no FMA), through free, unobserved and unallocated space, up to the
 // first observed voxel with tsdf <= 0; there it stops with its MarchState, and raycast_ray resumes it from
-// that state (bracket, refinement, surface sample), so a ray-cast with the packet march writes the very
-// same image as one without. The scalar kernel stays the reference and the one other back-ends share.
+// that state (bracket, refinement), so a ray-cast with the packet march writes the very same image as one
+// without. The gradient and colour at the eight crossings are then computed together as well. The scalar
+// kernel stays the reference and the one other back-ends share.
 #include "fdslam/map/raycast_kernels.hpp"
 
 namespace fdslam::map {
@@ -22,5 +23,11 @@ inline constexpr int kPacketLanes = 8;
 void march_packet_avx2(const VolumeView& vol, const RaycastParams& rp, const Ray rays[kPacketLanes],
                        const float z_end[kPacketLanes], BlockCache& cache, MarchState states[kPacketLanes],
                        bool resume[kPacketLanes]);
+
+/// central_gradient_colour (sample_kernels.hpp) at q[i] for the lanes i in the bit mask `lanes`, bit for bit:
+/// ok[i] where it succeeds, with gradient[i] and colour[i]; ok[i] = false elsewhere (the caller falls back to
+/// sample_surface's cell gradient as the scalar kernel does). Precondition: avx2_raycast_available().
+void surface_packet_avx2(const VolumeView& vol, const Float3 q[kPacketLanes], int lanes, BlockCache& cache,
+                         Float3 gradient[kPacketLanes], Float3 colour[kPacketLanes], bool ok[kPacketLanes]);
 
 }  // namespace fdslam::map
