@@ -62,7 +62,7 @@ std::size_t differing_voxels(const TsdfVolume& a, const TsdfVolume& b) {
 }
 
 TEST(IntegrateSimd, ReproducesTheScalarKernelBitForBit) {
-  if (!avx2_integration_available()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
   const AnalyticScene scene;
   const PinholeCamera camera = small_camera(160, 120);
   TsdfConfig config;

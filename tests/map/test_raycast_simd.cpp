@@ -36,7 +36,7 @@ int hits(const SurfaceImage& s) {
 /// them, and at both resolutions the pipeline uses (320 and 640 wide, whole packets; 100 wide: a tail of 4
 /// pixels past the last packet).
 TEST(RaycastSimd, ReproducesTheScalarRayCastBitForBit) {
-  if (!avx2_raycast_available()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar ray-cast runs here";
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar ray-cast runs here";
   const testing::SyntheticRoom room;
   const PinholeCamera fuse_camera = testing::small_camera(320, 240);
   TsdfConfig config;

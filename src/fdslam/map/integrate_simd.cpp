@@ -2,19 +2,15 @@
 
 #include <cassert>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#include "fdslam/map/cpu_features.hpp"
+
+#ifdef FDSLAM_HAVE_AVX2_KERNEL
 #include <immintrin.h>
-#define FDSLAM_HAVE_AVX2_KERNEL 1
 #endif
 
 namespace fdslam::map {
 
 #ifdef FDSLAM_HAVE_AVX2_KERNEL
-
-bool avx2_integration_available() {
-  static const bool available = __builtin_cpu_supports("avx2");
-  return available;
-}
 
 namespace {
 
@@ -146,7 +142,7 @@ void fuse_row_colour(Voxel* v, int bits, const RowState& s, const FrameView& f) 
 __attribute__((target("avx2"))) void integrate_block_avx2(VoxelBlock& block, int bx, int by, int bz,
                                                           const IntegrateParams& ip, const FrameView& f) {
   static_assert(kBlockSize == 8 && sizeof(Voxel) == 8, "one block row is eight 8-byte voxels");
-  assert(avx2_integration_available());
+  assert(cpu_has_avx2());
   // The same camera-frame voxel centres as integrate_block: row + float(x) * dx.
   const BlockAxes axes = block_axes(bx, by, bz, ip.voxel_size, ip.T_camera_volume);
   const Float3 dx = axes.dx;
@@ -168,7 +164,7 @@ __attribute__((target("avx2"))) void integrate_block_avx2(VoxelBlock& block, int
 }
 
 __attribute__((target("avx2"))) BlockSigns block_signs_avx2(const VoxelBlock& block) {
-  assert(avx2_integration_available());
+  assert(cpu_has_avx2());
   const __m256i to_planar = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
   BlockSigns s;
   const Voxel* v = block.voxels;
@@ -191,10 +187,6 @@ __attribute__((target("avx2"))) BlockSigns block_signs_avx2(const VoxelBlock& bl
 }
 
 #else  // no AVX2 kernel on this platform
-
-bool avx2_integration_available() {
-  return false;
-}
 
 void integrate_block_avx2(VoxelBlock& block, int bx, int by, int bz, const IntegrateParams& ip,
                           const FrameView& f) {

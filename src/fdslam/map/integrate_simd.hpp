@@ -3,18 +3,16 @@
 // time so the default build stays portable. It computes exactly what the scalar kernel computes, bit for bit
 // (the same IEEE operations in the same order, no FMA), eight voxels of a block row at a time; the scalar
 // kernel stays the reference and the one other back-ends share.
+#include "fdslam/map/cpu_features.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
 
 namespace fdslam::map {
 
-/// True when this CPU runs integrate_block_avx2 (AVX2; checked once).
-bool avx2_integration_available();
-
-/// integrate_block with AVX2. Precondition: avx2_integration_available().
+/// integrate_block with AVX2. Precondition: cpu_has_avx2().
 void integrate_block_avx2(VoxelBlock& block, int bx, int by, int bz, const IntegrateParams& ip,
                           const FrameView& f);
 
-/// block_signs with AVX2 (the same bits). Precondition: avx2_integration_available().
+/// block_signs with AVX2 (the same bits). Precondition: cpu_has_avx2().
 BlockSigns block_signs_avx2(const VoxelBlock& block);
 
 }  // namespace fdslam::map

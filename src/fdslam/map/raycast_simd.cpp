@@ -3,19 +3,15 @@
 #include <cassert>
 #include <cstdint>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#include "fdslam/map/cpu_features.hpp"
+
+#ifdef FDSLAM_HAVE_AVX2_KERNEL
 #include <immintrin.h>
-#define FDSLAM_HAVE_AVX2_KERNEL 1
 #endif
 
 namespace fdslam::map {
 
 #ifdef FDSLAM_HAVE_AVX2_KERNEL
-
-bool avx2_raycast_available() {
-  static const bool available = __builtin_cpu_supports("avx2");
-  return available;
-}
 
 namespace {
 
@@ -387,10 +383,6 @@ FDSLAM_AVX2 void surface_packet_avx2(const VolumeView& vol, const Float3 q[kPack
 }
 
 #else
-
-bool avx2_raycast_available() {
-  return false;
-}
 
 void march_packet_avx2(const VolumeView&, const RaycastParams&, const Ray*, const float*, BlockCache&,
                        MarchState*, bool*) {

@@ -3,9 +3,9 @@
 #include <cassert>
 #include <cmath>
 
+#include "fdslam/map/cpu_features.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
 #include "fdslam/map/integrate_simd.hpp"
-#include "fdslam/map/raycast_simd.hpp"
 #include "fdslam/map/sample_kernels.hpp"
 
 namespace fdslam::map {
@@ -54,7 +54,7 @@ std::vector<std::int32_t> TsdfVolume::allocate(const std::vector<std::vector<Blo
 }
 
 bool TsdfVolume::uses_avx2() const {
-  return config_.simd && avx2_integration_available() && avx2_raycast_available();
+  return config_.simd && cpu_has_avx2();
 }
 
 void TsdfVolume::update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin,

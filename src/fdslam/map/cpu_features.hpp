@@ -1,0 +1,13 @@
+#pragma once
+// Run-time choice of the CPU fast paths of the map kernels (integrate_simd, raycast_simd). The build stays
+// portable: those files compile their AVX2 code per function (target("avx2")), never with -march flags.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FDSLAM_HAVE_AVX2_KERNEL 1  ///< this compiler and platform build the AVX2 kernels
+#endif
+
+namespace fdslam::map {
+
+/// True when the AVX2 kernels are built and this CPU runs them (checked once; thread-safe).
+bool cpu_has_avx2();
+
+}  // namespace fdslam::map
