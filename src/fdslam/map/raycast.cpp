@@ -54,6 +54,25 @@ struct RowOutput {
   }
 };
 
+/// The ray of pixel (u, v), its march state at its tile's bound and the z where its march ends
+/// (range_image.hpp: the tile's bounds hold every crossing on the ray, so the march starts at the bound; a
+/// nearest voxel that is already negative there is confirmed on trilinear samples, looking back one voxel and
+/// more). A start past z_end leaves nothing to march.
+struct PixelRay {
+  Ray ray;
+  MarchState start;
+  float z_end;
+};
+
+PixelRay pixel_ray(const RaycastParams& rp, const RangeImage& range, float z_near, float z_far, int u,
+                   int v) {
+  PixelRay p;
+  p.ray = ray_of(rp, float(u), float(v));
+  p.start = march_start(p.ray, std::max(z_near, range.begin(u, v)));
+  p.z_end = std::min(z_far, range.end(u, v));
+  return p;
+}
+
 /// raycast_ray from state s, writing pixel (u, v) on a hit; false on a miss (nothing written).
 bool march(const VolumeView& vol, const RaycastParams& rp, const Ray& ray, MarchState s, float z_end,
            BlockCache& cache, int u, int v, const RowOutput& row) {
@@ -74,11 +93,10 @@ void raycast_packet(const VolumeView& vol, const RaycastParams& rp, const RangeI
   MarchState states[kPacketLanes];
   float z_end[kPacketLanes];
   for (int i = 0; i < kPacketLanes; ++i) {
-    // A lane with z0 > z1 has nothing to march: the packet loop never moves it.
-    const float z0 = std::max(z_near, range.begin(u + i, v));
-    z_end[i] = std::min(z_far, range.end(u + i, v));
-    rays[i] = ray_of(rp, float(u + i), float(v));
-    states[i] = march_start(rays[i], z0);
+    const PixelRay p = pixel_ray(rp, range, z_near, z_far, u + i, v);
+    rays[i] = p.ray;
+    states[i] = p.start;
+    z_end[i] = p.z_end;
   }
   bool resume[kPacketLanes];
   march_packet_avx2(vol, rp, rays, z_end, cache, states, resume);
@@ -139,13 +157,8 @@ void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& T_volume_camer
         for (; u + kPacketLanes <= camera.width; u += kPacketLanes)
           raycast_packet(vol, rp, range, z_near, z_far, u, v, cache, row);
       for (; u < camera.width; ++u) {
-        // The tile's bounds hold every crossing on this ray (range_image.hpp), so the march starts at the
-        // bound: a nearest voxel that is already negative there is confirmed on trilinear samples, looking
-        // back one voxel and more (raycast_kernels.hpp).
-        const float z0 = std::max(z_near, range.begin(u, v)), z1 = std::min(z_far, range.end(u, v));
-        const Ray ray = ray_of(rp, float(u), float(v));
-        const bool hit = z0 <= z1 && march(vol, rp, ray, march_start(ray, z0), z1, cache, u, v, row);
-        if (!hit) row.miss(u);
+        const PixelRay p = pixel_ray(rp, range, z_near, z_far, u, v);
+        if (!march(vol, rp, p.ray, p.start, p.z_end, cache, u, v, row)) row.miss(u);
       }
     }
   });

@@ -173,11 +173,4 @@ inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ra
          sample_surface(vol, r.o + z_hit * r.d, cache, hit);
 }
 
-/// raycast_ray for pixel (u, v) from z_begin.
-inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, float u, float v, float z_begin,
-                        float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
-  const Ray r = ray_of(rp, u, v);
-  return raycast_ray(vol, rp, r, march_start(r, z_begin), z_end, cache, z_hit, hit);
-}
-
 }  // namespace fdslam::map

@@ -1,6 +1,7 @@
 #include "fdslam/map/raycast_simd.hpp"
 
 #include <cassert>
+#include <climits>
 #include <cstdint>
 
 #include "fdslam/map/cpu_features.hpp"
@@ -29,8 +30,9 @@ struct RayLanes {
 
 /// The block each lane's nearest voxel was last found in, and what the march needs of it.
 struct BlockLanes {
-  alignas(32) int bx[kPacketLanes] = {}, by[kPacketLanes] = {}, bz[kPacketLanes] = {};
-  alignas(32) int known[kPacketLanes] = {};    // -1: the entry holds a looked-up block
+  // INT_MIN: nothing looked up yet (a block coordinate g >> 3 never is).
+  alignas(32) int bx[kPacketLanes] = {INT_MIN, INT_MIN, INT_MIN, INT_MIN, INT_MIN, INT_MIN, INT_MIN, INT_MIN};
+  alignas(32) int by[kPacketLanes] = {}, bz[kPacketLanes] = {};
   alignas(32) int missing[kPacketLanes] = {};  // -1: unallocated
   alignas(32) int surface[kPacketLanes] = {};  // -1: has_surface
   alignas(32) std::uintptr_t block[kPacketLanes] = {};
@@ -83,7 +85,6 @@ FDSLAM_AVX2 void look_up(const VolumeView& vol, __m256i bx, __m256i by, __m256i 
     b.bx[i] = x[i];
     b.by[i] = y[i];
     b.bz[i] = z[i];
-    b.known[i] = -1;
     b.missing[i] = block ? 0 : -1;
     b.surface[i] = block && vol.surface[cache.index] ? -1 : 0;
     b.block[i] = reinterpret_cast<std::uintptr_t>(block);
@@ -106,6 +107,17 @@ FDSLAM_AVX2 __m256i gather_voxels(const BlockLanes& b, __m256i index, __m256i ma
   const __m128i hi =
       gather_half(b.block + 4, _mm256_extracti128_si256(index, 1), _mm256_extracti128_si256(mask, 1));
   return _mm256_set_m128i(hi, lo);
+}
+
+/// The raw int16 TSDF (tsdf | weight << 16 words) as float.
+FDSLAM_AVX2 __m256 raw_tsdf(__m256i word) {
+  return _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(word, 16), 16));
+}
+
+/// Lanes whose weight is not 0.
+FDSLAM_AVX2 __m256i observed(__m256i word) {
+  return _mm256_xor_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(word, 16), _mm256_setzero_si256()),
+                          _mm256_set1_epi32(-1));
 }
 
 FDSLAM_AVX2 __m256i in_interior(__m256i local) {  // 1 <= local < kBlockMask
@@ -149,7 +161,7 @@ FDSLAM_AVX2 void march_packet_avx2(const VolumeView& vol, const RaycastParams& r
                   bz = _mm256_srai_epi32(gz, kBlockShift);
     const __m256i same = _mm256_and_si256(
         _mm256_and_si256(_mm256_cmpeq_epi32(bx, load_lanes(b.bx)), _mm256_cmpeq_epi32(by, load_lanes(b.by))),
-        _mm256_and_si256(_mm256_cmpeq_epi32(bz, load_lanes(b.bz)), load_lanes(b.known)));
+        _mm256_cmpeq_epi32(bz, load_lanes(b.bz)));
     const int changed = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(same, marching)));
     if (changed) look_up(vol, bx, by, bz, changed, cache, b);
     const __m256i missing = _mm256_and_si256(marching, load_lanes(b.missing));
@@ -163,14 +175,11 @@ FDSLAM_AVX2 void march_packet_avx2(const VolumeView& vol, const RaycastParams& r
     const __m256i index = _mm256_add_epi32(
         lx, _mm256_slli_epi32(_mm256_add_epi32(ly, _mm256_slli_epi32(lz, kBlockShift)), kBlockShift));
     const __m256i word = gather_voxels(b, index, read);
-    const __m256i unobserved =
-        _mm256_and_si256(read, _mm256_cmpeq_epi32(_mm256_srli_epi32(word, 16), _mm256_setzero_si256()));
-    const __m256i observed = _mm256_andnot_si256(unobserved, read);
-    const __m256 f =
-        _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(word, 16), 16)), inv_scale);
-    const __m256i negative =
-        _mm256_and_si256(observed, _mm256_castps_si256(_mm256_cmp_ps(f, zero, _CMP_LE_OQ)));
-    const __m256i positive = _mm256_andnot_si256(negative, observed);
+    const __m256i seen = _mm256_and_si256(read, observed(word));
+    const __m256i unobserved = _mm256_andnot_si256(seen, read);
+    const __m256 f = _mm256_mul_ps(raw_tsdf(word), inv_scale);  // decode_tsdf
+    const __m256i negative = _mm256_and_si256(seen, _mm256_castps_si256(_mm256_cmp_ps(f, zero, _CMP_LE_OQ)));
+    const __m256i positive = _mm256_andnot_si256(negative, seen);
     // Box exits (raycast_ray: unallocated blocks to their exit, blocks without a crossing to their last
     // layer).
     const __m256 lo = _mm256_blendv_ps(one, zero, _mm256_castsi256_ps(missing));
@@ -257,35 +266,26 @@ __attribute__((target("avx2"), always_inline)) inline void gather_neighbour(cons
   rgb = _mm256_permute2x128_si256(lo, hi, 0x31);
 }
 
-FDSLAM_AVX2 __m256 raw_tsdf(__m256i word) {
-  return _mm256_cvtepi32_ps(_mm256_srai_epi32(_mm256_slli_epi32(word, 16), 16));
-}
-
-FDSLAM_AVX2 __m256i observed(__m256i word) {
-  return _mm256_xor_si256(_mm256_cmpeq_epi32(_mm256_srli_epi32(word, 16), _mm256_setzero_si256()),
-                          _mm256_set1_epi32(-1));
-}
-
 FDSLAM_AVX2 __m256 channel(__m256i rgb, int shift) {
   return _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(rgb, shift), _mm256_set1_epi32(0xff)));
 }
 
-/// Sets up the size^3 neighbourhood (size <= 4) with minimum corner g in the lanes of `lanes` (bit mask)
+/// Sets up the 4x4x4 neighbourhood with minimum corner g in the lanes of `lanes` (bit mask)
 /// and looks up the blocks it spans (scalar look-ups, as central_gradient_colour makes them). Returns the
 /// lanes whose blocks are all allocated, as a lane mask.
-FDSLAM_AVX2 __m256i neighbourhood_of(const VolumeView& vol, const __m256i g[3], int size, int lanes,
-                                     BlockCache& cache, Neighbourhood& n) {
+FDSLAM_AVX2 __m256i neighbourhood_of(const VolumeView& vol, const __m256i g[3], int lanes, BlockCache& cache,
+                                     Neighbourhood& n) {
   alignas(32) int origin[3][kPacketLanes], spans[3][kPacketLanes];
   for (int a = 0; a < 3; ++a) {
     const __m256i l = _mm256_and_si256(g[a], _mm256_set1_epi32(kBlockMask));
-    for (int i = 0; i < size; ++i) {
+    for (int i = 0; i < 4; ++i) {
       const __m256i li = _mm256_add_epi32(l, _mm256_set1_epi32(i));
       const __m256i next = _mm256_cmpgt_epi32(li, _mm256_set1_epi32(kBlockMask));
       n.next[a][i][0] = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(next));
       n.next[a][i][1] = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(next, 1));
       n.part[a][i] = _mm256_sllv_epi32(_mm256_and_si256(li, _mm256_set1_epi32(kBlockMask)),
                                        _mm256_set1_epi32(kBlockShift * a));
-      if (i == size - 1) _mm256_store_si256(reinterpret_cast<__m256i*>(spans[a]), next);
+      if (i == 3) _mm256_store_si256(reinterpret_cast<__m256i*>(spans[a]), next);
     }
     _mm256_store_si256(reinterpret_cast<__m256i*>(origin[a]), g[a]);
   }
@@ -335,7 +335,7 @@ FDSLAM_AVX2 void surface_packet_avx2(const VolumeView& vol, const Float3 q[kPack
     g[a] = _mm256_sub_epi32(floor_lanes(qa), _mm256_set1_epi32(1));  // neighbourhood origin
     f[a] = _mm256_sub_ps(qa, _mm256_cvtepi32_ps(_mm256_add_epi32(g[a], _mm256_set1_epi32(1))));
   }
-  const __m256i mask = neighbourhood_of(vol, g, 4, lanes, cache, n);
+  const __m256i mask = neighbourhood_of(vol, g, lanes, cache, n);
   __m256i seen = mask;
   // Per corner c: its TSDF t[c] and its outer neighbours' on each axis (raw int16 as float), and its colour.
   __m256 t[8], outer[8][3], rgb[8][3];
