@@ -1,4 +1,4 @@
-// A ray-cast with the AVX2 packet march must write the very image of the scalar loop.
+// A ray-cast with the AVX2 packets (march, surface sample) must write the very image of the scalar loop.
 #include <gtest/gtest.h>
 
 #include <cmath>
