@@ -28,7 +28,8 @@ pipeline:
     photometric_level_factor: 0.25
     huber_geometric: 0.01
     huber_photometric: 0.05
-    inverse_depth_power: 2
+    inverse_depth_power: 3
+    photometric_inverse_depth_power: 2
     max_correspondence_distance: 0.05
     coarse_distance_factor: 1.5
     max_normal_angle_deg: 20

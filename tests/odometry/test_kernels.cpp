@@ -72,6 +72,8 @@ TEST(Kernels, HuberWeightAndLoss) {
   EXPECT_FLOAT_EQ(kernels::huber_loss(-3.0f), 2.5f);
   EXPECT_FLOAT_EQ(kernels::depth_weight(2.0f, 2.0f), 0.25f);
   EXPECT_FLOAT_EQ(kernels::depth_weight(2.0f, 0.0f), 1.0f);
+  EXPECT_FLOAT_EQ(kernels::depth_weight(2.0f, 3.0f), 0.125f);
+  EXPECT_FLOAT_EQ(kernels::depth_weight(2.0f, 2.5f), std::pow(0.5f, 2.5f));
 }
 
 TEST(Kernels, ConsistentSubsetKeepsForegroundAndBackgroundApart) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <memory>
 
 #include "fdslam/core/error.hpp"
@@ -144,6 +145,12 @@ TEST_F(TrackerTest, RejectsTooShortPyramidAndBadConfig) {
   EXPECT_THROW({ const Tracker t(bad); }, InputError);
   bad = {};
   bad.levels = 0;
+  EXPECT_THROW({ const Tracker t(bad); }, InputError);
+  bad = {};
+  bad.inverse_depth_power = -1.0;
+  EXPECT_THROW({ const Tracker t(bad); }, InputError);
+  bad = {};
+  bad.photometric_inverse_depth_power = std::nan("");
   EXPECT_THROW({ const Tracker t(bad); }, InputError);
 }
 

@@ -205,6 +205,7 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
   io.field("huber_geometric", c.huber_geometric);
   io.field("huber_photometric", c.huber_photometric);
   io.field("inverse_depth_power", c.inverse_depth_power);
+  io.field("photometric_inverse_depth_power", c.photometric_inverse_depth_power);
   io.field("max_correspondence_distance", c.max_correspondence_distance);
   io.field("coarse_distance_factor", c.coarse_distance_factor);
   io.field("max_normal_angle_deg", c.max_normal_angle_deg);

@@ -135,6 +135,7 @@ FDSLAM_HD inline float huber_loss(float e) {
 /// sigma_z ~ 1.4e-3 z^2 (Khoshelham & Elberink 2012); see TrackerConfig::inverse_depth_power.
 FDSLAM_HD inline float depth_weight(float z, float power) {
   const float inv_z = 1.0f / z;
+  if (power == 3.0f) return inv_z * inv_z * inv_z;
   if (power == 2.0f) return inv_z * inv_z;
   if (power == 1.0f) return inv_z;
   if (power == 0.0f) return 1.0f;

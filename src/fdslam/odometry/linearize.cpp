@@ -68,7 +68,8 @@ void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f
     ne.add(J, e, w * kernels::huber_weight(e));
     ne.cost += w * kernels::huber_loss(e);
   }
-  if (c.photometric) add_photometric(c, m, i_f, w_z, ne);
+  if (c.photometric)
+    add_photometric(c, m, i_f, kernels::depth_weight(p_c.z, c.p.photometric_inverse_depth_power), ne);
 }
 
 void add_row(const Context& c, int v, NormalEquations& ne) {

@@ -29,6 +29,7 @@ LinearizeParams level_params(const TrackerConfig& c, int level) {
   p.weight_geometric = static_cast<float>(c.geometric_weight);
   p.weight_photometric = static_cast<float>(c.photometric_weight * std::pow(c.photometric_level_factor, level));
   p.inverse_depth_power = static_cast<float>(c.inverse_depth_power);
+  p.photometric_inverse_depth_power = static_cast<float>(c.photometric_inverse_depth_power);
   return p;
 }
 
@@ -141,6 +142,7 @@ void TrackerConfig::validate() const {
   if (!(coarse_normal_angle_factor >= 1.0) || !std::isfinite(coarse_normal_angle_factor))
     fail("coarse_normal_angle_factor must be >= 1");
   if (!(inverse_depth_power >= 0.0)) fail("inverse_depth_power must be >= 0");
+  if (!(photometric_inverse_depth_power >= 0.0)) fail("photometric_inverse_depth_power must be >= 0");
 }
 
 std::string to_string(LostReason reason) {

@@ -49,11 +49,19 @@ struct TrackerConfig {
   double photometric_level_factor = 0.25;
   double huber_geometric = 0.01;    ///< m; Huber threshold and scale of the point-to-plane residual
   double huber_photometric = 0.05;  ///< intensity units ([0, 1]); Huber threshold and scale of Eq. (2)
-  /// Exponent of the inverse-depth weight (1 m / z)^power in the normal equations. Kinect noise grows as
-  /// z^2 (std), so maximum likelihood would be power 4 for the geometric term; 4 lets the nearest ~20 % of
-  /// the points dominate and loses the far structure that constrains rotation, so we take 2 (residual std
-  /// taken ~ z), for both terms (the photometric residual's sensitivity to depth error also grows with z).
-  double inverse_depth_power = 2.0;
+  /// Exponent of the inverse-depth weight (1 m / z)^power of the geometric term in the normal equations.
+  /// Kinect noise grows as z^2 (std), so maximum likelihood would be power 4, but 4 lets the nearest ~20 %
+  /// of the points dominate and loses the far structure that constrains rotation. Measured ATE with the
+  /// back-end (photometric power 2): real Kinect data favours 3 over 2, RedKitchen 26.9 mm against 29.4
+  /// (back-end off: 30.9 / 36.3), fr1/rpy 16.6 against 16.8, since real depth also carries range-dependent
+  /// systematic error; power 4: RedKitchen 26.9, fr1/rpy 17.5; 0 (no weight): RedKitchen 45.8. The
+  /// synthetic loop, whose noise is unbiased, favours 2: 2.5 / 2.2 / 3.0 mm over its three noise seeds at
+  /// 3, against 2.1 / 1.9 / 2.5.
+  double inverse_depth_power = 3.0;
+  /// The same for the photometric term (its residual's sensitivity to depth error also grows with z).
+  /// Power 3 here too costs the synthetic sequences accuracy (photometric-only tracking and fr1/rpy lose a
+  /// little) and gives RedKitchen nothing (its colour is not registered to depth, so the term is off).
+  double photometric_inverse_depth_power = 2.0;
   /// m; association gate on |T p_c - q_m| at level 0; level l allows this * coarse_distance_factor^l
   /// (coarse levels start farther from the optimum).
   double max_correspondence_distance = 0.05;
