@@ -2,6 +2,11 @@
 // poses, voxel size, truncation and resolution, both ray-casts rendering points, normals and colour. Prints
 // medians and the ratio at 640x480 and 320x240 (and Open3D's time for depth + colour only).
 //   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES]     (default: ../shared/data/7scenes_redkitchen, 200)
+// Both ray-casts allocate their output images per call. The process keeps freed memory (the malloc settings
+// of the fdslam app), as a SLAM process would: else every call's fresh pages are faulted in again, which on
+// this virtual machine cost our 640x480 ray-cast ~20 ms and Open3D's ~30 ms a call.
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -106,6 +111,8 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
 }  // namespace
 
 int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   const std::string folder = argc > 1 ? argv[1] : std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
   const std::size_t count = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 200;
   try {
