@@ -44,7 +44,11 @@ Open3dTsdf::Open3dTsdf(double voxel_size, double truncation_voxels, double max_d
                                          static_cast<float>(voxel_size), 16, 40000, o3c::Device("CPU:0")),
                      static_cast<float>(truncation_voxels),
                      static_cast<float>(max_depth),
-                     {}}) {}
+                     {}}) {
+  // Open3D warns on every 320x240 ray-cast that its range map needed more fragments, then reallocates them:
+  // harmless, but it buries the benchmark's figures.
+  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+}
 
 Open3dTsdf::~Open3dTsdf() = default;
 
