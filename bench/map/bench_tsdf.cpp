@@ -25,13 +25,6 @@ struct Stats {
   }
 };
 
-int valid_pixels(const fdslam::SurfaceImage& s) {
-  int n = 0;
-  for (int v = 0; v < s.points.rows; ++v)
-    for (int u = 0; u < s.points.cols; ++u) n += s.valid(u, v);
-  return n;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,7 +59,7 @@ int main(int argc, char** argv) {
     w.reset();
     volume.raycast(half, *f.T_world_camera, half_image);
     ray_half.ms.push_back(w.elapsed_ms());
-    valid_full += valid_pixels(full_image) / double(camera.width * camera.height);
+    valid_full += double(full_image.num_valid()) / double(camera.width * camera.height);
   }
   std::printf("frames %zu (stride %zu) of %s, voxel %.3f m, truncation %.3f m\n", count, stride,
               folder.c_str(), volume.config().voxel_size, volume.config().truncation);

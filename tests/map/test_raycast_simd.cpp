@@ -1,7 +1,6 @@
 // A ray-cast with the AVX2 packets (march, surface sample) must write the very image of the scalar loop.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstring>
 
 #include "fdslam/map/raycast_simd.hpp"
@@ -22,13 +21,6 @@ int differing_pixels(const SurfaceImage& a, const SurfaceImage& b) {
           std::memcmp(&a.normals.at<cv::Vec3f>(v, u), &b.normals.at<cv::Vec3f>(v, u), sizeof(cv::Vec3f)) ||
           std::memcmp(&a.intensity.at<float>(v, u), &b.intensity.at<float>(v, u), sizeof(float));
   return differ;
-}
-
-int hits(const SurfaceImage& s) {
-  int n = 0;
-  for (int v = 0; v < s.points.rows; ++v)
-    for (int u = 0; u < s.points.cols; ++u) n += std::isfinite(s.points.at<cv::Vec3f>(v, u)[2]);
-  return n;
 }
 
 /// The room fused from noisy frames (holes, dropouts at grazing angles: unobserved voxels next to observed
@@ -57,7 +49,7 @@ TEST(RaycastSimd, ReproducesTheScalarRayCastBitForBit) {
        {testing::small_camera(320, 240), testing::small_camera(640, 480), testing::small_camera(100, 80)})
     for (const Pose& T : {room.poses[0], room.poses[11], beside, between}) {
       const SurfaceImage a = packets.raycast(camera, T), b = scalar.raycast(camera, T);
-      EXPECT_GT(hits(b), camera.width * camera.height / 2) << camera.width;
+      EXPECT_GT(b.num_valid(), std::size_t(camera.width * camera.height / 2)) << camera.width;
       EXPECT_EQ(differing_pixels(a, b), 0) << camera.width << "x" << camera.height;
     }
 }

@@ -1,5 +1,6 @@
 #pragma once
 #include <cmath>
+#include <cstddef>
 
 #include <opencv2/core.hpp>
 
@@ -17,6 +18,15 @@ struct SurfaceImage {
   cv::Mat intensity;  ///< CV_32FC1, grey level in [0, 1] (empty when the source has no colour)
 
   bool valid(int u, int v) const { return !std::isnan(points.at<cv::Vec3f>(v, u)[0]); }
+  /// Number of valid pixels.
+  std::size_t num_valid() const {
+    std::size_t n = 0;
+    for (int v = 0; v < points.rows; ++v) {
+      const cv::Vec3f* p = points.ptr<cv::Vec3f>(v);
+      for (int u = 0; u < points.cols; ++u) n += std::isnan(p[u][0]) ? 0 : 1;
+    }
+    return n;
+  }
 };
 
 }  // namespace fdslam

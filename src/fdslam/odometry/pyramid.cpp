@@ -232,15 +232,6 @@ void validate_surface(const SurfaceImage& s, const char* what) {
     throw InputError(w + ": intensity must be empty or CV_32FC1 of the points' size");
 }
 
-std::size_t count_valid(const SurfaceImage& s) {
-  std::size_t n = 0;
-  for (int v = 0; v < s.points.rows; ++v) {
-    const cv::Vec3f* p = s.points.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < s.points.cols; ++u) n += std::isnan(p[u][0]) ? 0 : 1;
-  }
-  return n;
-}
-
 FramePyramid build_pyramid(const cv::Mat& depth_m, const cv::Mat& rgb, const PinholeCamera& camera,
                            int levels, cv::Size base_size) {
   assert(levels >= 1);

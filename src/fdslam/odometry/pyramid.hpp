@@ -47,7 +47,4 @@ std::vector<SurfaceImage> build_model_pyramid(const SurfaceImage& surface, int l
 /// other than its camera's (intensity may be empty).
 void validate_surface(const SurfaceImage& surface, const char* what);
 
-/// Number of valid pixels (finite point).
-std::size_t count_valid(const SurfaceImage& surface);
-
 }  // namespace fdslam::odometry

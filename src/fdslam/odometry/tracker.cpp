@@ -176,7 +176,7 @@ TrackingResult Tracker::track(const SurfaceImage& model, const FramePyramid& fra
   if (is_finite(guess)) guess.linear() = orthonormalize(guess.linear());
   Solve solve{config_, guess, {}, {}, 0.0};
   solve.result.T_model_camera = guess;
-  if (count_valid(frame.levels.front()) == 0) return solve.finish(LostReason::NoDepth);
+  if (frame.levels.front().num_valid() == 0) return solve.finish(LostReason::NoDepth);
   if (!is_finite(guess)) return solve.finish(LostReason::Diverged);
   SurfaceImage used = model;  // shares the buffers
   if (config_.photometric_weight == 0.0) used.intensity.release();  // no intensity pyramid, no gradients
