@@ -106,7 +106,7 @@ void raycast_packet(const VolumeView& vol, const RaycastParams& rp, const RangeI
   for (int i = 0; i < kPacketLanes; ++i)
     if (resume[i] && march_to_crossing(vol, rp, rays[i], states[i], z_end[i], cache, z_hit[i])) {
       crossings |= 1 << i;
-      q[i] = rays[i].o + z_hit[i] * rays[i].d;
+      q[i] = rays[i].at(z_hit[i]);
     }
   Float3 gradient[kPacketLanes], colour[kPacketLanes];
   bool sampled[kPacketLanes];

@@ -83,6 +83,7 @@ struct Ray {
   Float3 d;           ///< R K^-1 (u, v, 1) / voxel_size
   float z_per_voxel;  ///< z advance per voxel of distance along the ray
   float eps;          ///< 1e-3 voxel in z: past a box's exit plane
+  Float3 at(float z) const { return o + z * d; }  ///< q(z)
 };
 
 inline Ray ray_of(const RaycastParams& rp, float u, float v) {
@@ -170,7 +171,7 @@ inline bool march_to_crossing(const VolumeView& vol, const RaycastParams& rp, co
 inline bool raycast_ray(const VolumeView& vol, const RaycastParams& rp, const Ray& r, MarchState s,
                         float z_end, BlockCache& cache, float& z_hit, TrilinearSample& hit) {
   return march_to_crossing(vol, rp, r, s, z_end, cache, z_hit) &&
-         sample_surface(vol, r.o + z_hit * r.d, cache, hit);
+         sample_surface(vol, r.at(z_hit), cache, hit);
 }
 
 }  // namespace fdslam::map
