@@ -30,9 +30,9 @@ struct TsdfConfig {
   /// Ray-casting step in free space, as a fraction of the distance the TSDF promises (tsdf * mu):
   /// < 1 because the projective TSDF over-estimates the distance along oblique rays.
   double raycast_step_factor = 0.8;
-  /// Integrate and ray-cast with the AVX2 kernels where the CPU has them (checked at run time; the build stays
-  /// portable). They compute the same voxels and images as the scalar kernels, bit for bit; false forces the
-  /// scalar kernels.
+  /// Integrate and ray-cast with the AVX2 kernels where the CPU has them (checked at run time; the build
+  /// stays portable). They compute the same voxels and images as the scalar kernels, bit for bit; false
+  /// forces the scalar kernels.
   bool simd = true;
   /// Initial capacity of the block table (grows by doubling).
   int initial_blocks = 4096;

@@ -28,7 +28,7 @@ struct LinearizeParams {
   float huber_geometric = 0.01f;  ///< m
   float huber_photometric = 0.05f;
   float weight_geometric = 1.0f;
-  float weight_photometric = 0.1f;  ///< 0 or a model / frame without intensity: photometric term off
+  float weight_photometric = 0.1f;   ///< 0 or a model / frame without intensity: photometric term off
   float inverse_depth_power = 3.0f;  ///< geometric term: (1 m / z)^power
   float photometric_inverse_depth_power = 2.0f;
 };

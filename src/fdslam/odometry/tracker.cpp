@@ -27,7 +27,8 @@ LinearizeParams level_params(const TrackerConfig& c, int level) {
   p.huber_geometric = static_cast<float>(c.huber_geometric);
   p.huber_photometric = static_cast<float>(c.huber_photometric);
   p.weight_geometric = static_cast<float>(c.geometric_weight);
-  p.weight_photometric = static_cast<float>(c.photometric_weight * std::pow(c.photometric_level_factor, level));
+  p.weight_photometric =
+      static_cast<float>(c.photometric_weight * std::pow(c.photometric_level_factor, level));
   p.inverse_depth_power = static_cast<float>(c.inverse_depth_power);
   p.photometric_inverse_depth_power = static_cast<float>(c.photometric_inverse_depth_power);
   return p;
@@ -178,7 +179,7 @@ TrackingResult Tracker::track(const SurfaceImage& model, const FramePyramid& fra
   solve.result.T_model_camera = guess;
   if (frame.levels.front().num_valid() == 0) return solve.finish(LostReason::NoDepth);
   if (!is_finite(guess)) return solve.finish(LostReason::Diverged);
-  SurfaceImage used = model;  // shares the buffers
+  SurfaceImage used = model;                                        // shares the buffers
   if (config_.photometric_weight == 0.0) used.intensity.release();  // no intensity pyramid, no gradients
   const std::vector<SurfaceImage> models = build_model_pyramid(used, config_.levels);
   for (int level = config_.levels - 1; level >= 0; --level) {

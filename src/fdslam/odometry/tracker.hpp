@@ -38,7 +38,7 @@ struct TrackerConfig {
   /// KinectFusion / ElasticFusion ({10, 5, 4}); levels run coarsest first. A level stops early once the
   /// update is below the convergence thresholds.
   std::array<int, kMaxLevels> iterations{10, 5, 4, 4};
-  double geometric_weight = 1.0;    ///< w_geo of Eq. (1); 0 = photometric only
+  double geometric_weight = 1.0;  ///< w_geo of Eq. (1); 0 = photometric only
   /// w_rgb of Eq. (2); 0 = geometric only (ICP). TUM fr1/rpy (150 frames, registered colour, no back-end):
   /// ATE 0.035 m at 0.1, 0.031 at 0.3, 0.025 at 1, 0.022 at 2, 0.021 at 4, 0.023 at 10; the synthetic loop
   /// barely moves (2.1 mm at 0.1, 2.4 mm at 2). Colour must be registered to depth (see the app's run).
@@ -83,7 +83,7 @@ struct TrackerConfig {
   double convergence_rotation = 3e-4;
 
   // Failure detection (checked on the final, level-0 system unless noted).
-  std::size_t min_inliers = 100;      ///< absolute, at level 0 (level l: / 4^l, at least 12; every iteration)
+  std::size_t min_inliers = 100;  ///< absolute, at level 0 (level l: / 4^l, at least 12; every iteration)
   /// Inliers / valid frame pixels at level 0. 0.1: with the 20 deg normal gate, a fresh sub-map's noisy
   /// single-frame model matches only 10-20 % of a synthetic frame's pixels, and 0.2 lost 84 frames of the
   /// synthetic loop (ATE 0.19 m); the residual, conditioning and divergence checks still apply.

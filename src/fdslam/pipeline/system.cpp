@@ -122,8 +122,7 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   if (preferred != active_index) {
     const double scale = 1.0 / (config_.model_downscale * config_.model_downscale);
     const double frame_pixels = static_cast<double>(count_valid_depth(frame.depth)) * scale;
-    if (static_cast<double>(model_.num_valid()) <
-        config_.submaps.handover_min_coverage * frame_pixels)
+    if (static_cast<double>(model_.num_valid()) < config_.submaps.handover_min_coverage * frame_pixels)
       raycast_model(active_index, T_world_camera);
   }
   record.timing.raycast = stage.elapsed_ms();
