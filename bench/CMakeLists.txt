@@ -3,7 +3,7 @@
 find_package(Open3D 0.16.1 QUIET)
 if(Open3D_FOUND)
   add_executable(bench_tsdf_vs_open3d EXCLUDE_FROM_ALL tsdf_vs_open3d.cpp open3d_tsdf.cpp)
-  target_link_libraries(bench_tsdf_vs_open3d PRIVATE fdslam::map fdslam::eval fdslam::io Open3D::Open3D)
+  target_link_libraries(bench_tsdf_vs_open3d PRIVATE fdslam::map fdslam::eval fdslam::io CLI11::CLI11 Open3D::Open3D)
   target_compile_definitions(bench_tsdf_vs_open3d PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
   fdslam_warnings(bench_tsdf_vs_open3d)
 else()

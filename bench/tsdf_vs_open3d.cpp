@@ -1,18 +1,18 @@
 // Integrate + ray-cast, fdslam's TSDF side by side with Open3D 0.16's VoxelBlockGrid on the same frames,
 // poses, voxel size, truncation and resolution, both ray-casts rendering points, normals and colour. Prints
 // medians and the ratio at 640x480 and 320x240 (and Open3D's time for depth + colour only).
-//   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES]     (default: ../shared/data/7scenes_redkitchen, 200)
+//   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES]     (default: ../shared/data/7scenes_redkitchen, 200; --help)
 // Both ray-casts allocate their output images per call. The process keeps freed memory (the malloc settings
 // of the fdslam app), as a SLAM process would: else every call's fresh pages are faulted in again, which on
 // this virtual machine cost our 640x480 ray-cast ~20 ms and Open3D's ~30 ms a call.
 #include <malloc.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/timer.hpp"
@@ -113,8 +113,16 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
 int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  const std::string folder = argc > 1 ? argv[1] : std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
-  const std::size_t count = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 200;
+  CLI::App app(
+      "bench_tsdf_vs_open3d: integrate + ray-cast, fdslam's TSDF against Open3D's VoxelBlockGrid on the\n"
+      "same frames, poses, voxel size and resolution (640x480 and 320x240).");
+  std::string folder = std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
+  std::size_t count = 200;
+  app.add_option("folder", folder, "Data set with reference poses")->capture_default_str();
+  app.add_option("frames", count, "Frames per resolution")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
   try {
     const auto dataset = fdslam::io::open_dataset(folder);
     compare(*dataset, count, 1);

@@ -1,12 +1,13 @@
 // Integrates real 7-Scenes RedKitchen frames at their reference poses and times integration and ray-casting.
-//   bench_tsdf [folder] [frames] [stride]
+//   bench_tsdf [FOLDER] [FRAMES] [STRIDE]     (bench_tsdf --help)
 // Prints median / p90 ms for integrate (640x480; the AVX2 and the scalar kernel on the same frames) and
 // ray-cast (640x480, 320x240, after frame 100), then the map's blocks and memory.
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "fdslam/core/timer.hpp"
 #include "fdslam/io/dataset.hpp"
@@ -25,13 +26,9 @@ struct Stats {
   }
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
+/// Integrates `frames` frames (every `stride`-th) of `folder` and prints the timings.
+int run(const std::string& folder, std::size_t frames, std::size_t stride) {
   using namespace fdslam;
-  const std::string folder = argc > 1 ? argv[1] : std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
-  const std::size_t frames = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 300;
-  const std::size_t stride = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 1;
   const auto dataset = io::open_dataset(folder);
   const PinholeCamera camera = dataset->camera();
   const PinholeCamera half = camera.scaled(0.5);
@@ -76,4 +73,28 @@ int main(int argc, char** argv) {
   std::printf("mesh: %zu vertices, %zu triangles in %.0f ms\n", mesh.vertices.size(), mesh.triangles.size(),
               w.elapsed_ms());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app(
+      "bench_tsdf: times TSDF integration (AVX2 and scalar) and ray-casting (640x480, 320x240)\n"
+      "on real frames at their reference poses.");
+  std::string folder = std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
+  std::size_t frames = 300, stride = 1;
+  app.add_option("folder", folder, "Data set with reference poses")->capture_default_str();
+  app.add_option("frames", frames, "Frames to integrate (ray-casts are timed after frame 100)")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("stride", stride, "Use every STRIDE-th frame")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(folder, frames, stride);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_tsdf: %s\n", e.what());
+    return 2;
+  }
 }
