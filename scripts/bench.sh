@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # make bench: speed and accuracy figures on the real data (Release). Run on an otherwise idle machine.
-#  1. fdslam run on 7-Scenes RedKitchen (1000 frames) and TUM fr1/rpy: ATE, fps, per-stage medians,
-#     first vs last 100 frames, peak RSS (from each run's stats.json).
+#  1. fdslam run on 7-Scenes RedKitchen (1000 frames), TUM fr1/rpy and the synthetic loop: ATE, drift per
+#     metre, fps, per-stage medians, first vs last 100 frames, peak RSS (from each run's stats.json), and the
+#     synthetic loop's reconstruction error.
 #  2. The sparse back-end on vs off (--no-backend) on RedKitchen, fr1/rpy and the synthetic loop (noise
-#     seeds 1, 2, 3): ATE, front-end fps,
+#     seeds 1, 2, 3): ATE, drift per metre, front-end fps,
 #     BA time per keyframe, features / matches / inlier ratios.
 #  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid (if Open3D is installed).
 set -euo pipefail
@@ -29,10 +30,12 @@ for seq in 7scenes_redkitchen tum_fr1_rpy; do
 done
 
 backend_line() {  # label stats.json
-  local ate fps
+  local ate fps drift
   ate=$(grep -m1 '"ate_rmse"' "$2" | sed 's/.*: *//; s/,$//')
   fps=$(grep -m1 '"fps"' "$2" | sed 's/.*: *//; s/,$//')
-  printf '  %-12s ATE %-22s fps %s\n' "$1" "$ate" "$fps"
+  # drift_per_metre's keys are sorted: its first "rmse" line is its own (m of error per m of path).
+  drift=$(awk '/"drift_per_metre"/ { f = 1 } f && /"rmse"/ { gsub(/[ ,]/, ""); sub(/"rmse":/, ""); print; exit }' "$2")
+  printf '  %-12s ATE %-22s drift/m %-22s fps %s\n' "$1" "$ate" "${drift:--}" "$fps"
 }
 
 if [[ ! -d $out/synth ]]; then "$fdslam" synth "$out/synth" --frames 600 >/dev/null; fi
@@ -40,6 +43,10 @@ if [[ ! -d $out/synth ]]; then "$fdslam" synth "$out/synth" --frames 600 >/dev/n
 for seed in 2 3; do
   if [[ ! -d $out/synth_seed$seed ]]; then "$fdslam" synth "$out/synth_seed$seed" --frames 600 --seed $seed >/dev/null; fi
 done
+# The synthetic loop with its mesh: reconstruction error against the scene's ground-truth mesh.
+echo "== fdslam run synth (600 frames, noise seed 1)"
+"$fdslam" run "$out/synth" --out "$out/synth_run"
+report "$out/synth_run/stats.json"
 # Both runs of a pair go to their own folders (never into the data set's), one after the other.
 for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth" "$out/synth_seed2" "$out/synth_seed3"; do
   [[ -d $seq ]] || continue

@@ -53,6 +53,7 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   for (const char* key :
        {"frames", "submaps", "lost_frames", "fps", "peak_rss_mb", "ate_rmse", "rpe_trans_rmse"})
     EXPECT_TRUE(stats.contains(key)) << key;
+  EXPECT_FALSE(stats.contains("drift_per_metre")) << "40 frames travel less than 1 m";
   EXPECT_EQ(stats["frames"], 40);
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.01);
@@ -117,6 +118,12 @@ TEST(RunCommand, RedKitchenFirst200Frames) {
   EXPECT_EQ(stats["frames"], 200);
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.025) << text;
+  ASSERT_TRUE(stats.contains("drift_per_metre")) << "the first 200 frames travel more than 1 m";
+  EXPECT_GT(stats["drift_per_metre"]["pairs"].get<int>(), 10);
+  // Measured 0.108 m/m and 2.9 deg/m: the camera-frame error over 1 m of path includes the rotation error's
+  // lever arm, and the reference is KinectFusion's, not motion capture (the synthetic loop reads 0.0025 m/m).
+  EXPECT_LT(stats["drift_per_metre"]["rmse"].get<double>(), 0.15) << text;
+  EXPECT_NE(text.find("drift per metre"), std::string::npos) << text;
   // 7-Scenes colour is not registered to depth: the run drops the photometric term and says so in the
   // resolved config it writes.
   EXPECT_EQ(load_config(tmp / "out/config.yaml").pipeline.tracker.photometric_weight, 0.0);

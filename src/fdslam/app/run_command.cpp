@@ -264,12 +264,27 @@ class RunCommand : public Command {
     } catch (const InputError& e) {
       spdlog::warn("RPE not computed: {}", e.what());  // sequences shorter than the RPE delta
     }
+    add_drift(groundtruth, trajectory, stats);
     const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
       io::TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
       for (auto& v : aligned.vertices) v = ate.T_groundtruth_estimate.apply(v.cast<double>()).cast<float>();
       const auto recon = eval::evaluate_reconstruction(aligned, io::read_ply(gt_mesh), config.recon);
       stats["reconstruction"] = to_json(recon);
+    }
+  }
+
+  /// Drift per metre travelled: the RPE over pairs 1 m of estimated path apart (evaluate_rpe.py
+  /// --delta 1 --delta_unit m), i.e. metres (and degrees) of error per metre; absent for shorter paths.
+  static void add_drift(const std::vector<io::StampedPose>& groundtruth,
+                        const std::vector<io::StampedPose>& trajectory, nlohmann::json& stats) {
+    eval::RpeConfig per_metre;
+    per_metre.delta = 1.0;
+    per_metre.unit = eval::DeltaUnit::Metres;
+    try {
+      stats["drift_per_metre"] = to_json(eval::evaluate_rpe(groundtruth, trajectory, per_metre));
+    } catch (const InputError&) {
+      spdlog::info("drift per metre not computed: the path is too short for pairs 1 m apart");
     }
   }
 
@@ -284,6 +299,10 @@ class RunCommand : public Command {
                   ? ", RPE rmse " + std::to_string(stats["rpe_trans_rmse"].get<double>()) + " m"
                   : std::string())
           << "\n";
+    if (stats.contains("drift_per_metre"))
+      out << std::setprecision(4) << "drift per metre (RPE over 1 m of path) "
+          << stats["drift_per_metre"]["rmse"].get<double>() << " m/m, " << std::setprecision(3)
+          << stats["drift_per_metre"]["rotation_rmse_deg"].get<double>() << " deg/m\n";
     if (stats.contains("reconstruction"))
       out << "reconstruction mean distance " << stats["reconstruction"]["mean"].get<double>()
           << " m, completeness " << stats["reconstruction"]["completeness"].get<double>() << "\n";
