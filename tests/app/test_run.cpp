@@ -54,6 +54,10 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
        {"frames", "submaps", "lost_frames", "fps", "peak_rss_mb", "ate_rmse", "rpe_trans_rmse"})
     EXPECT_TRUE(stats.contains(key)) << key;
   EXPECT_FALSE(stats.contains("drift_per_metre")) << "40 frames travel less than 1 m";
+  ASSERT_TRUE(stats.contains("peak_rss_mb_before_evaluation"));
+  EXPECT_GT(stats["peak_rss_mb_before_evaluation"].get<double>(), 0.0);
+  EXPECT_LE(stats["peak_rss_mb_before_evaluation"].get<double>(), stats["peak_rss_mb"].get<double>());
+  EXPECT_GT(stats["global_map_memory_mb"].get<double>(), 0.0);
   EXPECT_EQ(stats["frames"], 40);
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.01);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -115,7 +116,8 @@ class RunCommand : public Command {
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
     io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
-    pipeline::System system(resolved.pipeline, dataset->camera());
+    auto owned = std::make_unique<pipeline::System>(resolved.pipeline, dataset->camera());
+    pipeline::System& system = *owned;
     track_all(*dataset, n, system);
     const Stopwatch wait;
     system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
@@ -128,6 +130,8 @@ class RunCommand : public Command {
     nlohmann::json stats = summary(system);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
+    stats["peak_rss_mb_before_evaluation"] = peak_rss_mb();
+    owned.reset();  // the sub-maps' memory goes back to the heap before the evaluation's search trees
     evaluate(*dataset, trajectory, mesh, resolved, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
     io::write_text_file(out_dir_ + "/stats.json", stats.dump(2) + "\n");
@@ -240,7 +244,9 @@ class RunCommand : public Command {
 
   io::TriangleMesh export_mesh(const pipeline::System& system, nlohmann::json& stats) const {
     const Stopwatch clock;
-    const auto mesh = system.fuse_global().extract_mesh();
+    const map::TsdfVolume global = system.fuse_global();
+    stats["global_map_memory_mb"] = static_cast<double>(global.memory_bytes()) / (1024.0 * 1024.0);
+    const auto mesh = global.extract_mesh();
     io::write_ply(out_dir_ + "/mesh.ply", mesh);
     stats["fusion_s"] = clock.elapsed_ms() / 1000.0;
     stats["mesh_triangles"] = mesh.triangles.size();

@@ -94,44 +94,56 @@ SurfaceSamples sample_surface(const io::TriangleMesh& mesh, std::size_t count, s
 }
 
 // Bounding-volume hierarchy over triangles: nodes hold a box and either two children or a range of
-// triangle indices (leaves of at most kLeafSize).
+// triangle indices (leaves of at most kLeafSize). Corners and boxes are kept in float, as the mesh holds
+// them (~60 bytes per triangle in all), and widened to double for every distance, so that results are
+// those of double corners.
 struct SurfaceDistance::TriangleTree {
   static constexpr std::size_t kLeafSize = 4;
   struct Node {
-    Eigen::AlignedBox3d box;
+    Eigen::AlignedBox3f box;
     std::uint32_t first = 0, count = 0;  // leaf: range in order; inner: count == 0
     std::uint32_t left = 0, right = 0;
   };
-  std::vector<Vec3> a, b, c;  // triangle corners, in tree order
+  std::vector<Eigen::Vector3f> a, b, c;  // triangle corners, in tree order
   std::vector<Node> nodes;
 
   explicit TriangleTree(const io::TriangleMesh& mesh) {
     const std::size_t n = mesh.triangles.size();
     std::vector<std::uint32_t> order(n);
-    std::vector<Vec3> centroid(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      order[i] = static_cast<std::uint32_t>(i);
-      const auto& t = mesh.triangles[i];
-      centroid[i] = (vertex(mesh, t[0]) + vertex(mesh, t[1]) + vertex(mesh, t[2])) / 3.0;
+    {
+      std::vector<Vec3> centroid(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        order[i] = static_cast<std::uint32_t>(i);
+        const auto& t = mesh.triangles[i];
+        centroid[i] = (vertex(mesh, t[0]) + vertex(mesh, t[1]) + vertex(mesh, t[2])) / 3.0;
+      }
+      nodes.reserve(2 * n / kLeafSize + 1);
+      build(mesh, order, centroid, 0, n);
     }
-    nodes.reserve(2 * n / kLeafSize + 1);
-    build(mesh, order, centroid, 0, n);
+    a.reserve(n);
+    b.reserve(n);
+    c.reserve(n);
     for (const auto i : order) {
       const auto& t = mesh.triangles[i];
-      a.push_back(vertex(mesh, t[0]));
-      b.push_back(vertex(mesh, t[1]));
-      c.push_back(vertex(mesh, t[2]));
+      a.push_back(mesh.vertices[static_cast<std::size_t>(t[0])]);
+      b.push_back(mesh.vertices[static_cast<std::size_t>(t[1])]);
+      c.push_back(mesh.vertices[static_cast<std::size_t>(t[2])]);
     }
+  }
+
+  static double box_distance_sq(const Node& node, const Vec3& p) {
+    return node.box.cast<double>().squaredExteriorDistance(p);
   }
 
   std::uint32_t build(const io::TriangleMesh& mesh, std::vector<std::uint32_t>& order,
                       const std::vector<Vec3>& centroid, std::size_t first, std::size_t last) {
     const auto id = static_cast<std::uint32_t>(nodes.size());
     nodes.emplace_back();
-    Eigen::AlignedBox3d box, centres;
+    Eigen::AlignedBox3f box;
+    Eigen::AlignedBox3d centres;
     for (std::size_t k = first; k < last; ++k) {
       const auto& t = mesh.triangles[order[k]];
-      for (int j = 0; j < 3; ++j) box.extend(vertex(mesh, t[j]));
+      for (int j = 0; j < 3; ++j) box.extend(mesh.vertices[static_cast<std::size_t>(t[j])]);
       centres.extend(centroid[order[k]]);
     }
     nodes[id].box = box;
@@ -159,11 +171,13 @@ struct SurfaceDistance::TriangleTree {
     const Node& node = nodes[id];
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
-        best_sq = std::min(best_sq, (p - closest_point_on_triangle(p, a[k], b[k], c[k])).squaredNorm());
+        best_sq = std::min(best_sq, (p - closest_point_on_triangle(p, a[k].cast<double>(),
+                                                                   b[k].cast<double>(), c[k].cast<double>()))
+                                        .squaredNorm());
       return;
     }
-    const double dl = nodes[node.left].box.squaredExteriorDistance(p);
-    const double dr = nodes[node.right].box.squaredExteriorDistance(p);
+    const double dl = box_distance_sq(nodes[node.left], p);
+    const double dr = box_distance_sq(nodes[node.right], p);
     const bool left_first = dl <= dr;
     const std::uint32_t near = left_first ? node.left : node.right, far = left_first ? node.right : node.left;
     if (std::min(dl, dr) < best_sq) search(p, near, best_sq);

@@ -110,6 +110,12 @@ void block_triangles(const TsdfVolume& volume, const Pass1& p, std::int32_t self
       }
 }
 
+void reserve_vertices(std::size_t n, io::TriangleMesh& mesh) {
+  mesh.vertices.reserve(n);
+  mesh.colours.reserve(n);
+  mesh.normals.reserve(n);
+}
+
 /// Appends vertex v (block-local voxel units) of block b to the mesh in metres.
 void append_vertex(const EdgeVertex& v, const Eigen::Vector3i& b, float s, io::TriangleMesh& mesh) {
   const Eigen::Vector3f origin = (b * kBlockSize).cast<float>();
@@ -127,6 +133,7 @@ void append_vertex(const EdgeVertex& v, const Eigen::Vector3i& b, float s, io::T
 io::TriangleMesh TsdfVolume::extract_point_cloud() const {
   const Pass1 p = compute_vertices(*this);
   io::TriangleMesh cloud;
+  reserve_vertices(p.offset.back(), cloud);
   for (std::size_t i = 0; i < p.vertices.size(); ++i)
     for (const EdgeVertex& v : p.vertices[i].vertex)
       append_vertex(v, pool_.coord(static_cast<std::int32_t>(i)), voxel_size(), cloud);
@@ -146,10 +153,19 @@ io::TriangleMesh TsdfVolume::extract_mesh() const {
   });
   // Keep only vertices some triangle uses, renumbered in order.
   std::vector<int> remap(p.offset.back(), -1);
-  for (const auto& list : triangles)
+  std::size_t used = 0, num_triangles = 0;
+  for (const auto& list : triangles) {
+    num_triangles += list.size();
     for (const auto& tri : list)
-      for (int k = 0; k < 3; ++k) remap[static_cast<std::size_t>(tri[k])] = 0;
-  io::TriangleMesh mesh;
+      for (int k = 0; k < 3; ++k) {
+        int& r = remap[static_cast<std::size_t>(tri[k])];
+        used += r < 0 ? 1 : 0;
+        r = 0;
+      }
+  }
+  io::TriangleMesh mesh;  // sized up front: no growth copies of a multi-million-triangle mesh
+  reserve_vertices(used, mesh);
+  mesh.triangles.reserve(num_triangles);
   for (std::size_t i = 0; i < p.vertices.size(); ++i)
     for (std::size_t j = 0; j < p.vertices[i].vertex.size(); ++j) {
       int& r = remap[p.offset[i] + j];
