@@ -38,13 +38,14 @@ struct Open3dTsdf::Impl {
   o3c::Tensor last_blocks;
 };
 
-Open3dTsdf::Open3dTsdf(double voxel_size, double truncation_voxels, double max_depth)
-    : impl_(new Impl{o3g::VoxelBlockGrid({"tsdf", "weight", "color"},
-                                         {o3c::Float32, o3c::UInt16, o3c::UInt16}, {{1}, {1}, {3}},
-                                         static_cast<float>(voxel_size), 16, 40000, o3c::Device("CPU:0")),
-                     static_cast<float>(truncation_voxels),
-                     static_cast<float>(max_depth),
-                     {}}) {
+Open3dTsdf::Open3dTsdf(double voxel_size, double truncation_voxels, double max_depth, int block_resolution)
+    : impl_(
+          new Impl{o3g::VoxelBlockGrid({"tsdf", "weight", "color"}, {o3c::Float32, o3c::UInt16, o3c::UInt16},
+                                       {{1}, {1}, {3}}, static_cast<float>(voxel_size), block_resolution,
+                                       40000, o3c::Device("CPU:0")),
+                   static_cast<float>(truncation_voxels),
+                   static_cast<float>(max_depth),
+                   {}}) {
   // Open3D warns on every 320x240 ray-cast that its range map needed more fragments, then reallocates them:
   // harmless, but it buries the benchmark's figures.
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);

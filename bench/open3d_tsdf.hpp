@@ -10,9 +10,10 @@ namespace fdslam::bench {
 
 class Open3dTsdf {
  public:
-  /// block_resolution 16 and the (tsdf float, weight uint16, colour uint16) layout are Open3D's own
-  /// recommended SLAM settings; truncation is given in voxels as Open3D takes it.
-  Open3dTsdf(double voxel_size, double truncation_voxels, double max_depth);
+  /// The (tsdf float, weight uint16, colour uint16) layout is Open3D's own recommended SLAM setting;
+  /// `block_resolution` voxels per block edge (Open3D's default is 16; fdslam's blocks are 8, which is also
+  /// faster for Open3D on this machine); truncation is given in voxels as Open3D takes it.
+  Open3dTsdf(double voxel_size, double truncation_voxels, double max_depth, int block_resolution);
   ~Open3dTsdf();
   /// depth_mm CV_16UC1, rgb CV_8UC3; T_world_camera as everywhere in fdslam.
   void integrate(const cv::Mat& depth_mm, const cv::Mat& rgb, const PinholeCamera& camera,

@@ -1,7 +1,9 @@
 // Integrate + ray-cast, fdslam's TSDF side by side with Open3D 0.16's VoxelBlockGrid on the same frames,
 // poses, voxel size, truncation and resolution, both ray-casts rendering points, normals and colour. Prints
 // medians and the ratio at 640x480 and 320x240 (and Open3D's time for depth + colour only).
-//   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES]     (default: ../shared/data/7scenes_redkitchen, 200; --help)
+//   bench_tsdf_vs_open3d [DATA_FOLDER] [FRAMES] [--open3d-block N]   (default: RedKitchen, 200, 8; --help)
+// Open3D gets 8^3-voxel blocks, as fdslam's: of 4^3, 8^3 and its default 16^3 it is Open3D's fastest here
+// (640x480, one sitting: integrate 15.6 / 16.0 / 30.7 ms, ray-cast 91.6 / 107.0 / 128.9 ms).
 // Both ray-casts allocate their output images per call. The process keeps freed memory (the malloc settings
 // of the fdslam app), as a SLAM process would: else every call's fresh pages are faulted in again, which on
 // this virtual machine cost our 640x480 ray-cast ~20 ms and Open3D's ~30 ms a call.
@@ -77,7 +79,7 @@ Timings run(const std::vector<Frame>& frames, Integrate integrate, Raycast rayca
   return t;
 }
 
-void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) {
+void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor, int open3d_block) {
   const auto camera = dataset.camera().scaled(1.0 / factor);
   const auto frames = load(dataset, count, factor);
   fdslam::map::TsdfConfig config;
@@ -85,8 +87,8 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
   const Timings a = run(
       frames, [&](const Frame& f) { ours.integrate(f.depth_m, f.rgb, camera, f.T_world_camera); },
       [&](const Frame& f) { ours.raycast(camera, f.T_world_camera); });
-  fdslam::bench::Open3dTsdf theirs(config.voxel_size, config.truncation / config.voxel_size,
-                                   config.max_depth);
+  fdslam::bench::Open3dTsdf theirs(config.voxel_size, config.truncation / config.voxel_size, config.max_depth,
+                                   open3d_block);
   using Outputs = fdslam::bench::Open3dTsdf::Outputs;
   const Timings b = run(
       frames, [&](const Frame& f) { theirs.integrate(f.depth_mm, f.rgb, camera, f.T_world_camera); },
@@ -98,9 +100,10 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor) 
   std::printf("%dx%d, %zu frames, voxel %.3f m, truncation %.3f m\n", camera.width, camera.height,
               frames.size(), config.voxel_size, config.truncation);
   std::printf("  %-22s %10s %10s %10s\n", "median ms", "integrate", "ray-cast", "sum");
-  std::printf("  %-22s %10.2f %10.2f %10.2f   (%zu blocks)\n", "fdslam", ai, ar, ai + ar, ours.num_blocks());
-  std::printf("  %-22s %10.2f %10.2f %10.2f   (%ld blocks of 16^3)\n", "Open3D VoxelBlockGrid", bi, br,
-              bi + br, theirs.num_blocks());
+  std::printf("  %-22s %10.2f %10.2f %10.2f   (%zu blocks of 8^3)\n", "fdslam", ai, ar, ai + ar,
+              ours.num_blocks());
+  std::printf("  %-22s %10.2f %10.2f %10.2f   (%ld blocks of %d^3)\n", "Open3D VoxelBlockGrid", bi, br,
+              bi + br, theirs.num_blocks(), open3d_block);
   std::printf("  %-22s %10.1fx %9.1fx %9.1fx\n", "speed-up", bi / ai, br / ar, (bi + br) / (ai + ar));
   std::printf(
       "  (ray-casts render points, normals and colour on both sides; Open3D asked for depth + colour only:\n"
@@ -118,15 +121,20 @@ int main(int argc, char** argv) {
       "same frames, poses, voxel size and resolution (640x480 and 320x240).");
   std::string folder = std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
   std::size_t count = 200;
+  int open3d_block = 8;
   app.add_option("folder", folder, "Data set with reference poses")->capture_default_str();
   app.add_option("frames", count, "Frames per resolution")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  app.add_option("--open3d-block", open3d_block,
+                 "Open3D's voxels per block edge (8 as fdslam's, Open3D's fastest here; its default is 16)")
+      ->check(CLI::IsMember({4, 8, 16, 32}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto dataset = fdslam::io::open_dataset(folder);
-    compare(*dataset, count, 1);
-    compare(*dataset, count, 2);
+    compare(*dataset, count, 1, open3d_block);
+    compare(*dataset, count, 2, open3d_block);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_tsdf_vs_open3d: %s\n", e.what());
     return 2;
