@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 
@@ -143,6 +144,34 @@ TEST(System, GlobalFusionMeshesTheScene) {
   std::sort(d.begin(), d.end());
   EXPECT_LT(d[d.size() / 2], 0.005);
   EXPECT_LT(d[d.size() * 98 / 100], 0.03);
+}
+
+// The end-of-run fusion that frees the sub-maps gives the very same global map as fuse_global (voxel for
+// voxel; the block order depends on the threads).
+TEST(System, ReleaseIntoGlobalFusesAsFuseGlobalAndFreesTheSubmaps) {
+  const SyntheticSequence seq(false);
+  PipelineConfig config = small_config();
+  config.submaps.max_translation = 0.1;  // ~1.6 cm per frame: several sub-maps in 20 frames
+  System system(config, seq.camera());
+  for (std::size_t i = 0; i < 20; ++i) system.process(seq.frame(i));
+  system.finish();
+  ASSERT_GE(system.submaps().size(), 2u);
+  const map::TsdfVolume expected = system.fuse_global();
+  const std::size_t poses = system.trajectory().size();
+  const map::TsdfVolume global = system.release_into_global();
+  EXPECT_EQ(system.map_memory_bytes(), 0u);
+  for (const auto& s : system.submaps()) EXPECT_EQ(s.volume, nullptr);
+  EXPECT_EQ(system.trajectory().size(), poses);
+  ASSERT_EQ(global.num_blocks(), expected.num_blocks());
+  ASSERT_GT(global.num_blocks(), 100u);
+  for (std::size_t i = 0; i < global.num_blocks(); ++i) {
+    const auto index = static_cast<std::int32_t>(i);
+    const std::int32_t other = expected.find_block(global.pool().coord(index));
+    ASSERT_GE(other, 0) << "block " << global.pool().coord(index).transpose();
+    EXPECT_EQ(
+        std::memcmp(&global.pool().block(index), &expected.pool().block(other), sizeof(map::VoxelBlock)), 0)
+        << "block " << global.pool().coord(index).transpose();
+  }
 }
 
 TEST(System, WrongImageSizeIsAnInputError) {

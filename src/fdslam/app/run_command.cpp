@@ -131,7 +131,7 @@ class RunCommand : public Command {
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
     stats["peak_rss_mb_before_evaluation"] = peak_rss_mb();
-    owned.reset();  // the sub-maps' memory goes back to the heap before the evaluation's search trees
+    owned.reset();  // the system's frames and keyframes go back to the heap before the evaluation's trees
     evaluate(*dataset, trajectory, mesh, resolved, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
     io::write_text_file(out_dir_ + "/stats.json", stats.dump(2) + "\n");
@@ -242,9 +242,9 @@ class RunCommand : public Command {
             {"per_keyframe", per_keyframe}};
   }
 
-  io::TriangleMesh export_mesh(const pipeline::System& system, nlohmann::json& stats) const {
+  io::TriangleMesh export_mesh(pipeline::System& system, nlohmann::json& stats) const {
     const Stopwatch clock;
-    const map::TsdfVolume global = system.fuse_global();
+    const map::TsdfVolume global = system.release_into_global();  // the sub-maps are not needed after it
     stats["global_map_memory_mb"] = static_cast<double>(global.memory_bytes()) / (1024.0 * 1024.0);
     const auto mesh = global.extract_mesh();
     io::write_ply(out_dir_ + "/mesh.ply", mesh);

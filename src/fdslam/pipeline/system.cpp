@@ -1,6 +1,7 @@
 #include "fdslam/pipeline/system.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "fdslam/core/error.hpp"
@@ -34,6 +35,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
 }
 
 const FrameRecord& System::process(const RgbdFrame& frame) {
+  assert(!released_ && "System::process after release_into_global");
   if (frame.depth.cols != camera_.width || frame.depth.rows != camera_.height)
     throw InputError(frame.depth_path + ": depth is " + std::to_string(frame.depth.cols) + "x" +
                      std::to_string(frame.depth.rows) + ", the camera is " + std::to_string(camera_.width) +
@@ -182,6 +184,7 @@ void System::apply_backend_poses() {
 }
 
 void System::finish() {
+  finished_ = true;
   if (!backend_ || submaps_.empty()) return;
   submit_keyframe(submaps_.size() - 1);
   if (config_.backend.final_global_ba) backend_->request_global_ba();
@@ -247,13 +250,27 @@ std::vector<io::StampedPose> System::trajectory() const {
 
 map::TsdfVolume System::fuse_global() const {
   map::TsdfVolume global(config_.tsdf);
+  assert(!released_ && "System::fuse_global after release_into_global");
   for (const auto& s : submaps_) map::fuse_into(global, *s.volume, s.T_world_submap);
+  return global;
+}
+
+map::TsdfVolume System::release_into_global() {
+  assert(finished_ && "System::release_into_global before finish()");
+  assert(!released_ && "System::release_into_global called twice");
+  released_ = true;
+  map::TsdfVolume global(config_.tsdf);
+  for (auto& s : submaps_) {
+    map::fuse_into(global, *s.volume, s.T_world_submap);
+    s.volume.reset();
+  }
   return global;
 }
 
 std::size_t System::map_memory_bytes() const {
   std::size_t bytes = 0;
-  for (const auto& s : submaps_) bytes += s.volume->memory_bytes();
+  for (const auto& s : submaps_)
+    if (s.volume) bytes += s.volume->memory_bytes();
   return bytes;
 }
 

@@ -95,7 +95,12 @@ class System {
   std::vector<io::StampedPose> trajectory() const;
   /// All sub-maps resampled into one TSDF in the world frame (global fusion).
   map::TsdfVolume fuse_global() const;
-  /// Bytes held by all sub-map volumes.
+  /// fuse_global at the end of a run, freeing each sub-map's volume once it is fused: memory peaks near the
+  /// larger of the sub-maps and the fused map instead of their sum. Call after finish() (the back-end reads
+  /// the volumes until then); afterwards the system holds no volumes, and process(), fuse_global() and this
+  /// must not be called again (asserted). Poses, frames and keyframes stay.
+  map::TsdfVolume release_into_global();
+  /// Bytes held by the sub-map volumes (0 after release_into_global).
   std::size_t map_memory_bytes() const;
 
  private:
@@ -126,6 +131,8 @@ class System {
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
 
+  bool finished_ = false;  ///< finish() ran: no back-end job reads the volumes any more
+  bool released_ = false;  ///< release_into_global() ran: the volumes are gone
   std::size_t submitted_keyframes_ = 0;
   std::uint64_t backend_version_ = 0;
   std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
