@@ -36,6 +36,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
 
 const FrameRecord& System::process(const RgbdFrame& frame) {
   assert(!released_ && "System::process after release_into_global");
+  finished_ = false;  // a frame after finish() may hand the back-end another keyframe
   if (frame.depth.cols != camera_.width || frame.depth.rows != camera_.height)
     throw InputError(frame.depth_path + ": depth is " + std::to_string(frame.depth.cols) + "x" +
                      std::to_string(frame.depth.rows) + ", the camera is " + std::to_string(camera_.width) +
@@ -249,8 +250,8 @@ std::vector<io::StampedPose> System::trajectory() const {
 }
 
 map::TsdfVolume System::fuse_global() const {
-  map::TsdfVolume global(config_.tsdf);
   assert(!released_ && "System::fuse_global after release_into_global");
+  map::TsdfVolume global(config_.tsdf);
   for (const auto& s : submaps_) map::fuse_into(global, *s.volume, s.T_world_submap);
   return global;
 }
