@@ -12,8 +12,12 @@
 namespace fdslam::eval {
 namespace {
 
+const Eigen::Vector3f& vertex_f(const io::TriangleMesh& mesh, int i) {
+  return mesh.vertices[static_cast<std::size_t>(i)];
+}
+
 Vec3 vertex(const io::TriangleMesh& mesh, int i) {
-  return mesh.vertices[static_cast<std::size_t>(i)].cast<double>();
+  return vertex_f(mesh, i).cast<double>();
 }
 
 double triangle_area(const io::TriangleMesh& mesh, const Eigen::Vector3i& t) {
@@ -125,9 +129,9 @@ struct SurfaceDistance::TriangleTree {
     c.reserve(n);
     for (const auto i : order) {
       const auto& t = mesh.triangles[i];
-      a.push_back(mesh.vertices[static_cast<std::size_t>(t[0])]);
-      b.push_back(mesh.vertices[static_cast<std::size_t>(t[1])]);
-      c.push_back(mesh.vertices[static_cast<std::size_t>(t[2])]);
+      a.push_back(vertex_f(mesh, t[0]));
+      b.push_back(vertex_f(mesh, t[1]));
+      c.push_back(vertex_f(mesh, t[2]));
     }
   }
 
@@ -143,7 +147,7 @@ struct SurfaceDistance::TriangleTree {
     Eigen::AlignedBox3d centres;
     for (std::size_t k = first; k < last; ++k) {
       const auto& t = mesh.triangles[order[k]];
-      for (int j = 0; j < 3; ++j) box.extend(mesh.vertices[static_cast<std::size_t>(t[j])]);
+      for (int j = 0; j < 3; ++j) box.extend(vertex_f(mesh, t[j]));
       centres.extend(centroid[order[k]]);
     }
     nodes[id].box = box;
