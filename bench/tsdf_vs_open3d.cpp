@@ -100,8 +100,8 @@ void compare(const fdslam::io::Dataset& dataset, std::size_t count, int factor, 
   std::printf("%dx%d, %zu frames, voxel %.3f m, truncation %.3f m\n", camera.width, camera.height,
               frames.size(), config.voxel_size, config.truncation);
   std::printf("  %-22s %10s %10s %10s\n", "median ms", "integrate", "ray-cast", "sum");
-  std::printf("  %-22s %10.2f %10.2f %10.2f   (%zu blocks of 8^3)\n", "fdslam", ai, ar, ai + ar,
-              ours.num_blocks());
+  std::printf("  %-22s %10.2f %10.2f %10.2f   (%zu blocks of %d^3)\n", "fdslam", ai, ar, ai + ar,
+              ours.num_blocks(), fdslam::map::kBlockSize);
   std::printf("  %-22s %10.2f %10.2f %10.2f   (%ld blocks of %d^3)\n", "Open3D VoxelBlockGrid", bi, br,
               bi + br, theirs.num_blocks(), open3d_block);
   std::printf("  %-22s %10.1fx %9.1fx %9.1fx\n", "speed-up", bi / ai, br / ar, (bi + br) / (ai + ar));
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
       "same frames, poses, voxel size and resolution (640x480 and 320x240).");
   std::string folder = std::string(FDSLAM_DATA_DIR) + "/7scenes_redkitchen";
   std::size_t count = 200;
-  int open3d_block = 8;
+  int open3d_block = fdslam::map::kBlockSize;
   app.add_option("folder", folder, "Data set with reference poses")->capture_default_str();
   app.add_option("frames", count, "Frames per resolution")
       ->check(CLI::Range(1, 1000000))
