@@ -57,14 +57,13 @@ void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f
   if (!kernels::associate(c.T, p_c, n_c, c.K, c.model_points, c.model_normals, c.gates, m)) return;
   ++ne.inliers;
   ne.sum_depth += m.p_m.z;
-  const float w_z = kernels::depth_weight(p_c.z, c.p.inverse_depth_power);
   float J[6];
   const float r = kernels::point_to_plane(m.p_m, m.q_m, m.n_m, J);
   ne.sum_sq_geometric += r * r;
   if (c.p.weight_geometric > 0.0f) {
     const float s = 1.0f / c.p.huber_geometric, e = r * s;
     for (float& j : J) j *= s;
-    const float w = c.p.weight_geometric * w_z;
+    const float w = c.p.weight_geometric * kernels::depth_weight(p_c.z, c.p.inverse_depth_power);
     ne.add(J, e, w * kernels::huber_weight(e));
     ne.cost += w * kernels::huber_loss(e);
   }

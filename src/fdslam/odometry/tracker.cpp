@@ -179,8 +179,10 @@ TrackingResult Tracker::track(const SurfaceImage& model, const FramePyramid& fra
   solve.result.T_model_camera = guess;
   if (frame.levels.front().num_valid() == 0) return solve.finish(LostReason::NoDepth);
   if (!is_finite(guess)) return solve.finish(LostReason::Diverged);
-  SurfaceImage used = model;                                        // shares the buffers
-  if (config_.photometric_weight == 0.0) used.intensity.release();  // no intensity pyramid, no gradients
+  // `used` shares the model's buffers; without the photometric term it drops the intensity, so that no
+  // intensity pyramid or gradients are built.
+  SurfaceImage used = model;
+  if (config_.photometric_weight == 0.0) used.intensity.release();
   const std::vector<SurfaceImage> models = build_model_pyramid(used, config_.levels);
   for (int level = config_.levels - 1; level >= 0; --level) {
     const LostReason reason = solve.run_level(prepare_model_level(models[level]), frame.levels[level], level);
