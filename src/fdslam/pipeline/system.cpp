@@ -35,7 +35,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
 }
 
 const FrameRecord& System::process(const RgbdFrame& frame) {
-  assert(!released_ && "System::process after release_into_global");
+  assert(!released() && "System::process after release_into_global");
   finished_ = false;  // a frame after finish() may hand the back-end another keyframe
   if (frame.depth.cols != camera_.width || frame.depth.rows != camera_.height)
     throw InputError(frame.depth_path + ": depth is " + std::to_string(frame.depth.cols) + "x" +
@@ -250,7 +250,7 @@ std::vector<io::StampedPose> System::trajectory() const {
 }
 
 map::TsdfVolume System::fuse_global() const {
-  assert(!released_ && "System::fuse_global after release_into_global");
+  assert(!released() && "System::fuse_global after release_into_global");
   map::TsdfVolume global(config_.tsdf);
   for (const auto& s : submaps_) map::fuse_into(global, *s.volume, s.T_world_submap);
   return global;
@@ -258,8 +258,7 @@ map::TsdfVolume System::fuse_global() const {
 
 map::TsdfVolume System::release_into_global() {
   assert(finished_ && "System::release_into_global before finish()");
-  assert(!released_ && "System::release_into_global called twice");
-  released_ = true;
+  assert(!released() && "System::release_into_global called twice");
   map::TsdfVolume global(config_.tsdf);
   for (auto& s : submaps_) {
     map::fuse_into(global, *s.volume, s.T_world_submap);

@@ -132,7 +132,8 @@ class System {
   Pose T_modelsubmap_model_ = Pose::Identity();
 
   bool finished_ = false;  ///< finish() ran: no back-end job reads the volumes any more
-  bool released_ = false;  ///< release_into_global() ran: the volumes are gone
+  /// release_into_global() ran: the volumes are gone.
+  bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;
   std::uint64_t backend_version_ = 0;
   std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
