@@ -3,16 +3,12 @@ BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-optional configure build demo test bench fuzz format clean
+.PHONY: all deps configure build demo test bench fuzz format clean
 
 all: build
 
 deps:
 	@bash scripts/install_deps.sh
-
-# Open3D too: the benchmark compares the TSDF with its VoxelBlockGrid.
-deps-optional:
-	@bash scripts/install_deps.sh --optional
 
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > $(BUILD).configure.log 2>&1 \
@@ -28,9 +24,8 @@ demo: configure
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
-bench: deps-optional
-	@$(MAKE) --no-print-directory configure
-	@cmake --build $(BUILD) -j$(JOBS) --target fdslam $$(grep -q '^Open3D_DIR:PATH=/' $(BUILD)/CMakeCache.txt && echo bench_tsdf_vs_open3d)
+bench: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target fdslam bench_tsdf_vs_open3d
 	@bash scripts/bench.sh $(BUILD)
 
 fuzz: deps

@@ -89,6 +89,33 @@ synth:
     min_depth: 0.3
     max_depth: 6
     colour_sigma: 2
+place:
+  cloud:
+    max_points: 4096
+    min_points: 256
+    min_leaf: 0.03
+  ransac:
+    inlier_threshold: 0.05
+    max_iterations: 20000
+    confidence: 0.999
+    edge_length_ratio: 0.9
+    min_sample_spread: 0.02
+    min_inliers: 3
+    seed: 1
+  match:
+    max_hamming: 80
+  orb:
+    num_features: 1000
+    scale_factor: 1.2
+    levels: 8
+    fast_threshold: 20
+    edge_threshold: 19
+    max_depth_spread: 0.03
+  fpfh:
+    voxel: 0.05
+    normal_radius: 0.1
+    feature_radius: 0.25
+    max_depth: 4
 eval:
   ate:
     max_time_difference: 0.02
@@ -104,3 +131,14 @@ eval:
     samples: 200000
     completeness_threshold: 0.02
     seed: 1
+  reloc:
+    min_rotation: 0.2
+    min_translation: 0.2
+    success_rotation: 0.2
+    success_translation: 0.2
+    max_pairs: 500
+    seed: 1
+    covisibility:
+      alpha: 0.4
+      depth_tolerance: 0.05
+      cell: 4

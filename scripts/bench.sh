@@ -6,7 +6,7 @@
 #  2. The sparse back-end on vs off (--no-backend) on RedKitchen, fr1/rpy and the synthetic loop (noise
 #     seeds 1, 2, 3): ATE, drift per metre, front-end fps,
 #     BA time per keyframe, features / matches / inlier ratios.
-#  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid (if Open3D is installed).
+#  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid.
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -60,9 +60,5 @@ for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth" "$out/syn
     "$out/${name}_backend/stats.json" | sed 's/^ */  /; s/,$//'
 done
 
-if [[ -x $build/bench/bench_tsdf_vs_open3d ]]; then
-  echo "== TSDF integrate + ray-cast vs Open3D VoxelBlockGrid (RedKitchen, 200 frames)"
-  "$build/bench/bench_tsdf_vs_open3d" "$data/7scenes_redkitchen" 200
-else
-  echo "bench_tsdf_vs_open3d not built (install Open3D: scripts/install_deps.sh --optional, then reconfigure)"
-fi
+echo "== TSDF integrate + ray-cast vs Open3D VoxelBlockGrid (RedKitchen, 200 frames)"
+"$build/bench/bench_tsdf_vs_open3d" "$data/7scenes_redkitchen" 200

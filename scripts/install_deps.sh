@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs fdslam's build and test dependencies from Debian 12's apt.
 # Idempotent: packages already present are skipped; apt is only touched when something is missing.
-# Usage: scripts/install_deps.sh [--optional]   (--optional also installs Open3D for comparison benchmarks)
+# Usage: scripts/install_deps.sh
 set -euo pipefail
 
 required=(
@@ -15,13 +15,12 @@ required=(
   nlohmann-json3-dev   # JSON outputs
   libnanoflann-dev     # kd-tree for reconstruction error
   libceres-dev         # bundle adjustment (backend)
+  libtorch-dev         # learned place-recognition descriptors (place), CPU build of PyTorch 1.13's C++ API
+  libopen3d-dev        # FPFH baseline of the relocalisation benchmark (place); the TSDF comparison bench
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )
-optional=(libopen3d-dev)
-
 want=("${required[@]}")
-[[ "${1:-}" == "--optional" ]] && want+=("${optional[@]}")
 
 missing=()
 for pkg in "${want[@]}"; do

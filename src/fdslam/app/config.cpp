@@ -269,6 +269,39 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
 }
 
 template <class Io>
+void visit_place(Io& io, place::PlaceConfig& c) {
+  io.section("cloud", [&](auto& s) {
+    s.field("max_points", c.cloud.max_points);
+    s.field("min_points", c.cloud.min_points);
+    s.field("min_leaf", c.cloud.min_leaf);
+  });
+  io.section("ransac", [&](auto& s) {
+    s.field("inlier_threshold", c.ransac.inlier_threshold);
+    s.field("max_iterations", c.ransac.max_iterations);
+    s.field("confidence", c.ransac.confidence);
+    s.field("edge_length_ratio", c.ransac.edge_length_ratio);
+    s.field("min_sample_spread", c.ransac.min_sample_spread);
+    s.field("min_inliers", c.ransac.min_inliers);
+    s.field("seed", c.ransac.seed);
+  });
+  io.section("match", [&](auto& s) { s.field("max_hamming", c.match.max_hamming); });
+  io.section("orb", [&](auto& s) {
+    s.field("num_features", c.orb.num_features);
+    s.field("scale_factor", c.orb.scale_factor);
+    s.field("levels", c.orb.levels);
+    s.field("fast_threshold", c.orb.fast_threshold);
+    s.field("edge_threshold", c.orb.edge_threshold);
+    s.field("max_depth_spread", c.orb.max_depth_spread);
+  });
+  io.section("fpfh", [&](auto& s) {
+    s.field("voxel", c.fpfh.voxel);
+    s.field("normal_radius", c.fpfh.normal_radius);
+    s.field("feature_radius", c.fpfh.feature_radius);
+    s.field("max_depth", c.fpfh.max_depth);
+  });
+}
+
+template <class Io>
 void visit_eval(Io& io, AppConfig& c) {
   io.section("ate", [&](auto& s) {
     s.field("max_time_difference", c.ate.max_time_difference);
@@ -289,6 +322,19 @@ void visit_eval(Io& io, AppConfig& c) {
     s.field("completeness_threshold", c.recon.completeness_threshold);
     s.field("seed", c.recon.seed);
   });
+  io.section("reloc", [&](auto& s) {
+    s.field("min_rotation", c.reloc.min_rotation);
+    s.field("min_translation", c.reloc.min_translation);
+    s.field("success_rotation", c.reloc.success_rotation);
+    s.field("success_translation", c.reloc.success_translation);
+    s.field("max_pairs", c.reloc.max_pairs);
+    s.field("seed", c.reloc.seed);
+    s.section("covisibility", [&](auto& v) {
+      v.field("alpha", c.reloc.covisibility.alpha);
+      v.field("depth_tolerance", c.reloc.covisibility.depth_tolerance);
+      v.field("cell", c.reloc.covisibility.cell);
+    });
+  });
 }
 
 template <class Io>
@@ -296,6 +342,7 @@ void visit(Io& io, AppConfig& c) {
   io.section("dataset", [&](auto& s) { visit_dataset(s, c.dataset); });
   io.section("pipeline", [&](auto& s) { visit_pipeline(s, c.pipeline); });
   io.section("synth", [&](auto& s) { visit_synth(s, c.synth); });
+  io.section("place", [&](auto& s) { visit_place(s, c.place); });
   io.section("eval", [&](auto& s) { visit_eval(s, c); });
 }
 

@@ -4,9 +4,11 @@
 #include <string>
 
 #include "fdslam/eval/reconstruction_error.hpp"
+#include "fdslam/eval/reloc_protocol.hpp"
 #include "fdslam/eval/trajectory_error.hpp"
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/pipeline/system.hpp"
+#include "fdslam/place/place_config.hpp"
 #include "fdslam/sim/synth_config.hpp"
 
 namespace fdslam::app {
@@ -15,9 +17,11 @@ struct AppConfig {
   io::DatasetConfig dataset;
   pipeline::PipelineConfig pipeline;
   sim::SynthConfig synth;
+  place::PlaceConfig place;
   eval::AteConfig ate;
   eval::RpeConfig rpe;
   eval::ReconstructionConfig recon;
+  eval::RelocProtocol reloc;
 };
 
 /// Reads a YAML config file over the defaults. Unknown keys and values of the wrong type are errors

@@ -1,1 +1,1 @@
-fdslam_module(eval PUBLIC fdslam::core fdslam::io PRIVATE nanoflann::nanoflann)
+fdslam_module(eval PUBLIC fdslam::core fdslam::io fdslam::place PRIVATE nanoflann::nanoflann)

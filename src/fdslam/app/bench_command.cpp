@@ -1,0 +1,149 @@
+// fdslam bench reloc DATASET: the frame-pair relocalisation benchmark (FD-SLAM's protocol) for the keypoint
+// methods, as a table and JSON.
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fdslam/app/command.hpp"
+#include "fdslam/app/progress.hpp"
+#include "fdslam/core/error.hpp"
+#include "fdslam/eval/reloc_benchmark.hpp"
+#include "fdslam/io/text_parse.hpp"
+#include "fdslam/place/baselines.hpp"
+
+namespace fdslam::app {
+namespace {
+
+/// The methods by name; "combined" pools the learned and ORB correspondences once the learned model exists.
+class MethodSet {
+ public:
+  explicit MethodSet(const place::PlaceConfig& c)
+      : orb_(std::make_unique<place::OrbMethod>(c.orb)), fpfh_(std::make_unique<place::FpfhMethod>(c.fpfh)) {}
+
+  eval::RelocMethod get(const std::string& name) const {
+    if (name == "orb") return {name, {orb_.get()}};
+    if (name == "fpfh") return {name, {fpfh_.get()}};
+    if (name == "learned" || name == "combined")
+      throw InputError("--methods: '" + name + "' needs the learned descriptors, which are not built yet " +
+                       "(issue 15); available: orb, fpfh");
+    throw InputError("--methods: unknown method '" + name + "' (known: orb, fpfh, learned, combined)");
+  }
+
+ private:
+  std::unique_ptr<place::OrbMethod> orb_;
+  std::unique_ptr<place::FpfhMethod> fpfh_;
+};
+
+nlohmann::json to_json(const eval::MethodSummary& s) {
+  return {{"pairs", s.pairs},
+          {"estimated", s.estimated},
+          {"success_rate", s.success_rate},
+          {"trans_rmse", s.trans_rmse},
+          {"rot_rmse_deg", s.rot_rmse_deg},
+          {"ms_per_pair", s.ms_per_pair},
+          {"median_inliers", s.median_inliers}};
+}
+
+class BenchCommand : public Command {
+ public:
+  explicit BenchCommand(CLI::App& app) {
+    bench_ = app.add_subcommand("bench", "Benchmarks of the place-recognition layer")->require_subcommand(1);
+    reloc_ = bench_->add_subcommand(
+        "reloc",
+        "Frame-pair relocalisation (FD-SLAM's protocol): frames selected every 0.2 rad or 0.2 m, pairs that "
+        "share view (co-visibility alpha 0.4), relative pose by RANSAC on each method's matches; success "
+        "below 0.2 rad and 0.2 m");
+    reloc_->add_option("DATASET", dataset_, "Data-set folder with ground truth")->required();
+    reloc_->add_option("--methods", methods_, "Comma-separated: orb, fpfh (default orb,fpfh)");
+    pairs_opt_ =
+        reloc_->add_option("--pairs", pairs_, "Pairs drawn (default 500)")->check(CLI::PositiveNumber);
+    seed_opt_ = reloc_->add_option("--seed", seed_, "Seed of the pair draw and of RANSAC (default 1)");
+    reloc_->add_option("--json", json_file_, "Write the results as JSON to this file");
+    flags_.add_to(*reloc_);
+  }
+  CLI::App* subcommand() const override { return bench_; }
+
+  void apply_flags(AppConfig& c) const override {
+    flags_.apply(c.dataset);
+    if (pairs_opt_->count()) c.reloc.max_pairs = pairs_;
+    if (seed_opt_->count()) {
+      c.reloc.seed = seed_;
+      c.place.ransac.seed = seed_;
+    }
+  }
+
+  int run(const AppConfig& config, std::ostream& out) override {
+    const auto dataset = io::open_dataset(dataset_, config.dataset);
+    const MethodSet set(config.place);
+    std::vector<eval::RelocMethod> methods;
+    for (const std::string_view name : io::split_fields(methods_))
+      methods.push_back(set.get(std::string(name)));
+    if (methods.empty()) throw InputError("--methods: no method given");
+    std::unique_ptr<ProgressBar> bar;
+    std::string stage;
+    const auto progress = [&](const std::string& s, std::size_t done, std::size_t total) {
+      if (s != stage) {
+        if (bar) bar->finish();
+        stage = s;
+        bar = std::make_unique<ProgressBar>(s == "pairs" ? "co-visible pairs" : s, total);
+      }
+      bar->update(done);
+    };
+    const eval::RelocBenchmarkResult r =
+        eval::run_reloc_benchmark(*dataset, methods, config.place, config.reloc, progress);
+    if (bar) bar->finish();
+    print(r, methods, out);
+    if (!json_file_.empty()) io::write_text_file(json_file_, results_json(r, methods).dump(2) + "\n");
+    return 0;
+  }
+
+ private:
+  nlohmann::json results_json(const eval::RelocBenchmarkResult& r,
+                              const std::vector<eval::RelocMethod>& methods) const {
+    nlohmann::json j{{"dataset", dataset_},
+                     {"frames_with_pose", r.frames_with_pose},
+                     {"selected_frames", r.selected.size()},
+                     {"pairs", r.pairs.size()}};
+    for (const auto& m : methods) j["methods"][m.name] = to_json(r.summaries.at(m.name));
+    return j;
+  }
+
+  static void print(const eval::RelocBenchmarkResult& r, const std::vector<eval::RelocMethod>& methods,
+                    std::ostream& out) {
+    out << "frames with ground truth: " << r.frames_with_pose << ", selected: " << r.selected.size()
+        << ", co-visible pairs scored: " << r.pairs.size() << "\n";
+    out << std::left << std::setw(10) << "method" << std::right << std::setw(8) << "SR %" << std::setw(12)
+        << "trans RMSE" << std::setw(12) << "rot RMSE" << std::setw(12) << "ms/pair" << std::setw(10)
+        << "inliers"
+        << "\n";
+    for (const auto& m : methods) {
+      const eval::MethodSummary& s = r.summaries.at(m.name);
+      out << std::left << std::setw(10) << m.name << std::right << std::fixed << std::setprecision(1)
+          << std::setw(8) << 100.0 * s.success_rate << std::setprecision(3) << std::setw(10) << s.trans_rmse
+          << " m" << std::setprecision(2) << std::setw(8) << s.rot_rmse_deg << " deg" << std::setprecision(1)
+          << std::setw(12) << s.ms_per_pair << std::setw(10) << std::setprecision(0) << s.median_inliers
+          << "\n";
+    }
+  }
+
+  CLI::App* bench_ = nullptr;
+  CLI::App* reloc_ = nullptr;
+  std::string dataset_;
+  std::string methods_ = "orb,fpfh";
+  std::size_t pairs_ = 500;
+  std::uint64_t seed_ = 1;
+  std::string json_file_;
+  CLI::Option *pairs_opt_ = nullptr, *seed_opt_ = nullptr;
+  DatasetFlags flags_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_bench_command(CLI::App& app) {
+  return std::make_unique<BenchCommand>(app);
+}
+
+}  // namespace fdslam::app

@@ -1,0 +1,70 @@
+#pragma once
+// What the relocalisation methods see of one RGB-D view, the 3-D keypoints they describe it by, and the
+// matching of two keypoint sets into correspondences: one interface for ORB, FPFH and the learned
+// descriptors, so that the benchmark and the pipeline can exchange them.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "fdslam/core/camera.hpp"
+#include "fdslam/core/types.hpp"
+#include "fdslam/place/point_cloud.hpp"
+#include "fdslam/place/ransac.hpp"
+
+namespace fdslam::place {
+
+/// One RGB-D view: images of `camera`'s size and, for methods that describe clouds, its zero-level cloud in
+/// the camera frame (empty when the caller did not make one).
+struct RgbdView {
+  cv::Mat colour;  ///< CV_8UC3, RGB
+  cv::Mat depth;   ///< CV_32FC1, metres, 0 = invalid
+  PinholeCamera camera;
+  ColouredCloud cloud;
+};
+
+/// 3-D keypoints (metres, in the view's camera frame) and one descriptor row per keypoint: CV_8UC1 rows are
+/// binary (compared by Hamming distance), CV_32FC1 rows are vectors (compared by Euclidean distance).
+struct Keypoints3d {
+  std::vector<Vec3> points;
+  cv::Mat descriptors;
+
+  std::size_t size() const { return points.size(); }
+};
+
+struct MatchConfig {
+  int max_hamming = 80;  ///< binary descriptors farther apart than this (of 256 bits) are not matched
+};
+
+/// Mutual nearest neighbours in descriptor space (each is the other's nearest): p_a from `a`, p_b from `b`.
+/// Throws InputError when the two descriptor types or lengths differ.
+Correspondences match_mutual(const Keypoints3d& a, const Keypoints3d& b, const MatchConfig& config = {});
+
+/// Correspondences of several keypoint kinds of the same two views, pooled (a combined method), and the
+/// rigid T_a_b that RANSAC finds among them.
+struct Registration {
+  std::size_t correspondences = 0;
+  RigidEstimate estimate;
+};
+struct KeypointPair {
+  const Keypoints3d* a = nullptr;
+  const Keypoints3d* b = nullptr;
+};
+Registration register_keypoints(const std::vector<KeypointPair>& kinds, const MatchConfig& match,
+                                const RansacConfig& ransac);
+
+/// A way to describe a view by 3-D keypoints. describe() is const and thread-safe.
+class KeypointMethod {
+ public:
+  virtual ~KeypointMethod() = default;
+  virtual std::string name() const = 0;
+  /// True when describe() needs view.cloud.
+  virtual bool needs_cloud() const { return false; }
+  virtual Keypoints3d describe(const RgbdView& view) const = 0;
+};
+
+/// A CV_32FC3 image of camera-frame points (metres) from a depth image; NaN where depth is invalid.
+cv::Mat points_from_depth(const cv::Mat& depth, const PinholeCamera& camera);
+
+}  // namespace fdslam::place
