@@ -1,0 +1,93 @@
+#pragma once
+// The libtorch modules of the descriptor network (place/descriptor_model.hpp says what it computes). Shared
+// by inference and training; only place's .cpp files include this header.
+#include <torch/torch.h>
+
+#include "fdslam/place/descriptor_model.hpp"
+
+namespace fdslam::place::internal {
+
+/// Flex-convolution (Groh et al. 2018, their Eq. 2): y_i = b + sum_c sum_{j in N(i)} (w_c + theta_c .
+/// (p_j - p_i)) f_j,c: a weight affine in the 3-D neighbour offset. Departure: the neighbour sum is a mean
+/// (divided by k), so a layer's scale does not depend on k.
+struct FlexConvImpl : torch::nn::Module {
+  FlexConvImpl(int in, int out);
+  /// features (P, in), offsets (P, k, 3) = p_j - p_i (scaled), neighbours (P, k) -> (P, out).
+  torch::Tensor forward(const torch::Tensor& features, const torch::Tensor& offsets,
+                        const torch::Tensor& neighbours);
+  torch::Tensor w, theta, bias;  ///< (in, out), (3 * in, out), (out)
+};
+TORCH_MODULE(FlexConv);
+
+/// NetVLAD (Arandjelovic et al. 2016, Eq. 4): soft assignment a_k(x) = softmax(W x + b)_k, residuals
+/// V_k = sum_i a_k(x_i) (x_i - c_k), intra-normalised per cluster, then L2-normalised as a whole.
+struct NetVladImpl : torch::nn::Module {
+  NetVladImpl(int dim, int clusters);
+  /// x (P, dim) -> (clusters * dim).
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Linear assign{nullptr};
+  torch::Tensor centres;  ///< (clusters, dim)
+};
+TORCH_MODULE(NetVlad);
+
+/// Per-point descriptors and saliency. Layer 1 (an edge convolution, as DH3D's first layer over relative
+/// positions): for each neighbour j of i, [(p_j - p_i) / s, c_j - c_i, c_i] through a shared 2-layer MLP,
+/// max over j. Layer 2: a flex-convolution over the same neighbours. Then a 1x1 layer to the descriptor
+/// (L2-normalised) and a 2-layer saliency head (sigmoid).
+struct LocalBranchImpl : torch::nn::Module {
+  explicit LocalBranchImpl(const NetConfig& c);
+  struct Output {
+    torch::Tensor features;     ///< (P, local_dim), before normalisation
+    torch::Tensor descriptors;  ///< (P, local_dim), unit rows
+    torch::Tensor saliency;     ///< (P)
+  };
+  /// points (P, 3) centred, colours (P, 3) in [0, 1], neighbours (P, k_local) with the point first.
+  Output forward(const torch::Tensor& points, const torch::Tensor& colours, const torch::Tensor& neighbours);
+  NetConfig config;
+  torch::nn::Linear edge1{nullptr}, edge2{nullptr}, head{nullptr}, sal1{nullptr}, sal2{nullptr};
+  torch::nn::BatchNorm1d edge1_bn{nullptr}, edge2_bn{nullptr}, flex_bn{nullptr};
+  FlexConv flex{nullptr};
+};
+TORCH_MODULE(LocalBranch);
+
+/// One global descriptor from the keypoints: a flex-convolution over their k-NN, a 1x1 layer to vlad_dim,
+/// NetVLAD, a linear map to global_dim, context gating (Miech et al. 2017: y * sigmoid(W y + b)) and L2
+/// normalisation.
+struct GlobalBranchImpl : torch::nn::Module {
+  explicit GlobalBranchImpl(const NetConfig& c);
+  /// features (M, local_dim), offsets (M, k, 3), neighbours (M, k_global) -> (global_dim).
+  torch::Tensor forward(const torch::Tensor& features, const torch::Tensor& offsets,
+                        const torch::Tensor& neighbours);
+  NetConfig config;
+  FlexConv flex{nullptr};
+  torch::nn::BatchNorm1d flex_bn{nullptr};
+  torch::nn::Linear reduce{nullptr}, project{nullptr}, gate{nullptr};
+  NetVlad vlad{nullptr};
+};
+TORCH_MODULE(GlobalBranch);
+
+/// Both branches, registered as "local" and "global" (the names in the model file).
+struct DescriptorNetImpl : torch::nn::Module {
+  explicit DescriptorNetImpl(const NetConfig& c);
+  NetConfig config;
+  LocalBranch local{nullptr};
+  GlobalBranch global{nullptr};
+};
+TORCH_MODULE(DescriptorNet);
+
+/// k nearest neighbours (the point itself first) of every point, as an int64 (P, k) tensor.
+torch::Tensor knn(const std::vector<Vec3f>& points, int k);
+/// Offsets p_j - p_i / scale for neighbours (P, k) of points (P, 3): (P, k, 3).
+torch::Tensor neighbour_offsets(const torch::Tensor& points, const torch::Tensor& neighbours, float scale);
+/// Greedy non-maximum suppression: indices of points by descending score, each at least `radius` from all
+/// kept before it, at most `max_keep`.
+std::vector<std::int64_t> non_maximum_suppression(const std::vector<Vec3f>& points,
+                                                  const std::vector<float>& score, float radius,
+                                                  int max_keep);
+
+}  // namespace fdslam::place::internal
+
+struct fdslam::place::DescriptorModel::Impl {
+  explicit Impl(const NetConfig& c) : net(c) {}
+  internal::DescriptorNet net;
+};
