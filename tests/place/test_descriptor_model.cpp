@@ -61,7 +61,7 @@ TEST(DescriptorModel, OutputsHaveTheirShapesAndUnitLength) {
     }
     for (std::size_t j = 0; j < i; ++j) EXPECT_GE((d.keypoints[i] - d.keypoints[j]).norm(), 0.05f);
   }
-  // The default network: about 1.2 M weights, 5 MB as float32.
+  // The default network: about 1.3 M weights (5.3 MB as float32; a shipped model may take 10 MB).
   EXPECT_LT(DescriptorModel().parameter_count(), 2'500'000u);
 }
 
