@@ -14,7 +14,6 @@ namespace fdslam::features {
 namespace {
 
 using testing::make_pose;
-using testing::points_from_depth;
 using testing::pose_error;
 
 struct View {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/rgbd_frame.hpp"
 
 namespace fdslam::eval {
 
@@ -14,10 +15,6 @@ void check_depth(const cv::Mat& depth, const PinholeCamera& camera, const char* 
   if (depth.type() != CV_32FC1 || depth.cols != camera.width || depth.rows != camera.height)
     throw InputError(std::string("covisibility: the ") + which + " depth must be CV_32FC1 of " +
                      std::to_string(camera.width) + "x" + std::to_string(camera.height) + " pixels");
-}
-
-bool valid(float z) {
-  return std::isfinite(z) && z > 0.0f;
 }
 
 }  // namespace
@@ -42,7 +39,7 @@ Covisibility covisibility(const cv::Mat& depth_reference, const cv::Mat& depth_s
   for (int v = 0; v < H; ++v) {
     const float* row = depth_source.ptr<float>(v);
     for (int u = 0; u < W; ++u) {
-      if (!valid(row[u])) continue;
+      if (!is_valid_depth(row[u])) continue;
       const Vec3 p = R * camera.unproject(u, v, row[u]) + t;
       if (p.z() <= 0.0) continue;
       const Vec2 uv = camera.project(p);
@@ -58,7 +55,7 @@ Covisibility covisibility(const cv::Mat& depth_reference, const cv::Mat& depth_s
   for (int v = config.cell / 2; v < H; v += config.cell)
     for (int u = config.cell / 2; u < W; u += config.cell) {
       const float z = depth_reference.at<float>(v, u);
-      if (!valid(z)) continue;
+      if (!is_valid_depth(z)) continue;
       ++result.reference_points;
       bool agrees = false;
       for (int dv = -1; dv <= 1 && !agrees; ++dv)

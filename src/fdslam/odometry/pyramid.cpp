@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/rgbd_frame.hpp"
 #include "fdslam/odometry/kernels.hpp"
 
 namespace fdslam::odometry {
@@ -70,23 +71,6 @@ cv::Mat halve_intensity(const cv::Mat& intensity) {
 Float3 at3(const cv::Mat& m, int v, int u) {
   const cv::Vec3f& p = m.at<cv::Vec3f>(v, u);
   return {p[0], p[1], p[2]};
-}
-
-/// Unprojected points (NaN where depth is invalid).
-cv::Mat points_from_depth(const cv::Mat& depth, const PinholeCamera& c) {
-  cv::Mat points(depth.size(), CV_32FC3);
-  const float ifx = static_cast<float>(1.0 / c.fx), ify = static_cast<float>(1.0 / c.fy);
-  const float cx = static_cast<float>(c.cx), cy = static_cast<float>(c.cy);
-  for_rows(depth.rows, [&](int v) {
-    const float* d = depth.ptr<float>(v);
-    cv::Vec3f* p = points.ptr<cv::Vec3f>(v);
-    for (int u = 0; u < depth.cols; ++u) {
-      const float z = d[u];
-      p[u] = (z > 0.0f && std::isfinite(z)) ? cv::Vec3f((u - cx) * ifx * z, (v - cy) * ify * z, z)
-                                            : cv::Vec3f(kNaN, kNaN, kNaN);
-    }
-  });
-  return points;
 }
 
 /// True when neighbour point q is valid and on the same surface as p (depth jump test).

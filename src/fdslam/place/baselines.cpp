@@ -4,9 +4,15 @@
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/Feature.h>
 
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/rgbd_frame.hpp"
+
 namespace fdslam::place {
 
 Keypoints3d OrbMethod::describe(const RgbdView& view) const {
+  if (view.depth.type() != CV_32FC1 || view.depth.cols != view.camera.width ||
+      view.depth.rows != view.camera.height)
+    throw InputError("orb: the depth image must be CV_32FC1 of the camera's size");
   const features::KeyframeFeatures f =
       features::extract_features(view.colour, points_from_depth(view.depth, view.camera), config_);
   Keypoints3d k;

@@ -1,8 +1,5 @@
 #include "fdslam/place/keypoints.hpp"
 
-#include <cmath>
-#include <limits>
-
 #include <opencv2/features2d.hpp>
 
 #include "fdslam/core/error.hpp"
@@ -33,21 +30,6 @@ Registration register_keypoints(const std::vector<KeypointPair>& kinds, const Ma
   r.correspondences = pooled.size();
   r.estimate = estimate_rigid_ransac(pooled, ransac);
   return r;
-}
-
-cv::Mat points_from_depth(const cv::Mat& depth, const PinholeCamera& camera) {
-  if (depth.type() != CV_32FC1 || depth.cols != camera.width || depth.rows != camera.height)
-    throw InputError("points_from_depth: the depth image must be CV_32FC1 of the camera's size");
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  cv::Mat points(depth.size(), CV_32FC3, cv::Scalar(nan, nan, nan));
-  for (int v = 0; v < depth.rows; ++v)
-    for (int u = 0; u < depth.cols; ++u) {
-      const float z = depth.at<float>(v, u);
-      if (!(z > 0.0f) || !std::isfinite(z)) continue;
-      const Vec3 p = camera.unproject(u, v, z);
-      points.at<cv::Vec3f>(v, u) = cv::Vec3f(float(p.x()), float(p.y()), float(p.z()));
-    }
-  return points;
 }
 
 }  // namespace fdslam::place

@@ -64,7 +64,4 @@ class KeypointMethod {
   virtual Keypoints3d describe(const RgbdView& view) const = 0;
 };
 
-/// A CV_32FC3 image of camera-frame points (metres) from a depth image; NaN where depth is invalid.
-cv::Mat points_from_depth(const cv::Mat& depth, const PinholeCamera& camera);
-
 }  // namespace fdslam::place
