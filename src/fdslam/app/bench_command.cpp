@@ -3,12 +3,12 @@
 #include <iomanip>
 #include <memory>
 #include <ostream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
+#include "fdslam/app/report.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/eval/reloc_benchmark.hpp"
 #include "fdslam/io/text_parse.hpp"
@@ -36,16 +36,6 @@ class MethodSet {
   std::unique_ptr<place::OrbMethod> orb_;
   std::unique_ptr<place::FpfhMethod> fpfh_;
 };
-
-nlohmann::json to_json(const eval::MethodSummary& s) {
-  return {{"pairs", s.pairs},
-          {"estimated", s.estimated},
-          {"success_rate", s.success_rate},
-          {"trans_rmse", s.trans_rmse},
-          {"rot_rmse_deg", s.rot_rmse_deg},
-          {"ms_per_pair", s.ms_per_pair},
-          {"median_inliers", s.median_inliers}};
-}
 
 class BenchCommand : public Command {
  public:

@@ -48,4 +48,14 @@ std::string format_stats(const eval::ErrorStats& s, const std::string& unit, dou
   return out;
 }
 
+nlohmann::json to_json(const eval::MethodSummary& s) {
+  return {{"pairs", s.pairs},
+          {"estimated", s.estimated},
+          {"success_rate", s.success_rate},
+          {"trans_rmse", s.trans_rmse},
+          {"rot_rmse_deg", s.rot_rmse_deg},
+          {"ms_per_pair", s.ms_per_pair},
+          {"median_inliers", s.median_inliers}};
+}
+
 }  // namespace fdslam::app

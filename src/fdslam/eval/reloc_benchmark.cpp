@@ -67,7 +67,7 @@ RelocBenchmarkResult run_reloc_benchmark(const io::Dataset& dataset, const std::
 
   done = 0;
   for (const RelocMethod& m : methods) {
-    std::vector<PairOutcome>& outcomes = result.outcomes[m.name];
+    std::vector<PairOutcome> outcomes;
     for (const FramePair& p : pairs) {
       double ms = 0.0;
       std::vector<place::KeypointPair> kp;

@@ -23,8 +23,7 @@ struct RelocBenchmarkResult {
   std::size_t frames_with_pose = 0;
   std::vector<std::size_t> selected;  ///< frame indices
   std::vector<FramePair> pairs;
-  std::map<std::string, std::vector<PairOutcome>> outcomes;  ///< per method, one per pair
-  std::map<std::string, MethodSummary> summaries;
+  std::map<std::string, MethodSummary> summaries;  ///< per method
 };
 
 /// Called as work progresses: a stage name ("pairs", "describe", "register"), items done and in all.

@@ -2,24 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <random>
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/eval/stats.hpp"
 
 namespace fdslam::eval {
-
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-}  // namespace
 
 void RelocProtocol::validate(const std::string& what) const {
   if (!(min_rotation >= 0.0) || !(min_translation >= 0.0))
@@ -81,23 +70,21 @@ MethodSummary summarise(const std::vector<PairOutcome>& outcomes, const RelocPro
   MethodSummary s;
   s.pairs = outcomes.size();
   if (outcomes.empty()) return s;
-  double t2 = 0.0, r2 = 0.0;
   std::size_t ok = 0;
-  std::vector<double> ms, inliers;
+  std::vector<double> translation, rotation, ms, inliers;
   for (const PairOutcome& o : outcomes) {
     s.estimated += o.estimated;
     ok += o.rotation_error < protocol.success_rotation && o.translation_error < protocol.success_translation;
-    t2 += o.translation_error * o.translation_error;
-    r2 += o.rotation_error * o.rotation_error;
+    translation.push_back(o.translation_error);
+    rotation.push_back(o.rotation_error);
     ms.push_back(o.ms);
     inliers.push_back(double(o.inliers));
   }
-  const double n = double(outcomes.size());
-  s.success_rate = ok / n;
-  s.trans_rmse = std::sqrt(t2 / n);
-  s.rot_rmse_deg = std::sqrt(r2 / n) * 180.0 / M_PI;
-  s.ms_per_pair = median(ms);
-  s.median_inliers = median(inliers);
+  s.success_rate = double(ok) / double(outcomes.size());
+  s.trans_rmse = compute_stats(std::move(translation)).rmse;
+  s.rot_rmse_deg = compute_stats(std::move(rotation)).rmse * 180.0 / M_PI;
+  s.ms_per_pair = median(std::move(ms));
+  s.median_inliers = median(std::move(inliers));
   return s;
 }
 
