@@ -90,10 +90,6 @@ synth:
     max_depth: 6
     colour_sigma: 2
 place:
-  cloud:
-    max_points: 4096
-    min_points: 256
-    min_leaf: 0.03
   ransac:
     inlier_threshold: 0.05
     max_iterations: 20000

@@ -270,11 +270,6 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
 
 template <class Io>
 void visit_place(Io& io, place::PlaceConfig& c) {
-  io.section("cloud", [&](auto& s) {
-    s.field("max_points", c.cloud.max_points);
-    s.field("min_points", c.cloud.min_points);
-    s.field("min_leaf", c.cloud.min_leaf);
-  });
   io.section("ransac", [&](auto& s) {
     s.field("inlier_threshold", c.ransac.inlier_threshold);
     s.field("max_iterations", c.ransac.max_iterations);

@@ -54,7 +54,7 @@ RelocBenchmarkResult run_reloc_benchmark(const io::Dataset& dataset, const std::
   std::size_t done = 0;
   for (std::size_t s : frames) {
     const RgbdFrame f = dataset.frame(with_pose[s]);
-    const place::RgbdView view{f.colour, f.depth, dataset.camera(), {}};
+    const place::RgbdView view{f.colour, f.depth, dataset.camera()};
     for (const place::KeypointMethod* k : kinds) {
       Stopwatch clock;
       Described d;

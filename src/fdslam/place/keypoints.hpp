@@ -10,18 +10,15 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
-#include "fdslam/place/point_cloud.hpp"
 #include "fdslam/place/ransac.hpp"
 
 namespace fdslam::place {
 
-/// One RGB-D view: images of `camera`'s size and, for methods that describe clouds, its zero-level cloud in
-/// the camera frame (empty when the caller did not make one).
+/// One RGB-D view: images of `camera`'s size.
 struct RgbdView {
   cv::Mat colour;  ///< CV_8UC3, RGB
   cv::Mat depth;   ///< CV_32FC1, metres, 0 = invalid
   PinholeCamera camera;
-  ColouredCloud cloud;
 };
 
 /// 3-D keypoints (metres, in the view's camera frame) and one descriptor row per keypoint: CV_8UC1 rows are
@@ -59,8 +56,6 @@ class KeypointMethod {
  public:
   virtual ~KeypointMethod() = default;
   virtual std::string name() const = 0;
-  /// True when describe() needs view.cloud.
-  virtual bool needs_cloud() const { return false; }
   virtual Keypoints3d describe(const RgbdView& view) const = 0;
 };
 

@@ -3,13 +3,11 @@
 #include "fdslam/features/orb_features.hpp"
 #include "fdslam/place/baselines.hpp"
 #include "fdslam/place/keypoints.hpp"
-#include "fdslam/place/point_cloud.hpp"
 #include "fdslam/place/ransac.hpp"
 
 namespace fdslam::place {
 
 struct PlaceConfig {
-  CloudConfig cloud;        ///< the zero-level clouds the learned descriptors see
   RansacConfig ransac;      ///< absolute orientation on the matches (the same for every method)
   MatchConfig match;        ///< descriptor matching
   features::OrbConfig orb;  ///< the ORB baseline
