@@ -80,11 +80,11 @@ RigidEstimate estimate_rigid_ransac(const Correspondences& c, const RansacConfig
   if (c.size() < 3) return best;
   std::mt19937_64 rng(config.seed);
   std::uniform_int_distribution<std::size_t> pick(0, c.size() - 1);
-  double limit = config.max_iterations;
+  double limit = config.max_iterations;  // lowered as better samples are found, never raised
   std::vector<std::size_t> best_inliers;
   Pose best_T = Pose::Identity();
   int it = 0;
-  for (; it < limit && it < config.max_iterations; ++it) {
+  for (; it < limit; ++it) {
     std::array<std::size_t, 3> s{pick(rng), pick(rng), pick(rng)};
     if (s[0] == s[1] || s[1] == s[2] || s[0] == s[2] || !sample_is_consistent(c, s, config)) continue;
     const Pose T = fit_rigid(c, {s[0], s[1], s[2]});
