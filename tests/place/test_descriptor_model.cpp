@@ -117,24 +117,13 @@ TEST(DescriptorModel, BadModelFilesAreNamedWithTheirProblem) {
   // Another format version, and a tensor whose shape does not match the configuration.
   const auto rewrite = [&](const std::string& out, std::int64_t version, bool bad_shape) {
     torch::serialize::OutputArchive a;
-    a.write("fdslam_format_version", torch::tensor({version}, torch::kInt64));
+    a.write(internal::kVersionKey, torch::tensor({version}, torch::kInt64));
     const internal::DescriptorNet net(small_net());
-    const NetConfig c = small_net();
-    a.write("fdslam_net_config",
-            torch::tensor({double(c.k_local), double(c.local_dim), double(c.keypoints), double(c.nms_radius),
-                           double(c.k_global), double(c.global_hidden), double(c.vlad_dim),
-                           double(c.clusters), double(c.global_dim), double(c.offset_scale)},
-                          torch::kFloat64));
-    for (const auto& p : net->named_parameters()) {
-      std::string key = p.key();
-      std::replace(key.begin(), key.end(), '.', '/');
-      a.write(key, bad_shape && p.key() == "local.head.weight" ? torch::zeros({64, 128}) : p.value());
-    }
-    for (const auto& b : net->named_buffers()) {
-      std::string key = b.key();
-      std::replace(key.begin(), key.end(), '.', '/');
-      a.write(key, b.value(), true);
-    }
+    a.write(internal::kConfigKey, internal::config_tensor(small_net()));
+    for (const auto& p : net->named_parameters())
+      a.write(internal::archive_key(p.key()),
+              bad_shape && p.key() == "local.head.weight" ? torch::zeros({64, 128}) : p.value());
+    for (const auto& b : net->named_buffers()) a.write(internal::archive_key(b.key()), b.value(), true);
     a.save_to(out);
   };
   rewrite(tmp / "v2.pt", 2, false);

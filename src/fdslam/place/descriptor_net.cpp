@@ -176,19 +176,21 @@ std::vector<std::int64_t> non_maximum_suppression(const std::vector<Vec3f>& poin
   return kept;
 }
 
-}  // namespace internal
-
-namespace {
-
-constexpr const char* kVersionKey = "fdslam_format_version";
-constexpr const char* kConfigKey = "fdslam_net_config";
-
 torch::Tensor config_tensor(const NetConfig& c) {
   return torch::tensor({double(c.k_local), double(c.local_dim), double(c.keypoints), double(c.nms_radius),
                         double(c.k_global), double(c.global_hidden), double(c.vlad_dim), double(c.clusters),
                         double(c.global_dim), double(c.offset_scale)},
                        torch::kFloat64);
 }
+
+std::string archive_key(std::string name) {
+  std::replace(name.begin(), name.end(), '.', '/');
+  return name;
+}
+
+}  // namespace internal
+
+namespace {
 
 NetConfig config_from(const torch::Tensor& t, const std::string& path) {
   if (t.dim() != 1 || t.size(0) != 10 || t.scalar_type() != torch::kFloat64)
@@ -207,12 +209,6 @@ NetConfig config_from(const torch::Tensor& t, const std::string& path) {
   c.offset_scale = float(v[9]);
   c.validate(path);
   return c;
-}
-
-/// Archive keys cannot hold '.', the separator of module paths.
-std::string archive_key(std::string name) {
-  std::replace(name.begin(), name.end(), '.', '/');
-  return name;
 }
 
 std::string shape(const torch::Tensor& t) {
@@ -269,10 +265,12 @@ std::size_t DescriptorModel::parameter_count() const {
 
 void DescriptorModel::save(const std::string& path) const {
   torch::serialize::OutputArchive archive;
-  archive.write(kVersionKey, torch::tensor({kFormatVersion}, torch::kInt64));
-  archive.write(kConfigKey, config_tensor(config()));
-  for (const auto& p : impl_->net->named_parameters()) archive.write(archive_key(p.key()), p.value());
-  for (const auto& b : impl_->net->named_buffers()) archive.write(archive_key(b.key()), b.value(), true);
+  archive.write(internal::kVersionKey, torch::tensor({kFormatVersion}, torch::kInt64));
+  archive.write(internal::kConfigKey, internal::config_tensor(config()));
+  for (const auto& p : impl_->net->named_parameters())
+    archive.write(internal::archive_key(p.key()), p.value());
+  for (const auto& b : impl_->net->named_buffers())
+    archive.write(internal::archive_key(b.key()), b.value(), true);
   try {
     archive.save_to(path);
   } catch (const c10::Error& e) {
@@ -290,18 +288,18 @@ DescriptorModel DescriptorModel::load(const std::string& path) {
         path + ": not a readable model file (truncated or another format): " + e.what_without_backtrace());
   }
   torch::Tensor version, config;
-  if (!archive.try_read(kVersionKey, version) || version.numel() != 1)
+  if (!archive.try_read(internal::kVersionKey, version) || version.numel() != 1)
     throw InputError(path + ": not an fdslam descriptor model (no format version)");
   if (version.item<std::int64_t>() != kFormatVersion)
     throw InputError(path + ": model format version " + std::to_string(version.item<std::int64_t>()) +
                      ", this build reads version " + std::to_string(kFormatVersion));
-  if (!archive.try_read(kConfigKey, config))
+  if (!archive.try_read(internal::kConfigKey, config))
     throw InputError(path + ": the model file has no network configuration");
   auto impl = std::make_unique<Impl>(config_from(config, path));
   torch::NoGradGuard no_grad;
   const auto read = [&](const std::string& name, torch::Tensor& target, bool buffer) {
     torch::Tensor t;
-    if (!archive.try_read(archive_key(name), t, buffer))
+    if (!archive.try_read(internal::archive_key(name), t, buffer))
       throw InputError(path + ": the model file has no tensor '" + name + "'");
     if (t.sizes() != target.sizes())
       throw InputError(path + ": tensor '" + name + "' has shape " + shape(t) + ", the network expects " +

@@ -85,6 +85,13 @@ std::vector<std::int64_t> non_maximum_suppression(const std::vector<Vec3f>& poin
                                                   const std::vector<float>& score, float radius,
                                                   int max_keep);
 
+/// The model file: a format version, the NetConfig as a float64 tensor, and every parameter and buffer
+/// under its module path with '/' for '.' (archive keys cannot hold '.').
+inline constexpr const char* kVersionKey = "fdslam_format_version";
+inline constexpr const char* kConfigKey = "fdslam_net_config";
+torch::Tensor config_tensor(const NetConfig& c);
+std::string archive_key(std::string module_path);
+
 }  // namespace fdslam::place::internal
 
 struct fdslam::place::DescriptorModel::Impl {
