@@ -7,7 +7,7 @@
 #include "fdslam/core/se3.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/place/internal/descriptor_net.hpp"
-#include "map/map_test_util.hpp"
+#include "place/place_test_util.hpp"
 #include "test_data.hpp"
 
 namespace fdslam::place {
@@ -15,22 +15,13 @@ namespace {
 
 using map::testing::AnalyticScene;
 
-/// The sphere-and-plane scene's cloud: ~1000 points with colour.
+/// The sphere-and-plane scene's cloud with varying colour: ~1000 points.
 ColouredCloud scene_cloud() {
-  AnalyticScene scene;
-  map::TsdfVolume volume;
-  const PinholeCamera camera = map::testing::small_camera(160, 120);
-  for (const Vec3& eye : {Vec3(0.0, 0.0, 0.0), Vec3(0.2, 0.05, 0.0)}) {
-    const Pose T = map::testing::look_at(eye, scene.centre);
-    auto f = map::testing::render(scene, camera, T);
-    // Colour that varies over the scene, so that the colour inputs matter.
-    for (int v = 0; v < f.colour.rows; ++v)
-      for (int u = 0; u < f.colour.cols; ++u) f.colour.at<cv::Vec3b>(v, u) = cv::Vec3b(u, v, (u * v) % 255);
-    volume.integrate(f.depth, f.colour, camera, T);
-  }
   CloudConfig config;
   config.max_points = 1024;
   config.min_leaf = 0.01;
+  const auto volume =
+      testing::fused_scene(AnalyticScene{}, {Vec3(0.0, 0.0, 0.0), Vec3(0.2, 0.05, 0.0)}, true);
   return extract_cloud(volume, config).cloud;
 }
 

@@ -6,29 +6,16 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/place/point_cloud.hpp"
-#include "map/map_test_util.hpp"
+#include "place/place_test_util.hpp"
 
 namespace fdslam::place {
 namespace {
 
 using map::testing::AnalyticScene;
-using map::testing::look_at;
-using map::testing::render;
-using map::testing::small_camera;
 
 /// A sphere in front of a plane, fused from three views.
 map::TsdfVolume fused_scene(const AnalyticScene& scene) {
-  map::TsdfConfig tc;
-  tc.voxel_size = 0.01;
-  tc.truncation = 0.03;
-  map::TsdfVolume volume(tc);
-  const PinholeCamera camera = small_camera(160, 120);
-  for (const Vec3& eye : {Vec3(0.0, 0.0, 0.0), Vec3(0.2, 0.05, 0.0), Vec3(-0.2, -0.05, 0.05)}) {
-    const Pose T = look_at(eye, scene.centre);
-    const auto f = render(scene, camera, T);
-    volume.integrate(f.depth, f.colour, camera, T);
-  }
-  return volume;
+  return testing::fused_scene(scene, {Vec3(0.0, 0.0, 0.0), Vec3(0.2, 0.05, 0.0), Vec3(-0.2, -0.05, 0.05)});
 }
 
 TEST(PointCloud, PointsLieOnTheSurfaceWithItsNormalAndColour) {
