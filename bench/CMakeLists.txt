@@ -3,3 +3,8 @@ add_executable(bench_tsdf_vs_open3d EXCLUDE_FROM_ALL tsdf_vs_open3d.cpp open3d_t
 target_link_libraries(bench_tsdf_vs_open3d PRIVATE fdslam::map fdslam::eval fdslam::io CLI11::CLI11 Open3D::Open3D)
 target_compile_definitions(bench_tsdf_vs_open3d PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
 fdslam_warnings(bench_tsdf_vs_open3d)
+
+add_executable(bench_descriptors EXCLUDE_FROM_ALL place/bench_descriptors.cpp)
+target_link_libraries(bench_descriptors PRIVATE fdslam::place fdslam::eval fdslam::io CLI11::CLI11)
+target_compile_definitions(bench_descriptors PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
+fdslam_warnings(bench_descriptors)

@@ -7,6 +7,7 @@
 #     seeds 1, 2, 3): ATE, drift per metre, front-end fps,
 #     BA time per keyframe, features / matches / inlier ratios.
 #  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid.
+#  4. Describing one RedKitchen sub-map (cloud extraction + descriptor network) for point budgets 1024-8192.
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -62,3 +63,6 @@ done
 
 echo "== TSDF integrate + ray-cast vs Open3D VoxelBlockGrid (RedKitchen, 200 frames)"
 "$build/bench/bench_tsdf_vs_open3d" "$data/7scenes_redkitchen" 200
+
+echo "== place: sub-map cloud + descriptor network per point budget (RedKitchen, 200 frames)"
+"$build/bench/bench_descriptors" "$data/7scenes_redkitchen"
