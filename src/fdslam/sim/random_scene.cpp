@@ -1,0 +1,229 @@
+#include "fdslam/sim/random_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "fdslam/core/error.hpp"
+
+namespace fdslam::sim {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+/// Room the small loops and the height wobble of LoopShape take beyond its base ellipse (m).
+constexpr double kLoopExcursion = 0.2;
+
+/// Uniform draws from std::mt19937_64's bits (its output is fixed by the standard; the distributions are
+/// not).
+class Draw {
+ public:
+  explicit Draw(std::uint64_t seed) : rng_(seed) {}
+  double uniform(double a, double b) { return a + (b - a) * double(rng_() >> 11) * 0x1.0p-53; }
+  int integer(int a, int b) { return a + int(uniform(0.0, double(b - a + 1) - 1e-9)); }
+  bool chance(double p) { return uniform(0.0, 1.0) < p; }
+  Vec3f colour() {
+    return Vec3f(float(uniform(0.1, 0.95)), float(uniform(0.1, 0.95)), float(uniform(0.1, 0.95)));
+  }
+  std::uint32_t seed() { return static_cast<std::uint32_t>(rng_() >> 32); }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+Material textured(Draw& d) {
+  Material m;
+  m.colour_a = d.colour();
+  m.colour_b = d.colour();
+  m.frequency = float(d.uniform(1.5, 8.0));
+  m.seed = d.seed();
+  if (d.chance(0.6)) {
+    m.stripe_colour = d.colour();
+    m.stripe_direction =
+        Vec3f(float(d.uniform(-1, 1)), float(d.uniform(-1, 1)), float(d.uniform(-1, 1))).normalized();
+    m.stripe_frequency = float(d.uniform(1.0, 8.0));
+    m.stripe_width = float(d.uniform(0.05, 0.3));
+  }
+  if (d.chance(0.6)) {
+    m.blob_colour = d.colour();
+    m.blob_frequency = float(d.uniform(1.5, 7.0));
+    m.blob_threshold = float(d.uniform(0.66, 0.76));
+  }
+  return m;
+}
+
+/// One colour, its noise at most 3 % brighter or darker: too little for corners or photometric gradients.
+Material textureless(Draw& d, const Vec3f& colour) {
+  Material m;
+  m.colour_a = colour;
+  m.colour_b = colour * float(d.uniform(0.97, 1.03));
+  m.frequency = float(d.uniform(1.0, 3.0));
+  m.seed = d.seed();
+  return m;
+}
+
+Material material(Draw& d, Texturing t) {
+  const bool plain = t == Texturing::Textureless || (t == Texturing::Mixed && d.chance(0.5));
+  return plain ? textureless(d, d.colour()) : textured(d);
+}
+
+/// Footprints in the floor plane, as circles, so that objects do not intersect.
+struct Footprint {
+  Vec2 centre;
+  double radius;
+};
+
+bool overlaps(const std::vector<Footprint>& placed, const Footprint& f) {
+  return std::any_of(placed.begin(), placed.end(),
+                     [&](const Footprint& p) { return (p.centre - f.centre).norm() < p.radius + f.radius; });
+}
+
+/// A point `inset` metres in from wall w (0..3: -x, +x, -y, +y) at fraction u along it, and the wall's
+/// direction (unit, along the wall).
+Vec2 along_wall(const Room& room, int w, double u, double inset, Vec2* direction) {
+  const Vec2 lo = room.min.head<2>(), hi = room.max.head<2>();
+  if (w < 2) {
+    *direction = Vec2::UnitY();
+    return {w == 0 ? lo.x() + inset : hi.x() - inset, lo.y() + u * (hi.y() - lo.y())};
+  }
+  *direction = Vec2::UnitX();
+  return {lo.x() + u * (hi.x() - lo.x()), w == 2 ? lo.y() + inset : hi.y() - inset};
+}
+
+/// Geometry and appearance draw from two streams, so that a seed gives the same layout whatever the
+/// texturing.
+struct Draws {
+  Draw shape;
+  Draw paint;
+};
+
+/// A box or cylinder against a random wall, inside the wall band; skipped when it would overlap another.
+void add_wall_object(Scene& s, Draws& r, const RandomSceneConfig& c, Texturing t,
+                     std::vector<Footprint>& placed) {
+  Draw& d = r.shape;
+  const int wall = d.integer(0, 3);
+  const double depth = d.uniform(0.2, c.wall_band);  // extent away from the wall
+  const double width = d.uniform(0.3, 1.2);          // extent along it
+  const double height = d.uniform(0.3, std::min(2.0, s.room().max.z() - 0.3));
+  Vec2 dir;
+  const Vec2 centre = along_wall(s.room(), wall, d.uniform(0.15, 0.85), 0.5 * depth + 0.01, &dir);
+  const bool cylinder = d.chance(0.3);
+  const double radius = cylinder ? 0.5 * depth : 0.5 * std::hypot(depth, width);
+  const Footprint f{centre, radius};
+  if (overlaps(placed, f)) return;
+  placed.push_back(f);
+  if (cylinder) {
+    s.add(VerticalCylinder{centre, 0.5 * depth, 0.0, height}, material(r.paint, t));
+    return;
+  }
+  const double yaw = std::atan2(dir.y(), dir.x());  // the box's x along the wall; it stays flush with it
+  s.add(make_yawed_box({centre.x(), centre.y(), 0.5 * height}, {0.5 * width, 0.5 * depth, 0.5 * height}, yaw),
+        material(r.paint, t));
+}
+
+/// 3-4 identical boxes along one wall, evenly spaced over its middle 60 % (>= 0.75 m apart in a 5 m room,
+/// more than their footprints' 0.71 m), each in its own colour: textured in textured scenes, plain otherwise.
+void add_repeated_row(Scene& s, Draws& r, const RandomSceneConfig& c, Texturing t,
+                      std::vector<Footprint>& placed) {
+  Draw& d = r.shape;
+  const int wall = d.integer(0, 3), n = d.integer(3, 4);
+  const double depth = d.uniform(0.25, std::min(0.5, c.wall_band)), width = d.uniform(0.25, 0.5);
+  const double height = d.uniform(0.4, 1.2);
+  Vec2 dir;
+  for (int i = 0; i < n; ++i) {
+    const double u = 0.2 + 0.6 * (i + 0.5) / n;
+    const Vec2 centre = along_wall(s.room(), wall, u, 0.5 * depth + 0.01, &dir);
+    const Footprint f{centre, 0.5 * std::hypot(depth, width)};
+    if (overlaps(placed, f)) continue;  // only in rooms under 5 m
+    placed.push_back(f);
+    const Vec3f colour = r.paint.colour();
+    Material m = t == Texturing::Textured ? textured(r.paint) : textureless(r.paint, colour);
+    if (t == Texturing::Textured) m.colour_a = colour;
+    s.add(make_yawed_box({centre.x(), centre.y(), 0.5 * height}, {0.5 * width, 0.5 * depth, 0.5 * height},
+                         std::atan2(dir.y(), dir.x())),
+          m);
+  }
+}
+
+/// A table at the centre with a sphere and a cylinder on it, sized to stay `clearance` inside the loop.
+void add_centre(Scene& s, Draws& r, double free_radius, Texturing t) {
+  if (free_radius < 0.3) return;
+  Draw& d = r.shape;
+  const double hx = d.uniform(0.2, std::min(0.6, free_radius / std::sqrt(2.0)));
+  const double hy = d.uniform(0.2, std::min(0.6, free_radius / std::sqrt(2.0)));
+  const double top = d.uniform(0.5, 0.9);
+  s.add(make_yawed_box({0.0, 0.0, 0.5 * top}, {hx, hy, 0.5 * top}, d.uniform(0.0, kPi)),
+        material(r.paint, t));
+  const double radius = d.uniform(0.08, std::min(0.25, 0.8 * std::min(hx, hy)));
+  s.add(Sphere{{0.3 * hx, -0.3 * hy, top + radius}, radius}, material(r.paint, t));
+  const double cylinder_radius = d.uniform(0.04, 0.12), cylinder_top = top + d.uniform(0.15, 0.4);
+  s.add(VerticalCylinder{{-0.4 * hx, 0.4 * hy}, cylinder_radius, top, cylinder_top}, material(r.paint, t));
+}
+
+}  // namespace
+
+std::string to_string(Texturing t) {
+  switch (t) {
+    case Texturing::Textured:
+      return "textured";
+    case Texturing::Textureless:
+      return "textureless";
+    case Texturing::Mixed:
+      return "mixed";
+  }
+  return "?";
+}
+
+Texturing parse_texturing(const std::string& name) {
+  for (const Texturing t : {Texturing::Textured, Texturing::Textureless, Texturing::Mixed})
+    if (name == to_string(t)) return t;
+  throw InputError("texturing '" + name + "' is none of textured, textureless, mixed");
+}
+
+void RandomSceneConfig::validate(const std::string& what) const {
+  if (!(min_extent > 0.0 && min_extent <= max_extent))
+    throw InputError(what + ": need 0 < min_extent <= max_extent");
+  if (!(min_height >= 2.0 && min_height <= max_height))
+    throw InputError(what + ": need 2 m <= min_height <= max_height (the camera flies at 1.3-1.5 m)");
+  if (min_wall_objects < 0 || min_wall_objects > max_wall_objects)
+    throw InputError(what + ": need 0 <= min_wall_objects <= max_wall_objects");
+  if (!(wall_band > 0.2) || !(clearance > 0.0))
+    throw InputError(what + ": wall_band must exceed 0.2 m, clearance 0");
+  // The loop's semi-axes (below) must leave the camera room to move.
+  if (0.5 * min_extent - wall_band - clearance - kLoopExcursion < 0.5)
+    throw InputError(what + ": rooms of " + std::to_string(min_extent) +
+                     " m leave no room for the camera loop "
+                     "(need min_extent >= 2 (wall_band + clearance + 0.7 m))");
+}
+
+RandomScene make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
+  c.validate("random scene");
+  Draws draws{Draw(seed), Draw(seed ^ 0x9E3779B97F4A7C15ull)};
+  Draw& d = draws.shape;
+  const double ex = d.uniform(c.min_extent, c.max_extent), ey = d.uniform(c.min_extent, c.max_extent);
+  const Room room{Vec3(-0.5 * ex, -0.5 * ey, 0.0),
+                  Vec3(0.5 * ex, 0.5 * ey, d.uniform(c.min_height, c.max_height))};
+  std::array<Material, 6> walls;
+  for (Material& m : walls) m = material(draws.paint, c.texturing);
+  RandomScene r{Scene(room, walls), LoopShape{}};
+
+  // The loop: an ellipse `clearance` inside the wall band, around the centre, looking inward and across.
+  LoopShape& loop = r.loop;
+  loop.centre = Vec2::Zero();
+  loop.semi_axes = Vec2(0.5 * ex, 0.5 * ey) - Vec2::Constant(c.wall_band + c.clearance + kLoopExcursion);
+  loop.loop_radius = 0.15;
+  loop.yaw_offset = d.uniform(0.7, 0.9) * kPi;
+  loop.height = d.uniform(1.3, 1.5);
+
+  std::vector<Footprint> placed;
+  if (c.repeated_row) add_repeated_row(r.scene, draws, c, c.texturing, placed);
+  const int n = d.integer(c.min_wall_objects, c.max_wall_objects);
+  for (int i = 0; i < n; ++i) add_wall_object(r.scene, draws, c, c.texturing, placed);
+  add_centre(r.scene, draws, std::min(loop.semi_axes.x(), loop.semi_axes.y()) - c.clearance - kLoopExcursion,
+             c.texturing);
+  return r;
+}
+
+}  // namespace fdslam::sim
