@@ -70,6 +70,18 @@ pipeline:
     sigma_translation: 0.005
     sigma_rotation: 0.002
 synth:
+  scene: default
+  random:
+    min_extent: 5
+    max_extent: 8
+    min_height: 2.5
+    max_height: 3.2
+    min_wall_objects: 4
+    max_wall_objects: 10
+    wall_band: 0.8
+    clearance: 0.6
+    repeated_row: true
+    texturing: mixed
   frames: 600
   first_frames: 0
   width: 640

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,32 @@ namespace fdslam::app {
 namespace {
 
 using testing::cli;
+
+// A random room: its own SOURCE.txt, and the same camera loop whatever the paint (the layout is the seed's).
+TEST(SynthCommand, RandomRoomsKeepTheirLayoutAcrossTexturings) {
+  fdslam::testing::TempDir tmp;
+  std::string out, err;
+  for (const char* t : {"textured", "textureless"})
+    ASSERT_EQ(cli({"synth", tmp / t, "--scene", "random", "--texturing", t, "--seed", "4", "--frames", "30",
+                   "--first", "6", "--width", "160", "--height", "120"},
+                  &out, &err),
+              0)
+        << err;
+  EXPECT_NE(out.find("random scene (textureless), seed 4"), std::string::npos) << out;
+  const auto a = io::read_tum_trajectory(tmp / "textured/groundtruth.txt");
+  const auto b = io::read_tum_trajectory(tmp / "textureless/groundtruth.txt");
+  ASSERT_EQ(a.size(), 6u);
+  ASSERT_EQ(b.size(), 6u);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i].T_world_camera.matrix(), b[i].T_world_camera.matrix());
+  const auto dataset = io::open_dataset(tmp / "textureless");
+  EXPECT_GT(count_valid_depth(dataset->frame(0).depth), dataset->frame(0).depth.total() * 9 / 10);
+  std::ifstream source(tmp / "textureless/SOURCE.txt");
+  const std::string text((std::istreambuf_iterator<char>(source)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("a random room drawn from the seed"), std::string::npos);
+  EXPECT_NE(text.find("surfaces textureless"), std::string::npos);
+  EXPECT_EQ(cli({"synth", tmp / "x", "--scene", "random", "--texturing", "shiny"}, &out, &err), 2);
+}
 
 // The synthetic sequence is read back by the TUM reader with its exact ground truth and intrinsics.
 TEST(SynthCommand, WritesASequenceTheTumReaderServes) {

@@ -31,7 +31,7 @@ TEST(RandomScene, TheLoopKeepsClearOfEverySurfaceAndObjectsDoNotOverlap) {
     for (std::uint64_t seed = 1; seed <= 12; ++seed) {
       RandomSceneConfig c = config;
       c.texturing = t;
-      const RandomScene r = make_random_scene(seed, c);
+      const SceneAndLoop r = make_random_scene(seed, c);
       const LoopTrajectory loop(r.loop);
       double nearest = 1e9;
       for (int i = 0; i <= 400; ++i) nearest = std::min(nearest, r.scene.distance(loop.position(i / 400.0)));
@@ -51,7 +51,7 @@ TEST(RandomScene, TheLoopKeepsClearOfEverySurfaceAndObjectsDoNotOverlap) {
 }
 
 TEST(RandomScene, TheLoopSeesTheRoomFromEveryPose) {
-  const RandomScene r = make_random_scene(3);
+  const SceneAndLoop r = make_random_scene(3);
   const LoopTrajectory loop(r.loop);
   PinholeCamera camera;
   camera.width = 80;
@@ -66,7 +66,7 @@ TEST(RandomScene, TheLoopSeesTheRoomFromEveryPose) {
 }
 
 TEST(RandomScene, SeedsAreRepeatableAndDiffer) {
-  const RandomScene a = make_random_scene(7), b = make_random_scene(7), c = make_random_scene(8);
+  const SceneAndLoop a = make_random_scene(7), b = make_random_scene(7), c = make_random_scene(8);
   ASSERT_EQ(a.scene.boxes().size(), b.scene.boxes().size());
   for (std::size_t i = 0; i < a.scene.boxes().size(); ++i)
     EXPECT_EQ(a.scene.boxes()[i].shape.centre, b.scene.boxes()[i].shape.centre);
@@ -75,7 +75,7 @@ TEST(RandomScene, SeedsAreRepeatableAndDiffer) {
   // The texturing changes the paint only: textured and textureless versions of a seed share the layout.
   RandomSceneConfig plain;
   plain.texturing = Texturing::Textureless;
-  const RandomScene p = make_random_scene(7, plain);
+  const SceneAndLoop p = make_random_scene(7, plain);
   ASSERT_EQ(p.scene.boxes().size(), a.scene.boxes().size());
   ASSERT_EQ(p.scene.cylinders().size(), a.scene.cylinders().size());
   for (std::size_t i = 0; i < a.scene.boxes().size(); ++i)
@@ -98,10 +98,10 @@ double contrast(const Material& m) {
 TEST(RandomScene, TexturelessSurfacesHaveAlmostNoContrast) {
   RandomSceneConfig c;
   c.texturing = Texturing::Textureless;
-  const RandomScene plain = make_random_scene(5, c);
+  const SceneAndLoop plain = make_random_scene(5, c);
   for (const Material& m : plain.scene.materials()) EXPECT_LT(contrast(m), 0.035);
   c.texturing = Texturing::Textured;
-  const RandomScene rich = make_random_scene(5, c);
+  const SceneAndLoop rich = make_random_scene(5, c);
   const auto& textured = rich.scene.materials();
   const auto strong =
       std::count_if(textured.begin(), textured.end(), [](const Material& m) { return contrast(m) > 0.2; });
@@ -109,7 +109,7 @@ TEST(RandomScene, TexturelessSurfacesHaveAlmostNoContrast) {
 }
 
 TEST(RandomScene, ARowOfIdenticalBoxesInDifferentColours) {
-  const RandomScene r = make_random_scene(11);
+  const SceneAndLoop r = make_random_scene(11);
   std::size_t best = 0;
   for (const auto& a : r.scene.boxes()) {
     std::vector<Vec3f> colours;
@@ -123,7 +123,7 @@ TEST(RandomScene, ARowOfIdenticalBoxesInDifferentColours) {
   RandomSceneConfig none;
   none.repeated_row = false;
   std::size_t repeated = 0;
-  const RandomScene plain = make_random_scene(11, none);
+  const SceneAndLoop plain = make_random_scene(11, none);
   for (std::size_t i = 0; i < plain.scene.boxes().size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       repeated += plain.scene.boxes()[i].shape.half_size == plain.scene.boxes()[j].shape.half_size;

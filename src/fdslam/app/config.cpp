@@ -159,6 +159,22 @@ void visit_dataset(Io& io, io::DatasetConfig& c) {
 
 template <class Io>
 void visit_synth(Io& io, sim::SynthConfig& c) {
+  named(
+      io, "scene", c.scene, [](sim::SceneKind k) { return sim::to_string(k); }, sim::parse_scene_kind);
+  io.section("random", [&](auto& r) {
+    r.field("min_extent", c.random.min_extent);
+    r.field("max_extent", c.random.max_extent);
+    r.field("min_height", c.random.min_height);
+    r.field("max_height", c.random.max_height);
+    r.field("min_wall_objects", c.random.min_wall_objects);
+    r.field("max_wall_objects", c.random.max_wall_objects);
+    r.field("wall_band", c.random.wall_band);
+    r.field("clearance", c.random.clearance);
+    r.field("repeated_row", c.random.repeated_row);
+    named(
+        r, "texturing", c.random.texturing, [](sim::Texturing t) { return sim::to_string(t); },
+        sim::parse_texturing);
+  });
   io.field("frames", c.frames);
   io.field("first_frames", c.first_frames);
   io.field("width", c.width);

@@ -4,6 +4,7 @@
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
 #include "fdslam/core/timer.hpp"
+#include "fdslam/sim/random_scene.hpp"
 #include "fdslam/sim/sequence.hpp"
 
 namespace fdslam::app {
@@ -27,6 +28,14 @@ class SynthCommand : public Command {
                      ->check(CLI::PositiveNumber);
     height_opt_ = sub_->add_option("--height", height_, "Image height in pixels (default 480)")
                       ->check(CLI::PositiveNumber);
+    scene_opt_ =
+        sub_->add_option("--scene", scene_,
+                         "default (the fixed room) or random (a room drawn from --seed; default default)")
+            ->check(CLI::IsMember({"default", "random"}));
+    texturing_opt_ =
+        sub_->add_option("--texturing", texturing_,
+                         "Paint of a random room: textured, textureless or mixed (default mixed)")
+            ->check(CLI::IsMember({"textured", "textureless", "mixed"}));
   }
   CLI::App* subcommand() const override { return sub_; }
 
@@ -37,6 +46,8 @@ class SynthCommand : public Command {
     if (seed_opt_->count()) c.synth.seed = seed_;
     if (width_opt_->count()) c.synth.width = width_;
     if (height_opt_->count()) c.synth.height = height_;
+    if (scene_opt_->count()) c.synth.scene = sim::parse_scene_kind(scene_);
+    if (texturing_opt_->count()) c.synth.random.texturing = sim::parse_texturing(texturing_);
   }
 
   int run(const AppConfig& config, std::ostream& out) override {
@@ -53,20 +64,24 @@ class SynthCommand : public Command {
     bar.finish();
     const auto camera = config.synth.camera();
     out << "wrote " << frames << " frames (" << camera.width << "x" << camera.height << ", noise "
-        << (config.synth.noise ? "on" : "off") << ", seed " << config.synth.seed << ") to " << out_dir_
-        << " in " << seconds << " s (" << static_cast<double>(frames) / seconds << " frames/s)\n"
+        << (config.synth.noise ? "on" : "off") << ", " << sim::to_string(config.synth.scene) << " scene"
+        << (config.synth.scene == sim::SceneKind::Random
+                ? " (" + sim::to_string(config.synth.random.texturing) + ")"
+                : "")
+        << ", seed " << config.synth.seed << ") to " << out_dir_ << " in " << seconds << " s ("
+        << static_cast<double>(frames) / seconds << " frames/s)\n"
         << "  ground truth: " << out_dir_ << "/groundtruth.txt, surface: " << out_dir_ << "/scene_mesh.ply\n";
     return 0;
   }
 
  private:
   CLI::App* sub_ = nullptr;
-  std::string out_dir_, noise_;
+  std::string out_dir_, noise_, scene_, texturing_;
   std::size_t frames_ = 0, first_ = 0;
   std::uint64_t seed_ = 1;
   int width_ = 0, height_ = 0;
   CLI::Option *frames_opt_ = nullptr, *first_opt_ = nullptr, *noise_opt_ = nullptr, *seed_opt_ = nullptr,
-              *width_opt_ = nullptr, *height_opt_ = nullptr;
+              *width_opt_ = nullptr, *height_opt_ = nullptr, *scene_opt_ = nullptr, *texturing_opt_ = nullptr;
 };
 
 }  // namespace

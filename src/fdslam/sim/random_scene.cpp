@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/sim/scene.hpp"
 
 namespace fdslam::sim {
 
@@ -198,7 +199,7 @@ void RandomSceneConfig::validate(const std::string& what) const {
                      "(need min_extent >= 2 (wall_band + clearance + 0.7 m))");
 }
 
-RandomScene make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
+SceneAndLoop make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
   c.validate("random scene");
   Draws draws{Draw(seed), Draw(seed ^ 0x9E3779B97F4A7C15ull)};
   Draw& d = draws.shape;
@@ -207,7 +208,7 @@ RandomScene make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
                   Vec3(0.5 * ex, 0.5 * ey, d.uniform(c.min_height, c.max_height))};
   std::array<Material, 6> walls;
   for (Material& m : walls) m = material(draws.paint, c.texturing);
-  RandomScene r{Scene(room, walls), LoopShape{}};
+  SceneAndLoop r{Scene(room, walls), LoopShape{}};
 
   // The loop: an ellipse `clearance` inside the wall band, around the centre, looking inward and across.
   LoopShape& loop = r.loop;
@@ -224,6 +225,21 @@ RandomScene make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
   add_centre(r.scene, draws, std::min(loop.semi_axes.x(), loop.semi_axes.y()) - c.clearance - kLoopExcursion,
              c.texturing);
   return r;
+}
+
+std::string to_string(SceneKind kind) {
+  return kind == SceneKind::Random ? "random" : "default";
+}
+
+SceneKind parse_scene_kind(const std::string& name) {
+  if (name == "default") return SceneKind::Default;
+  if (name == "random") return SceneKind::Random;
+  throw InputError("scene '" + name + "' is neither default nor random");
+}
+
+SceneAndLoop make_synth_scene(const SynthConfig& config) {
+  if (config.scene == SceneKind::Random) return make_random_scene(config.seed, config.random);
+  return {make_default_scene(config.seed), LoopShape{}};
 }
 
 }  // namespace fdslam::sim

@@ -13,6 +13,7 @@
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/io/trajectory_io.hpp"
+#include "fdslam/sim/random_scene.hpp"
 #include "fdslam/sim/render.hpp"
 #include "fdslam/sim/scene_mesh.hpp"
 #include "fdslam/sim/trajectory.hpp"
@@ -53,16 +54,29 @@ std::string camera_line(const PinholeCamera& c) {
   return buffer;
 }
 
+std::string scene_text(const SynthConfig& config) {
+  if (config.scene == SceneKind::Default)
+    return "Scene: 6 m x 5 m x 3 m room (x in [-3, 3], y in [-2.5, 2.5], z in [0, 3], z up) with boxes (some "
+           "rotated\nabout the vertical), spheres and vertical cylinders; procedural non-repeating textures "
+           "(value-noise fBm,\nwarped stripes, blobs) as functions of the 3-D surface point; Lambertian "
+           "shading, "
+           "one point light.\n";
+  const RandomSceneConfig& r = config.random;
+  std::ostringstream s;
+  s << "Scene: a random room drawn from the seed (" << r.min_extent << "-" << r.max_extent << " m wide, "
+    << r.min_height << "-" << r.max_height << " m high, z up), " << r.min_wall_objects << "-"
+    << r.max_wall_objects
+    << " boxes and cylinders along the walls, a table with a sphere and a cylinder in the middle"
+    << (r.repeated_row ? ", a row of identical boxes in different colours" : "") << "; surfaces "
+    << to_string(r.texturing) << "; Lambertian shading, one point light. scene_mesh.ply gives its size.\n";
+  return s.str();
+}
+
 std::string source_text(const SynthConfig& config, const io::TriangleMesh& mesh) {
   const NoiseModel& m = config.noise_model;
   std::ostringstream s;
   s << "fdslam synthetic RGB-D sequence (fdslam::sim), deterministic.\n"
-    << "Scene: 6 m x 5 m x 3 m room (x in [-3, 3], y in [-2.5, 2.5], z in [0, 3], z up) with boxes (some "
-       "rotated\n"
-    << "about the vertical), spheres and vertical cylinders; procedural non-repeating textures (value-noise "
-       "fBm,\n"
-    << "warped stripes, blobs) as functions of the 3-D surface point; Lambertian shading, one point light.\n"
-    << "Rendering: ray casting of the analytic primitives; depth is z-depth.\n"
+    << scene_text(config) << "Rendering: ray casting of the analytic primitives; depth is z-depth.\n"
     << "Trajectory: closed loop around the room centre with 3 small loops, constant speed; the last pose "
        "equals\n"
     << "the first. groundtruth.txt holds T_world_camera (camera x right, y down, z forward).\n"
@@ -70,7 +84,7 @@ std::string source_text(const SynthConfig& config, const io::TriangleMesh& mesh)
     << " Hz, " << config.width << "x" << config.height
     << ", intrinsics fx fy cx cy = " << camera_line(config.camera()) << "Depth PNG: 16-bit, "
     << config.depth_scale << " units per metre, 0 = invalid.\nSeed: " << config.seed
-    << " (textures and noise).\n";
+    << (config.scene == SceneKind::Random ? " (room, textures and noise).\n" : " (textures and noise).\n");
   if (config.noise)
     s << "Noise: on, after Handa et al., ICRA 2014 (ICL-NUIM): lateral lookup shift sigma "
       << m.lateral_sigma_px << " px; disparity = " << m.disparity_constant << " / z with N(0, "
@@ -112,8 +126,9 @@ void write_sequence(const std::string& out_dir, const SynthConfig& config, const
   const fs::path out(out_dir);
   make_folder(out / "rgb");
   make_folder(out / "depth");
-  const Scene scene = make_default_scene(config.seed);
-  std::vector<Pose> poses = trajectory(config);
+  const SceneAndLoop scene_and_loop = make_synth_scene(config);
+  const Scene& scene = scene_and_loop.scene;
+  std::vector<Pose> poses = trajectory(config, scene_and_loop.loop);
   poses.resize(config.written_frames());
   const io::TriangleMesh mesh = scene_mesh(scene);
   io::write_ply((out / "scene_mesh.ply").string(), mesh);

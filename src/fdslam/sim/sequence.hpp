@@ -11,7 +11,7 @@ namespace fdslam::sim {
 /// Called after each batch of frames with (frames written, total frames), on the calling thread.
 using ProgressCallback = std::function<void(std::size_t done, std::size_t total)>;
 
-/// Renders config.frames frames of make_default_scene(config.seed) along trajectory(config) and writes, under
+/// Renders config.frames frames of make_synth_scene(config) along its loop (trajectory) and writes, under
 /// out_dir (created if needed):
 ///   rgb/<ts>.png, depth/<ts>.png (16-bit, config.depth_scale units per metre, 0 = invalid),
 ///   rgb.txt, depth.txt ('timestamp filename' lines under TUM's '#' headers), associations.txt

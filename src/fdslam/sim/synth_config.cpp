@@ -33,6 +33,7 @@ void SynthConfig::validate() const {
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
     throw InputError("synth: depth_scale must be positive");
   if (!std::isfinite(start_time) || start_time < 0.0) throw InputError("synth: start_time must be >= 0");
+  if (scene == SceneKind::Random) random.validate("synth.random");
 }
 
 }  // namespace fdslam::sim

@@ -3,19 +3,58 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/sim/noise_model.hpp"
 
 namespace fdslam::sim {
 
+enum class SceneKind {
+  Default,  ///< the fixed 6 x 5 x 3 m room (make_default_scene)
+  Random,   ///< a random room drawn from the seed (make_random_scene)
+};
+std::string to_string(SceneKind kind);
+/// "default", "random"; throws InputError otherwise.
+SceneKind parse_scene_kind(const std::string& name);
+
+/// How the surfaces are painted.
+enum class Texturing {
+  Textured,     ///< value noise with stripes and blobs, as the default scene
+  Textureless,  ///< one colour per surface, with noise of at most 3 % contrast
+  Mixed,        ///< each surface one or the other, half and half
+};
+std::string to_string(Texturing t);
+/// "textured", "textureless", "mixed"; throws InputError otherwise.
+Texturing parse_texturing(const std::string& name);
+
+struct RandomSceneConfig {
+  double min_extent = 5.0;  ///< m; the room's x and y extents are drawn in [min_extent, max_extent]
+  double max_extent = 8.0;
+  double min_height = 2.5;  ///< m; ceiling height in [min_height, max_height]
+  double max_height = 3.2;
+  int min_wall_objects = 4;  ///< boxes and cylinders along the walls, drawn in [min, max]
+  int max_wall_objects = 10;
+  double wall_band = 0.8;    ///< m; furniture along the walls stays within this of them
+  double clearance = 0.6;    ///< m; the camera loop keeps at least this from every surface
+  bool repeated_row = true;  ///< a row of 3-4 identical boxes along one wall, each in its own colour
+  Texturing texturing = Texturing::Mixed;
+
+  /// Throws InputError naming `what` and the field for values that cannot make a room.
+  void validate(const std::string& what) const;
+};
+
 struct SynthConfig {
+  SceneKind scene = SceneKind::Default;
+  RandomSceneConfig random;  ///< the random room's settings (scene: random)
   std::size_t frames = 600;  ///< frames over the whole (closed) loop; the last pose equals the first
   /// Write only the first this-many frames of the loop (0 = all): a short sequence at the full loop's speed,
   /// for tests and quick looks.
   std::size_t first_frames = 0;
-  std::size_t written_frames() const { return first_frames > 0 && first_frames < frames ? first_frames : frames; }
-  int width = 640;           ///< image size (px)
+  std::size_t written_frames() const {
+    return first_frames > 0 && first_frames < frames ? first_frames : frames;
+  }
+  int width = 640;  ///< image size (px)
   int height = 480;
   /// fx, fy, cx, cy (its width / height are ignored). Unset: 525 / 525 / 319.5 / 239.5 at 640 x 480, and
   /// for other sizes the same field of view: fx = fy = 525 * width / 640, cx = (width - 1) / 2,

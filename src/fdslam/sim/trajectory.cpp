@@ -90,9 +90,9 @@ Pose LoopTrajectory::pose(double s) const {
   return camera_pose(position(s), yaw, pitch, roll);
 }
 
-std::vector<Pose> trajectory(const SynthConfig& config) {
+std::vector<Pose> trajectory(const SynthConfig& config, const LoopShape& shape) {
   if (config.frames == 0) throw InputError("synth: frames must be at least 1");
-  const LoopTrajectory loop;
+  const LoopTrajectory loop(shape);
   std::vector<Pose> poses(config.frames);
   const double last = config.frames > 1 ? static_cast<double>(config.frames - 1) : 1.0;
   for (std::size_t i = 0; i < config.frames; ++i) poses[i] = loop.pose(static_cast<double>(i) / last);

@@ -53,8 +53,8 @@ Pose camera_pose(const Vec3& position, double yaw, double pitch, double roll = 0
 /// A camera at `position` looking at `target`, with the image's up as close to world +z as possible.
 Pose look_at(const Vec3& position, const Vec3& target);
 
-/// T_world_camera of each of config.frames frames: frame i at s = i / (frames - 1), so the last pose is the
-/// first (a closed loop). Throws InputError when config.frames is 0.
-std::vector<Pose> trajectory(const SynthConfig& config);
+/// T_world_camera of each of config.frames frames along the loop of `shape`: frame i at s = i / (frames - 1),
+/// so the last pose is the first (a closed loop). Throws InputError when config.frames is 0.
+std::vector<Pose> trajectory(const SynthConfig& config, const LoopShape& shape = {});
 
 }  // namespace fdslam::sim
