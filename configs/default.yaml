@@ -124,6 +124,12 @@ place:
     normal_radius: 0.1
     feature_radius: 0.25
     max_depth: 4
+fragments:
+  frames_per_fragment: 50
+  cloud:
+    max_points: 4096
+    min_points: 256
+    min_leaf: 0.03
 eval:
   ate:
     max_time_difference: 0.02

@@ -354,6 +354,14 @@ void visit(Io& io, AppConfig& c) {
   io.section("pipeline", [&](auto& s) { visit_pipeline(s, c.pipeline); });
   io.section("synth", [&](auto& s) { visit_synth(s, c.synth); });
   io.section("place", [&](auto& s) { visit_place(s, c.place); });
+  io.section("fragments", [&](auto& s) {
+    s.field("frames_per_fragment", c.fragments.frames_per_fragment);
+    s.section("cloud", [&](auto& k) {
+      k.field("max_points", c.fragments.cloud.max_points);
+      k.field("min_points", c.fragments.cloud.min_points);
+      k.field("min_leaf", c.fragments.cloud.min_leaf);
+    });
+  });
   io.section("eval", [&](auto& s) { visit_eval(s, c); });
 }
 

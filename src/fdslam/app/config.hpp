@@ -3,6 +3,7 @@
 // command-line flags. Only the app layer reads files and flags.
 #include <string>
 
+#include "fdslam/eval/fragment_dataset.hpp"
 #include "fdslam/eval/reconstruction_error.hpp"
 #include "fdslam/eval/reloc_protocol.hpp"
 #include "fdslam/eval/trajectory_error.hpp"
@@ -18,6 +19,8 @@ struct AppConfig {
   pipeline::PipelineConfig pipeline;
   sim::SynthConfig synth;
   place::PlaceConfig place;
+  eval::FragmentConfig
+      fragments;  ///< fdslam dataset (its TSDF is pipeline.tsdf, its overlaps eval.reloc.covisibility)
   eval::AteConfig ate;
   eval::RpeConfig rpe;
   eval::ReconstructionConfig recon;

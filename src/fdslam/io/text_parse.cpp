@@ -73,6 +73,13 @@ void write_text_file(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path + ": write error");
 }
 
+void make_folder(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path))
+    throw InputError(path + ": cannot create output folder (" + ec.message() + ")");
+}
+
 std::string where(const std::string& path, std::size_t line_number) {
   return path + ":" + std::to_string(line_number);
 }

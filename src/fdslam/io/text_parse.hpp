@@ -20,6 +20,8 @@ void for_each_data_line(const std::string& text,
 std::string read_text_file(const std::string& path);
 /// Writes `text` to a file, replacing it; throws InputError naming the file when it cannot be written.
 void write_text_file(const std::string& path, const std::string& text);
+/// Creates a folder and its parents where missing; throws InputError naming it when that fails.
+void make_folder(const std::string& path);
 /// "path:line" for messages.
 std::string where(const std::string& path, std::size_t line_number);
 

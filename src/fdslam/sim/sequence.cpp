@@ -22,13 +22,6 @@ namespace fdslam::sim {
 namespace fs = std::filesystem;
 namespace {
 
-void make_folder(const fs::path& path) {
-  std::error_code ec;
-  fs::create_directories(path, ec);
-  if (ec || !fs::is_directory(path))
-    throw InputError(path.string() + ": cannot create output folder (" + ec.message() + ")");
-}
-
 std::string file_list(const SynthConfig& config, const std::string& title, const std::string& folder) {
   std::ostringstream s;
   s << "# " << title << "\n# synthetic sequence written by fdslam (see SOURCE.txt)\n# timestamp filename\n";
@@ -124,8 +117,8 @@ std::string frame_timestamp(const SynthConfig& config, std::size_t i) {
 void write_sequence(const std::string& out_dir, const SynthConfig& config, const ProgressCallback& progress) {
   config.validate();
   const fs::path out(out_dir);
-  make_folder(out / "rgb");
-  make_folder(out / "depth");
+  io::make_folder((out / "rgb").string());
+  io::make_folder((out / "depth").string());
   const SceneAndLoop scene_and_loop = make_synth_scene(config);
   const Scene& scene = scene_and_loop.scene;
   std::vector<Pose> poses = trajectory(config, scene_and_loop.loop);
