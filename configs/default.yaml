@@ -124,6 +124,51 @@ place:
     normal_radius: 0.1
     feature_radius: 0.25
     max_depth: 4
+train:
+  net:
+    k_local: 16
+    local_dim: 128
+    keypoints: 512
+    nms_radius: 0.1
+    k_global: 16
+    global_hidden: 256
+    vlad_dim: 64
+    clusters: 64
+    global_dim: 256
+    offset_scale: 0.1
+  local:
+    epochs: 20
+    pairs_per_batch: 6
+    steps_per_epoch: 0
+    anchors: 256
+    min_overlap: 0.3
+    max_overlap: 0.95
+    positive_radius: 0.06
+    negative_radius: 0.2
+    margin: 1
+    negative_weight: 5
+    saliency_weight: 0.2
+    learning_rate: 0.0005
+  global:
+    epochs: 20
+    steps_per_epoch: 0
+    positives: 2
+    negatives: 4
+    same_sequence_negatives: 2
+    positive_overlap: 0.4
+    negative_overlap: 0.05
+    margin1: 0.5
+    margin2: 0.2
+    learning_rate: 0.0005
+  augment:
+    yaw: 0.785
+    tilt_sigma: 0.06
+    tilt_clip: 0.18
+    jitter_sigma: 0.004
+    jitter_clip: 0.01
+    colour_sigma: 0.03
+  weight_decay: 1e-05
+  seed: 1
 fragments:
   frames_per_fragment: 50
   cloud:

@@ -49,8 +49,8 @@ TEST(BenchReloc, RejectsUnknownMethodsAndDataWithoutPoses) {
   ASSERT_EQ(cli({"synth", dir, "--frames", "10", "--width", "160", "--height", "120"}, &out, &err), 0) << err;
   EXPECT_EQ(cli({"bench", "reloc", dir, "--methods", "sift"}, &out, &err), 2);
   EXPECT_NE(err.find("unknown method 'sift'"), std::string::npos) << err;
-  EXPECT_EQ(cli({"bench", "reloc", dir, "--methods", "learned"}, &out, &err), 2);
-  EXPECT_NE(err.find("not built yet"), std::string::npos) << err;
+  EXPECT_EQ(cli({"bench", "reloc", dir, "--methods", "learned", "--model", tmp / "none.pt"}, &out, &err), 2);
+  EXPECT_NE(err.find("none.pt: model file not found"), std::string::npos) << err;
   std::filesystem::remove(std::filesystem::path(dir) / "groundtruth.txt");
   EXPECT_EQ(cli({"bench", "reloc", dir}, &out, &err), 2);
   EXPECT_NE(err.find("ground-truth"), std::string::npos) << err;

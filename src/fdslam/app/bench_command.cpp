@@ -13,28 +13,44 @@
 #include "fdslam/eval/reloc_benchmark.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/place/baselines.hpp"
+#include "fdslam/place/learned_method.hpp"
 
 namespace fdslam::app {
 namespace {
 
-/// The methods by name; "combined" pools the learned and ORB correspondences once the learned model exists.
+/// The methods by name; "combined" pools the learned and ORB correspondences in one RANSAC. The model is
+/// loaded only when a method needs it.
 class MethodSet {
  public:
-  explicit MethodSet(const place::PlaceConfig& c)
-      : orb_(std::make_unique<place::OrbMethod>(c.orb)), fpfh_(std::make_unique<place::FpfhMethod>(c.fpfh)) {}
+  MethodSet(const AppConfig& c, std::string model_path)
+      : config_(c),
+        model_path_(std::move(model_path)),
+        orb_(std::make_unique<place::OrbMethod>(c.place.orb)),
+        fpfh_(std::make_unique<place::FpfhMethod>(c.place.fpfh)) {}
 
-  eval::RelocMethod get(const std::string& name) const {
+  eval::RelocMethod get(const std::string& name) {
     if (name == "orb") return {name, {orb_.get()}};
     if (name == "fpfh") return {name, {fpfh_.get()}};
-    if (name == "learned" || name == "combined")
-      throw InputError("--methods: '" + name + "' needs the learned descriptors, which are not built yet " +
-                       "(issue 15); available: orb, fpfh");
+    if (name == "learned") return {name, {learned()}};
+    if (name == "combined") return {name, {learned(), orb_.get()}};
     throw InputError("--methods: unknown method '" + name + "' (known: orb, fpfh, learned, combined)");
   }
 
  private:
+  const place::KeypointMethod* learned() {
+    if (!learned_) {
+      model_ = std::make_unique<place::DescriptorModel>(place::DescriptorModel::load(model_path_));
+      learned_ = std::make_unique<place::LearnedMethod>(*model_, config_.pipeline.tsdf, config_.fragments.cloud);
+    }
+    return learned_.get();
+  }
+
+  const AppConfig& config_;
+  std::string model_path_;
   std::unique_ptr<place::OrbMethod> orb_;
   std::unique_ptr<place::FpfhMethod> fpfh_;
+  std::unique_ptr<place::DescriptorModel> model_;
+  std::unique_ptr<place::LearnedMethod> learned_;
 };
 
 class BenchCommand : public Command {
@@ -47,7 +63,10 @@ class BenchCommand : public Command {
         "share view (co-visibility alpha 0.4), relative pose by RANSAC on each method's matches; success "
         "below 0.2 rad and 0.2 m");
     reloc_->add_option("DATASET", dataset_, "Data-set folder with ground truth")->required();
-    reloc_->add_option("--methods", methods_, "Comma-separated: orb, fpfh (default orb,fpfh)");
+    reloc_->add_option("--methods", methods_,
+                       "Comma-separated: orb, fpfh, learned, combined (learned + orb; default orb,fpfh)");
+    reloc_->add_option("--model", model_, "Descriptor model for learned and combined (default: the shipped " +
+                                              place::default_model_path() + ")");
     pairs_opt_ =
         reloc_->add_option("--pairs", pairs_, "Pairs drawn (default 500)")->check(CLI::PositiveNumber);
     seed_opt_ = reloc_->add_option("--seed", seed_, "Seed of the pair draw and of RANSAC (default 1)");
@@ -67,7 +86,7 @@ class BenchCommand : public Command {
 
   int run(const AppConfig& config, std::ostream& out) override {
     const auto dataset = io::open_dataset(dataset_, config.dataset);
-    const MethodSet set(config.place);
+    MethodSet set(config, model_.empty() ? place::default_model_path() : model_);
     std::vector<eval::RelocMethod> methods;
     for (const std::string_view name : io::split_fields(methods_))
       methods.push_back(set.get(std::string(name)));
@@ -125,7 +144,7 @@ class BenchCommand : public Command {
   std::string methods_ = "orb,fpfh";
   std::size_t pairs_ = 500;
   std::uint64_t seed_ = 1;
-  std::string json_file_;
+  std::string json_file_, model_;
   CLI::Option *pairs_opt_ = nullptr, *seed_opt_ = nullptr;
   DatasetFlags flags_;
 };

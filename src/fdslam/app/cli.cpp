@@ -5,6 +5,10 @@
 #include <tbb/global_control.h>
 
 #include "fdslam/app/command.hpp"
+
+#include <thread>
+
+#include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/core/error.hpp"
 
 namespace fdslam::app {
@@ -46,6 +50,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   commands.push_back(make_run_command(app));
   commands.push_back(make_bench_command(app));
   commands.push_back(make_dataset_command(app));
+  commands.push_back(make_train_command(app));
   commands.push_back(make_config_command(app));
 
   try {
@@ -60,6 +65,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   std::optional<tbb::global_control> thread_limit;
   if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
+  // libtorch starts with one thread here and runs 7-9x slower (docs/place/README.md).
+  place::set_inference_threads(threads > 0 ? int(threads) : int(std::max(1u, std::thread::hardware_concurrency())));
 
   try {
     AppConfig config = config_path.empty() ? AppConfig{} : load_config(config_path);

@@ -313,6 +313,58 @@ void visit_place(Io& io, place::PlaceConfig& c) {
 }
 
 template <class Io>
+void visit_train(Io& io, place::TrainConfig& c) {
+  io.section("net", [&](auto& s) {
+    s.field("k_local", c.net.k_local);
+    s.field("local_dim", c.net.local_dim);
+    s.field("keypoints", c.net.keypoints);
+    s.field("nms_radius", c.net.nms_radius);
+    s.field("k_global", c.net.k_global);
+    s.field("global_hidden", c.net.global_hidden);
+    s.field("vlad_dim", c.net.vlad_dim);
+    s.field("clusters", c.net.clusters);
+    s.field("global_dim", c.net.global_dim);
+    s.field("offset_scale", c.net.offset_scale);
+  });
+  io.section("local", [&](auto& s) {
+    s.field("epochs", c.local.epochs);
+    s.field("pairs_per_batch", c.local.pairs_per_batch);
+    s.field("steps_per_epoch", c.local.steps_per_epoch);
+    s.field("anchors", c.local.anchors);
+    s.field("min_overlap", c.local.min_overlap);
+    s.field("max_overlap", c.local.max_overlap);
+    s.field("positive_radius", c.local.positive_radius);
+    s.field("negative_radius", c.local.negative_radius);
+    s.field("margin", c.local.margin);
+    s.field("negative_weight", c.local.negative_weight);
+    s.field("saliency_weight", c.local.saliency_weight);
+    s.field("learning_rate", c.local.learning_rate);
+  });
+  io.section("global", [&](auto& s) {
+    s.field("epochs", c.global.epochs);
+    s.field("steps_per_epoch", c.global.steps_per_epoch);
+    s.field("positives", c.global.positives);
+    s.field("negatives", c.global.negatives);
+    s.field("same_sequence_negatives", c.global.same_sequence_negatives);
+    s.field("positive_overlap", c.global.positive_overlap);
+    s.field("negative_overlap", c.global.negative_overlap);
+    s.field("margin1", c.global.margin1);
+    s.field("margin2", c.global.margin2);
+    s.field("learning_rate", c.global.learning_rate);
+  });
+  io.section("augment", [&](auto& s) {
+    s.field("yaw", c.augment.yaw);
+    s.field("tilt_sigma", c.augment.tilt_sigma);
+    s.field("tilt_clip", c.augment.tilt_clip);
+    s.field("jitter_sigma", c.augment.jitter_sigma);
+    s.field("jitter_clip", c.augment.jitter_clip);
+    s.field("colour_sigma", c.augment.colour_sigma);
+  });
+  io.field("weight_decay", c.weight_decay);
+  io.field("seed", c.seed);
+}
+
+template <class Io>
 void visit_eval(Io& io, AppConfig& c) {
   io.section("ate", [&](auto& s) {
     s.field("max_time_difference", c.ate.max_time_difference);
@@ -354,6 +406,7 @@ void visit(Io& io, AppConfig& c) {
   io.section("pipeline", [&](auto& s) { visit_pipeline(s, c.pipeline); });
   io.section("synth", [&](auto& s) { visit_synth(s, c.synth); });
   io.section("place", [&](auto& s) { visit_place(s, c.place); });
+  io.section("train", [&](auto& s) { visit_train(s, c.train); });
   io.section("fragments", [&](auto& s) {
     s.field("frames_per_fragment", c.fragments.frames_per_fragment);
     s.section("cloud", [&](auto& k) {

@@ -10,6 +10,7 @@
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/pipeline/system.hpp"
 #include "fdslam/place/place_config.hpp"
+#include "fdslam/place/training.hpp"
 #include "fdslam/sim/synth_config.hpp"
 
 namespace fdslam::app {
@@ -19,6 +20,7 @@ struct AppConfig {
   pipeline::PipelineConfig pipeline;
   sim::SynthConfig synth;
   place::PlaceConfig place;
+  place::TrainConfig train;  ///< fdslam train
   eval::FragmentConfig
       fragments;  ///< fdslam dataset (its TSDF is pipeline.tsdf, its overlaps eval.reloc.covisibility)
   eval::AteConfig ate;

@@ -1,6 +1,7 @@
 #include "fdslam/eval/fragment_dataset.hpp"
 
 #include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -124,6 +125,67 @@ void write_index(const std::string& out_dir, const FragmentSettings& settings, c
   for (const FragmentOverlap& o : data.overlaps) j["overlaps"].push_back({o.a, o.b, o.a_in_b, o.b_in_a});
   j["skipped"] = data.skipped;
   io::write_text_file((std::filesystem::path(out_dir) / "index.json").string(), j.dump(1) + "\n");
+}
+
+namespace {
+
+Pose pose_from_json(const nlohmann::json& rows, const std::string& what) {
+  Mat4 m;
+  if (!rows.is_array() || rows.size() != 4) throw InputError(what + ": a pose must be 4 rows of 4 numbers");
+  for (int r = 0; r < 4; ++r) {
+    if (!rows[r].is_array() || rows[r].size() != 4)
+      throw InputError(what + ": a pose must be 4 rows of 4 numbers");
+    for (int c = 0; c < 4; ++c) m(r, c) = rows[r][c].get<double>();
+  }
+  return Pose(m);
+}
+
+place::ColouredCloud cloud_from_ply(const std::string& path) {
+  const io::TriangleMesh mesh = io::read_ply(path);
+  if (mesh.colours.size() != mesh.vertices.size())
+    throw InputError(path + ": a training cloud needs a colour per point");
+  place::ColouredCloud c;
+  c.points = mesh.vertices;
+  c.normals = mesh.normals;
+  for (const auto& rgb : mesh.colours) c.colours.push_back(rgb.cast<float>() / 255.0f);
+  return c;
+}
+
+}  // namespace
+
+place::TrainingSet load_training_set(const std::vector<std::string>& folders) {
+  place::TrainingSet set;
+  std::map<std::string, int> sequences;
+  for (const std::string& folder : folders) {
+    const std::string index = (std::filesystem::path(folder) / "index.json").string();
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(io::read_text_file(index));
+      if (j.at("format").get<std::string>() != "fdslam fragments 1")
+        throw InputError(index + ": not an fdslam fragment index (format '" + j.at("format").dump() + "')");
+      const std::size_t first = set.clouds.size();
+      for (const auto& f : j.at("fragments")) {
+        place::TrainingCloud c;
+        const std::string seq = folder + "/" + f.at("sequence").get<std::string>();
+        c.sequence = sequences.emplace(seq, int(sequences.size())).first->second;
+        c.name = (std::filesystem::path(folder) / f.at("cloud").get<std::string>()).string();
+        c.T_world_cloud = pose_from_json(f.at("T_world_fragment"), index);
+        c.cloud = cloud_from_ply(c.name);
+        set.clouds.push_back(std::move(c));
+      }
+      const std::size_t count = set.clouds.size() - first;
+      for (const auto& o : j.at("overlaps")) {
+        const std::size_t a = o.at(0).get<std::size_t>(), b = o.at(1).get<std::size_t>();
+        if (a >= count || b >= count)
+          throw InputError(index + ": an overlap names fragment " + std::to_string(std::max(a, b)) +
+                           " of " + std::to_string(count));
+        set.overlaps.push_back({first + a, first + b, o.at(2).get<double>(), o.at(3).get<double>()});
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(index + ": malformed fragment index (" + e.what() + ")");
+    }
+  }
+  return set;
 }
 
 }  // namespace fdslam::eval

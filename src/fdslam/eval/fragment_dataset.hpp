@@ -14,6 +14,7 @@
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/map/tsdf_config.hpp"
 #include "fdslam/place/point_cloud.hpp"
+#include "fdslam/place/training.hpp"
 
 namespace fdslam::eval {
 
@@ -68,5 +69,10 @@ void add_fragments(const io::Dataset& dataset, const std::string& name, const st
 /// Writes out_dir/index.json: the settings, the fragments and the overlaps. Throws InputError on write
 /// errors.
 void write_index(const std::string& out_dir, const FragmentSettings& settings, const FragmentDataset& data);
+
+/// Reads data sets written by write_index (each a folder with index.json and clouds/) into one training
+/// set: clouds with their poses, sequences numbered across all folders, and the overlaps. Throws InputError
+/// naming the file for a missing or malformed index or cloud, or a cloud without colours.
+place::TrainingSet load_training_set(const std::vector<std::string>& folders);
 
 }  // namespace fdslam::eval

@@ -176,6 +176,36 @@ std::vector<std::int64_t> non_maximum_suppression(const std::vector<Vec3f>& poin
   return kept;
 }
 
+torch::Tensor to_tensor(const std::vector<Vec3f>& v) {
+  torch::Tensor t = torch::empty({std::int64_t(v.size()), 3});
+  if (!v.empty()) std::copy_n(v.front().data(), 3 * v.size(), t.data_ptr<float>());
+  return t;
+}
+
+NetInput net_input(const ColouredCloud& cloud, int k_local) {
+  Vec3f centroid = Vec3f::Zero();
+  for (const Vec3f& p : cloud.points) centroid += p;
+  centroid /= float(cloud.size());
+  NetInput in;
+  in.centred.resize(cloud.points.size());
+  for (std::size_t i = 0; i < in.centred.size(); ++i) in.centred[i] = cloud.points[i] - centroid;
+  in.points = to_tensor(in.centred);
+  in.colours = to_tensor(cloud.colours);
+  in.neighbours = knn(in.centred, k_local);
+  return in;
+}
+
+KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency, const NetConfig& c) {
+  KeypointSelection s;
+  s.kept = non_maximum_suppression(in.centred, saliency, c.nms_radius, c.keypoints);
+  s.index = torch::tensor(s.kept, torch::kInt64);
+  std::vector<Vec3f> kp;
+  for (const std::int64_t i : s.kept) kp.push_back(in.centred[std::size_t(i)]);
+  s.neighbours = knn(kp, std::min<int>(c.k_global, int(kp.size())));
+  s.offsets = neighbour_offsets(in.points.index_select(0, s.index), s.neighbours, c.offset_scale);
+  return s;
+}
+
 torch::Tensor config_tensor(const NetConfig& c) {
   return torch::tensor({double(c.k_local), double(c.local_dim), double(c.keypoints), double(c.nms_radius),
                         double(c.k_global), double(c.global_hidden), double(c.vlad_dim), double(c.clusters),
@@ -215,12 +245,6 @@ std::string shape(const torch::Tensor& t) {
   std::string s = "(";
   for (std::int64_t i = 0; i < t.dim(); ++i) s += (i ? ", " : "") + std::to_string(t.size(i));
   return s + ")";
-}
-
-torch::Tensor to_tensor(const std::vector<Vec3f>& v) {
-  torch::Tensor t = torch::empty({std::int64_t(v.size()), 3});
-  std::copy_n(v.front().data(), 3 * v.size(), t.data_ptr<float>());
-  return t;
 }
 
 }  // namespace
@@ -318,37 +342,20 @@ CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud) const {
     throw InputError("describe: a cloud of " + std::to_string(cloud.size()) +
                      " points has fewer than k_local = " + std::to_string(c.k_local));
   torch::NoGradGuard no_grad;
-  Vec3f centroid = Vec3f::Zero();
-  for (const Vec3f& p : cloud.points) centroid += p;
-  centroid /= float(cloud.size());
-  std::vector<Vec3f> centred(cloud.points.size());
-  for (std::size_t i = 0; i < centred.size(); ++i) centred[i] = cloud.points[i] - centroid;
-  const torch::Tensor points = to_tensor(centred);
-  const auto local = impl_->net->local(points, to_tensor(cloud.colours), internal::knn(centred, c.k_local));
-
+  const internal::NetInput in = internal::net_input(cloud, c.k_local);
+  const auto local = impl_->net->local(in.points, in.colours, in.neighbours);
   const torch::Tensor sal = local.saliency.contiguous();
   const std::vector<float> saliency(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
-  const std::vector<std::int64_t> kept =
-      internal::non_maximum_suppression(centred, saliency, c.nms_radius, c.keypoints);
-  const torch::Tensor index = torch::tensor(kept, torch::kInt64);
-  std::vector<Vec3f> kp_centred;
+  const internal::KeypointSelection kp = internal::select_keypoints(in, saliency, c);
   CloudDescriptors out;
-  for (const std::int64_t i : kept) {
-    kp_centred.push_back(centred[std::size_t(i)]);
+  for (const std::int64_t i : kp.kept) {
     out.keypoints.push_back(cloud.points[std::size_t(i)]);
     out.saliency.push_back(saliency[std::size_t(i)]);
   }
-  const torch::Tensor desc = local.descriptors.index_select(0, index).contiguous();
+  const torch::Tensor desc = local.descriptors.index_select(0, kp.index).contiguous();
   out.local = Eigen::Map<const decltype(out.local)>(desc.data_ptr<float>(), desc.size(0), desc.size(1));
-
-  const int k = std::min<int>(c.k_global, int(kept.size()));
-  const torch::Tensor kp_neighbours = internal::knn(kp_centred, k);
-  const torch::Tensor kp_points = points.index_select(0, index);
   const torch::Tensor g =
-      impl_->net
-          ->global(local.features.index_select(0, index),
-                   internal::neighbour_offsets(kp_points, kp_neighbours, c.offset_scale), kp_neighbours)
-          .contiguous();
+      impl_->net->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours).contiguous();
   out.global = Eigen::Map<const Eigen::VectorXf>(g.data_ptr<float>(), g.numel());
   return out;
 }

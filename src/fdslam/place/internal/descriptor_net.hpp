@@ -85,6 +85,26 @@ std::vector<std::int64_t> non_maximum_suppression(const std::vector<Vec3f>& poin
                                                   const std::vector<float>& score, float radius,
                                                   int max_keep);
 
+/// A cloud as the network sees it: centred on its centroid, as tensors.
+struct NetInput {
+  std::vector<Vec3f> centred;
+  torch::Tensor points;      ///< (P, 3) centred
+  torch::Tensor colours;     ///< (P, 3)
+  torch::Tensor neighbours;  ///< (P, k_local), the point first
+};
+NetInput net_input(const ColouredCloud& cloud, int k_local);
+/// Tensor (P, 3) of the points.
+torch::Tensor to_tensor(const std::vector<Vec3f>& v);
+
+/// The keypoints the global branch sees: NMS on the saliency, their k-NN among themselves and offsets.
+struct KeypointSelection {
+  std::vector<std::int64_t> kept;  ///< indices into the cloud, by descending saliency
+  torch::Tensor index;             ///< the same as an int64 tensor
+  torch::Tensor neighbours;        ///< (M, k) into the keypoints
+  torch::Tensor offsets;           ///< (M, k, 3) scaled
+};
+KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency, const NetConfig& c);
+
 /// The model file: a format version, the NetConfig as a float64 tensor, and every parameter and buffer
 /// under its module path with '/' for '.' (archive keys cannot hold '.').
 inline constexpr const char* kVersionKey = "fdslam_format_version";
