@@ -65,6 +65,16 @@ TEST(TrainCommand, TrainsATinyModelThatBenchRelocUses) {
     EXPECT_GT(j["methods"][m]["ms_per_pair"].get<double>(), 0.0) << m;
   }
 
+  // The retrieval benchmark on the same fragments: recall in [0, 1] over the queries that have a neighbour.
+  const std::string rjson = tmp / "retrieval.json";
+  ASSERT_EQ(cli({"bench", "retrieval", tmp / "data", "--model", model, "--json", rjson}, &out, &err), 0) << err;
+  std::ifstream rin(rjson);
+  const auto r = nlohmann::json::parse(rin);
+  EXPECT_EQ(r["fragments"].get<int>(), 24);
+  EXPECT_GT(r["queries"].get<int>(), 10);
+  EXPECT_LE(r["recall_at_1"].get<double>(), r["recall_at_5"].get<double>());
+  EXPECT_GT(r["query_ms_1000"].get<double>(), 0.0);
+
   EXPECT_EQ(cli({"train", "--data", tmp / "nothing", "--out", tmp / "x.pt"}, &out, &err), 2);
   EXPECT_NE(err.find("nothing/index.json"), std::string::npos) << err;
 }

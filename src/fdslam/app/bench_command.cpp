@@ -10,7 +10,9 @@
 #include "fdslam/app/progress.hpp"
 #include "fdslam/app/report.hpp"
 #include "fdslam/core/error.hpp"
+#include "fdslam/eval/fragment_dataset.hpp"
 #include "fdslam/eval/reloc_benchmark.hpp"
+#include "fdslam/eval/retrieval_benchmark.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/place/baselines.hpp"
 #include "fdslam/place/learned_method.hpp"
@@ -72,6 +74,16 @@ class BenchCommand : public Command {
     seed_opt_ = reloc_->add_option("--seed", seed_, "Seed of the pair draw and of RANSAC (default 1)");
     reloc_->add_option("--json", json_file_, "Write the results as JSON to this file");
     flags_.add_to(*reloc_);
+
+    retrieval_ = bench_->add_subcommand(
+        "retrieval",
+        "Place retrieval by the global descriptor on `fdslam dataset` folders: each fragment queries all "
+        "others (not its neighbours in its sequence); recall@1 and @5 of a fragment it shares view with "
+        "(alpha 0.4), and the time of one query against 1,000 stored descriptors");
+    retrieval_->add_option("DATA", retrieval_data_, "Fragment data-set folders (index.json, clouds/)")
+        ->required();
+    retrieval_->add_option("--model", model_, "Descriptor model (default: the shipped one)");
+    retrieval_->add_option("--json", json_file_, "Write the results as JSON to this file");
   }
   CLI::App* subcommand() const override { return bench_; }
 
@@ -85,6 +97,37 @@ class BenchCommand : public Command {
   }
 
   int run(const AppConfig& config, std::ostream& out) override {
+    return retrieval_->parsed() ? run_retrieval(out) : run_reloc(config, out);
+  }
+
+ private:
+  int run_retrieval(std::ostream& out) const {
+    const place::TrainingSet data = eval::load_training_set(retrieval_data_);
+    const place::DescriptorModel model =
+        place::DescriptorModel::load(model_.empty() ? place::default_model_path() : model_);
+    ProgressBar bar("describe", data.clouds.size());
+    const eval::RetrievalResult r = eval::run_retrieval_benchmark(
+        data, model, {}, [&](std::size_t done, std::size_t) { bar.update(done); });
+    bar.finish();
+    out << std::fixed << std::setprecision(1) << r.fragments << " fragments, " << r.queries
+        << " queries with a co-visible candidate: recall@1 " << 100.0 * r.recall_at_1 << " %, recall@5 "
+        << 100.0 * r.recall_at_5 << " %; describe " << r.describe_ms << " ms per fragment; one query against "
+        << eval::RetrievalConfig{}.timing_size << " descriptors " << std::setprecision(3) << r.query_ms
+        << " ms\n";
+    if (!json_file_.empty())
+      io::write_text_file(json_file_, nlohmann::json{{"data", retrieval_data_},
+                                                     {"fragments", r.fragments},
+                                                     {"queries", r.queries},
+                                                     {"recall_at_1", r.recall_at_1},
+                                                     {"recall_at_5", r.recall_at_5},
+                                                     {"describe_ms", r.describe_ms},
+                                                     {"query_ms_1000", r.query_ms}}
+                                              .dump(2) +
+                                          "\n");
+    return 0;
+  }
+
+  int run_reloc(const AppConfig& config, std::ostream& out) {
     const auto dataset = io::open_dataset(dataset_, config.dataset);
     MethodSet set(config, model_.empty() ? place::default_model_path() : model_);
     std::vector<eval::RelocMethod> methods;
@@ -109,7 +152,6 @@ class BenchCommand : public Command {
     return 0;
   }
 
- private:
   nlohmann::json results_json(const eval::RelocBenchmarkResult& r,
                               const std::vector<eval::RelocMethod>& methods) const {
     nlohmann::json j{{"dataset", dataset_},
@@ -140,6 +182,8 @@ class BenchCommand : public Command {
 
   CLI::App* bench_ = nullptr;
   CLI::App* reloc_ = nullptr;
+  CLI::App* retrieval_ = nullptr;
+  std::vector<std::string> retrieval_data_;
   std::string dataset_;
   std::string methods_ = "orb,fpfh";
   std::size_t pairs_ = 500;

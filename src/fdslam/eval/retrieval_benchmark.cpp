@@ -1,0 +1,102 @@
+#include "fdslam/eval/retrieval_benchmark.hpp"
+
+#include <algorithm>
+#include <map>
+#include <random>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/timer.hpp"
+#include "fdslam/eval/stats.hpp"
+#include "fdslam/place/global_index.hpp"
+
+namespace fdslam::eval {
+
+void RetrievalConfig::validate(const std::string& what) const {
+  if (!(alpha > 0.0 && alpha <= 1.0)) throw InputError(what + ": alpha must be in (0, 1]");
+  if (timing_size < 1) throw InputError(what + ": timing_size must be at least 1");
+}
+
+namespace {
+
+/// Median time of one query against `n` random unit descriptors of length `dim`.
+double query_time_ms(int dim, std::size_t n) {
+  std::mt19937 rng(1);
+  std::normal_distribution<float> g;
+  place::GlobalIndex index(dim);
+  const auto random_unit = [&] {
+    Eigen::VectorXf v(dim);
+    for (int i = 0; i < dim; ++i) v[i] = g(rng);
+    return Eigen::VectorXf(v.normalized());
+  };
+  for (std::size_t i = 0; i < n; ++i) index.add(std::int64_t(i), random_unit());
+  std::vector<double> ms;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXf q = random_unit();
+    Stopwatch clock;
+    const auto hits = index.nearest(q, 5);
+    ms.push_back(clock.elapsed_ms());
+    if (hits.empty()) throw std::logic_error("empty index");
+  }
+  return median(ms);
+}
+
+}  // namespace
+
+RetrievalResult run_retrieval_benchmark(const place::TrainingSet& fragments, const place::DescriptorModel& model,
+                                        const RetrievalConfig& config,
+                                        const std::function<void(std::size_t, std::size_t)>& progress) {
+  config.validate("retrieval benchmark");
+  const std::size_t n = fragments.clouds.size();
+  RetrievalResult r;
+  r.fragments = n;
+  std::vector<Eigen::VectorXf> global;
+  std::vector<double> ms;
+  for (std::size_t i = 0; i < n; ++i) {
+    Stopwatch clock;
+    global.push_back(model.describe(fragments.clouds[i].cloud).global);
+    ms.push_back(clock.elapsed_ms());
+    if (progress) progress(i + 1, n);
+  }
+  r.describe_ms = median(ms);
+  std::map<std::pair<std::size_t, std::size_t>, double> overlap;
+  for (const place::TrainingOverlap& o : fragments.overlaps)
+    overlap[{std::min(o.a, o.b), std::max(o.a, o.b)}] = std::max(o.a_in_b, o.b_in_a);
+  const auto candidate = [&](std::size_t q, std::size_t i) {
+    if (i == q) return false;
+    if (fragments.clouds[i].sequence != fragments.clouds[q].sequence) return true;
+    const std::size_t gap = i > q ? i - q : q - i;  // clouds of a sequence are stored in order
+    return gap > config.skip_adjacent;
+  };
+  const auto is_true = [&](std::size_t q, std::size_t i) {
+    const auto it = overlap.find({std::min(q, i), std::max(q, i)});
+    return it != overlap.end() && it->second >= config.alpha;
+  };
+  std::size_t hit1 = 0, hit5 = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    place::GlobalIndex index(model.config().global_dim);
+    bool has_true = false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (candidate(q, i)) {
+        index.add(std::int64_t(i), global[i]);
+        has_true = has_true || is_true(q, i);
+      }
+    if (!has_true) continue;
+    ++r.queries;
+    const auto hits = index.nearest(global[q], 5);
+    for (std::size_t k = 0; k < hits.size(); ++k)
+      if (is_true(q, std::size_t(hits[k].id))) {
+        hit1 += k == 0;
+        ++hit5;
+        break;
+      }
+  }
+  if (r.queries == 0)
+    throw InputError("retrieval benchmark: no fragment shares view (alpha " + std::to_string(config.alpha) +
+                     ") with a fragment it may retrieve");
+  r.recall_at_1 = double(hit1) / double(r.queries);
+  r.recall_at_5 = double(hit5) / double(r.queries);
+  r.query_ms = query_time_ms(model.config().global_dim, config.timing_size);
+  return r;
+}
+
+}  // namespace fdslam::eval
