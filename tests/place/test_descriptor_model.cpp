@@ -117,15 +117,15 @@ TEST(DescriptorModel, BadModelFilesAreNamedWithTheirProblem) {
     for (const auto& b : net->named_buffers()) a.write(internal::archive_key(b.key()), b.value(), true);
     a.save_to(out);
   };
-  rewrite(tmp / "v2.pt", 2, false);
-  EXPECT_NE(message(tmp / "v2.pt").find("format version 2, this build reads version 1"), std::string::npos)
-      << message(tmp / "v2.pt");
-  rewrite(tmp / "shape.pt", 1, true);
+  rewrite(tmp / "v9.pt", 9, false);
+  EXPECT_NE(message(tmp / "v9.pt").find("format version 9, this build reads version 2"), std::string::npos)
+      << message(tmp / "v9.pt");
+  rewrite(tmp / "shape.pt", 2, true);
   EXPECT_NE(message(tmp / "shape.pt")
                 .find("'local.head.weight' has shape (64, 128), the network expects (128, 128)"),
             std::string::npos)
       << message(tmp / "shape.pt");
-  rewrite(tmp / "ok.pt", 1, false);
+  rewrite(tmp / "ok.pt", 2, false);
   EXPECT_EQ(message(tmp / "ok.pt"), "no error");
 
   std::ofstream(tmp / "text.pt") << "not a model\n";

@@ -47,7 +47,7 @@ struct CloudDescriptors {
 class DescriptorModel {
  public:
   /// The current model-file format; files of another version are refused.
-  static constexpr std::int64_t kFormatVersion = 1;
+  static constexpr std::int64_t kFormatVersion = 2;  ///< 2: the global branch's projection has BN
 
   /// A network with random weights (Kaiming-uniform, libtorch's default) drawn from `seed`.
   explicit DescriptorModel(const NetConfig& config = {}, std::uint64_t seed = 1);

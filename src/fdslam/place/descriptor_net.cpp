@@ -55,7 +55,12 @@ NetVladImpl::NetVladImpl(int dim, int clusters) {
   centres = register_parameter("centres", uniform({clusters, dim}, 1.0 / std::sqrt(double(dim))));
 }
 
-torch::Tensor NetVladImpl::forward(const torch::Tensor& x) {
+torch::Tensor NetVladImpl::forward(const torch::Tensor& features) {
+  // Unit inputs, as DH3D's NetVLAD: otherwise features much smaller than the centres give residuals
+  // x_i - c_k ~ -c_k, the same normalised vector for every cloud (measured: a collapse that the quadruplet
+  // loss cannot leave, its gradient being zero when all descriptors are equal).
+  const torch::Tensor x =
+      torch::nn::functional::normalize(features, torch::nn::functional::NormalizeFuncOptions().dim(1));
   const torch::Tensor a = torch::softmax(assign(x), 1);             // (P, K)
   torch::Tensor v = a.t().mm(x) - a.sum(0).unsqueeze(1) * centres;  // (K, D): sum_i a_ik (x_i - c_k)
   v = torch::nn::functional::normalize(v, torch::nn::functional::NormalizeFuncOptions().dim(1));
@@ -99,16 +104,25 @@ GlobalBranchImpl::GlobalBranchImpl(const NetConfig& c) : config(c) {
   flex_bn = register_module("flex_bn", torch::nn::BatchNorm1d(c.global_hidden));
   reduce = register_module("reduce", torch::nn::Linear(c.global_hidden, c.vlad_dim));
   vlad = register_module("vlad", NetVlad(c.vlad_dim, c.clusters));
-  project = register_module("project", torch::nn::Linear(c.vlad_dim * c.clusters, c.global_dim));
+  project = register_module(
+      "project",
+      torch::nn::Linear(torch::nn::LinearOptions(c.vlad_dim * c.clusters, c.global_dim).bias(false)));
+  project_bn = register_module("project_bn", torch::nn::BatchNorm1d(c.global_dim));
   gate = register_module("gate", torch::nn::Linear(c.global_dim, c.global_dim));
 }
 
 torch::Tensor GlobalBranchImpl::forward(const torch::Tensor& features, const torch::Tensor& offsets,
-                                        const torch::Tensor& neighbours) {
-  const torch::Tensor g = torch::relu(flex_bn(flex(features, offsets, neighbours)));
-  torch::Tensor y = project(vlad(reduce(g)));
-  y = y * torch::sigmoid(gate(y));  // context gating
-  return torch::nn::functional::normalize(y, torch::nn::functional::NormalizeFuncOptions().dim(0));
+                                        const torch::Tensor& neighbours, const std::vector<std::int64_t>& sizes) {
+  const torch::Tensor r = reduce(torch::relu(flex_bn(flex(features, offsets, neighbours))));
+  std::vector<torch::Tensor> v;
+  std::int64_t at = 0;
+  for (const std::int64_t n : sizes) {
+    v.push_back(vlad(r.narrow(0, at, n)));
+    at += n;
+  }
+  torch::Tensor y = project_bn(project(torch::stack(v)));  // (clouds, global_dim)
+  y = y * torch::sigmoid(gate(y));                         // context gating
+  return torch::nn::functional::normalize(y, torch::nn::functional::NormalizeFuncOptions().dim(1));
 }
 
 DescriptorNetImpl::DescriptorNetImpl(const NetConfig& c) : config(c) {
@@ -355,7 +369,9 @@ CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud) const {
   const torch::Tensor desc = local.descriptors.index_select(0, kp.index).contiguous();
   out.local = Eigen::Map<const decltype(out.local)>(desc.data_ptr<float>(), desc.size(0), desc.size(1));
   const torch::Tensor g =
-      impl_->net->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours).contiguous();
+      impl_->net->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours,
+                         std::vector<std::int64_t>{kp.index.size(0)})
+          .contiguous();
   out.global = Eigen::Map<const Eigen::VectorXf>(g.data_ptr<float>(), g.numel());
   return out;
 }

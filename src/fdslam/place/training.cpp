@@ -378,7 +378,8 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
   if (at.stage == 1) {
     torch::optim::Adam optim =
         make_optimiser(n->local->parameters(), config.local.learning_rate, config.weight_decay);
-    if (resume && at.epochs_done > 0) torch::load(optim, path_in(files.checkpoint_dir, "optimiser.pt"));
+    if (resume && at.epochs_done > 0 && at.epochs_done < config.local.epochs)
+      torch::load(optim, path_in(files.checkpoint_dir, "optimiser.pt"));
     const int per_batch = config.local.pairs_per_batch;
     const int steps = epoch_steps(plan.pairs.size(), per_batch, config.local.steps_per_epoch);
     for (int epoch = at.epochs_done; epoch < config.local.epochs; ++epoch) {
@@ -433,7 +434,17 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
     at = {2, 0};
   }
 
-  // Stage 2: the local branch frozen (its batch norm at its running statistics).
+  // Stage 2: the local branch frozen (its batch norm at its running statistics). A stage 2 that starts
+  // afresh starts from the seed's global branch, whatever the checkpoint holds (stage 1 never changes it,
+  // so this only matters when stage 2 is redone from a stage-1 model).
+  if (at.epochs_done == 0) {
+    const DescriptorModel initial(config.net, config.seed);
+    torch::NoGradGuard no_grad;
+    const auto params = initial.impl().net->global->named_parameters();
+    for (auto& p : n->global->named_parameters()) p.value().copy_(params[p.key()]);
+    const auto buffers = initial.impl().net->global->named_buffers();
+    for (auto& b : n->global->named_buffers()) b.value().copy_(buffers[b.key()]);
+  }
   for (auto& p : n->local->parameters()) p.set_requires_grad(false);
   torch::optim::Adam optim =
       make_optimiser(n->global->parameters(), config.global.learning_rate, config.weight_decay);
@@ -453,7 +464,10 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
       members.insert(members.end(), t.positives.begin(), t.positives.end());
       members.insert(members.end(), t.negatives.begin(), t.negatives.end());
       members.push_back(t.other);
-      std::vector<torch::Tensor> g;
+      // The tuple's clouds through the frozen local branch, then their keypoints stacked through the global.
+      std::vector<torch::Tensor> feats, offs, nbrs;
+      std::vector<std::int64_t> sizes;
+      std::int64_t stacked = 0;
       for (const std::size_t i : members) {
         const View v = draw_view(data.clouds[i], neighbours[i], config.augment, rng);
         internal::LocalBranchImpl::Output local;
@@ -464,8 +478,15 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
         const torch::Tensor sal = local.saliency.contiguous();
         const std::vector<float> saliency(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
         const internal::KeypointSelection kp = internal::select_keypoints(v.input, saliency, config.net);
-        g.push_back(n->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours));
+        feats.push_back(local.features.index_select(0, kp.index));
+        offs.push_back(kp.offsets);
+        nbrs.push_back(kp.neighbours + stacked);
+        sizes.push_back(kp.index.size(0));
+        stacked += sizes.back();
       }
+      const torch::Tensor G = n->global(torch::cat(feats), torch::cat(offs), torch::cat(nbrs), sizes);
+      std::vector<torch::Tensor> g;
+      for (std::int64_t i = 0; i < G.size(0); ++i) g.push_back(G[i]);
       // Lazy quadruplet (PointNetVLAD Eq. 4), squared distances of unit descriptors.
       const torch::Tensor q = g[0];
       const auto sq = [](const torch::Tensor& x, const torch::Tensor& y) { return (x - y).pow(2).sum(); };

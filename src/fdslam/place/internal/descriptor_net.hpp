@@ -19,12 +19,13 @@ struct FlexConvImpl : torch::nn::Module {
 };
 TORCH_MODULE(FlexConv);
 
-/// NetVLAD (Arandjelovic et al. 2016, Eq. 4): soft assignment a_k(x) = softmax(W x + b)_k, residuals
+/// NetVLAD (Arandjelovic et al. 2016, Eq. 4) on L2-normalised features x: soft assignment
+/// a_k(x) = softmax(W x + b)_k, residuals
 /// V_k = sum_i a_k(x_i) (x_i - c_k), intra-normalised per cluster, then L2-normalised as a whole.
 struct NetVladImpl : torch::nn::Module {
   NetVladImpl(int dim, int clusters);
-  /// x (P, dim) -> (clusters * dim).
-  torch::Tensor forward(const torch::Tensor& x);
+  /// features (P, dim) -> (clusters * dim).
+  torch::Tensor forward(const torch::Tensor& features);
   torch::nn::Linear assign{nullptr};
   torch::Tensor centres;  ///< (clusters, dim)
 };
@@ -50,17 +51,19 @@ struct LocalBranchImpl : torch::nn::Module {
 };
 TORCH_MODULE(LocalBranch);
 
-/// One global descriptor from the keypoints: a flex-convolution over their k-NN, a 1x1 layer to vlad_dim,
-/// NetVLAD, a linear map to global_dim, context gating (Miech et al. 2017: y * sigmoid(W y + b)) and L2
-/// normalisation.
+/// Global descriptors from the keypoints: a flex-convolution over their k-NN, a 1x1 layer to vlad_dim,
+/// NetVLAD per cloud, a linear map to global_dim with batch normalisation (DH3D's FC + BN), context gating
+/// (Miech et al. 2017: y * sigmoid(W y + b)) and L2 normalisation. Several clouds go through at once, their
+/// keypoints stacked: batch normalisation then sees all of them, as at inference its running statistics do.
 struct GlobalBranchImpl : torch::nn::Module {
   explicit GlobalBranchImpl(const NetConfig& c);
-  /// features (M, local_dim), offsets (M, k, 3), neighbours (M, k_global) -> (global_dim).
+  /// features (sum M, local_dim), offsets (sum M, k, 3), neighbours (sum M, k_global) into the stacked
+  /// keypoints, `sizes` the keypoints of each cloud in order -> (clouds, global_dim).
   torch::Tensor forward(const torch::Tensor& features, const torch::Tensor& offsets,
-                        const torch::Tensor& neighbours);
+                        const torch::Tensor& neighbours, const std::vector<std::int64_t>& sizes);
   NetConfig config;
   FlexConv flex{nullptr};
-  torch::nn::BatchNorm1d flex_bn{nullptr};
+  torch::nn::BatchNorm1d flex_bn{nullptr}, project_bn{nullptr};
   torch::nn::Linear reduce{nullptr}, project{nullptr}, gate{nullptr};
   NetVlad vlad{nullptr};
 };
