@@ -83,6 +83,8 @@ class BenchCommand : public Command {
     retrieval_->add_option("DATA", retrieval_data_, "Fragment data-set folders (index.json, clouds/)")
         ->required();
     retrieval_->add_option("--model", model_, "Descriptor model (default: the shipped one)");
+    retrieval_->add_option("--skip", skip_adjacent_,
+                           "Fragments this close in a query's sequence are not candidates (default 1)");
     retrieval_->add_option("--json", json_file_, "Write the results as JSON to this file");
   }
   CLI::App* subcommand() const override { return bench_; }
@@ -106,8 +108,10 @@ class BenchCommand : public Command {
     const place::DescriptorModel model =
         place::DescriptorModel::load(model_.empty() ? place::default_model_path() : model_);
     ProgressBar bar("describe", data.clouds.size());
+    eval::RetrievalConfig rc;
+    rc.skip_adjacent = skip_adjacent_;
     const eval::RetrievalResult r = eval::run_retrieval_benchmark(
-        data, model, {}, [&](std::size_t done, std::size_t) { bar.update(done); });
+        data, model, rc, [&](std::size_t done, std::size_t) { bar.update(done); });
     bar.finish();
     out << std::fixed << std::setprecision(1) << r.fragments << " fragments, " << r.queries
         << " queries with a co-visible candidate: recall@1 " << 100.0 * r.recall_at_1 << " %, recall@5 "
@@ -117,6 +121,7 @@ class BenchCommand : public Command {
     if (!json_file_.empty())
       io::write_text_file(json_file_, nlohmann::json{{"data", retrieval_data_},
                                                      {"fragments", r.fragments},
+                                                     {"skip_adjacent", skip_adjacent_},
                                                      {"queries", r.queries},
                                                      {"recall_at_1", r.recall_at_1},
                                                      {"recall_at_5", r.recall_at_5},
@@ -184,6 +189,7 @@ class BenchCommand : public Command {
   CLI::App* reloc_ = nullptr;
   CLI::App* retrieval_ = nullptr;
   std::vector<std::string> retrieval_data_;
+  std::size_t skip_adjacent_ = 1;
   std::string dataset_;
   std::string methods_ = "orb,fpfh";
   std::size_t pairs_ = 500;
