@@ -20,23 +20,24 @@ TEST(TrainCommand, TrainsATinyModelThatBenchRelocUses) {
   fdslam::testing::TempDir tmp;
   std::string out, err;
   // Three sequences: a query's negatives and its other negative come from the two it is not in.
-  for (const auto& [name, scene, seed] : {std::tuple{"default", "default", "1"}, std::tuple{"r1", "random", "1"},
-                                          std::tuple{"r2", "random", "2"}})
+  for (const auto& [name, scene, seed] : {std::tuple{"default", "default", "1"},
+                                          std::tuple{"r1", "random", "1"}, std::tuple{"r2", "random", "2"}})
     ASSERT_EQ(cli({"synth", tmp / name, "--scene", scene, "--seed", seed, "--frames", "200", "--first", "40",
                    "--width", "160", "--height", "120"},
                   &out, &err),
               0)
         << err;
-  ASSERT_EQ(cli({"dataset", tmp / "data", tmp / "default", tmp / "r1", tmp / "r2", "--fragment", "5", "--points",
-                 "600"},
+  ASSERT_EQ(cli({"dataset", tmp / "data", tmp / "default", tmp / "r1", tmp / "r2", "--fragment", "5",
+                 "--points", "600"},
                 &out, &err),
             0)
       << err;
-  std::ofstream(tmp / "tiny.yaml") << "train:\n"
-                                      "  net: {k_local: 8, local_dim: 32, keypoints: 32, k_global: 8,\n"
-                                      "        global_hidden: 32, vlad_dim: 16, clusters: 8, global_dim: 32}\n"
-                                      "  local: {steps_per_epoch: 2, pairs_per_batch: 2, anchors: 32}\n"
-                                      "  global: {steps_per_epoch: 2, positives: 1, negatives: 2}\n";
+  std::ofstream(tmp / "tiny.yaml")
+      << "train:\n"
+         "  net: {k_local: 8, local_dim: 32, keypoints: 32, k_global: 8,\n"
+         "        global_hidden: 32, vlad_dim: 16, clusters: 8, global_dim: 32}\n"
+         "  local: {steps_per_epoch: 2, pairs_per_batch: 2, anchors: 32}\n"
+         "  global: {steps_per_epoch: 2, positives: 1, negatives: 2}\n";
   const std::string model = tmp / "m.pt";
   ASSERT_EQ(cli({"-c", tmp / "tiny.yaml", "train", "--data", tmp / "data", "--out", model, "--local-epochs",
                  "1", "--global-epochs", "1"},
@@ -67,7 +68,8 @@ TEST(TrainCommand, TrainsATinyModelThatBenchRelocUses) {
 
   // The retrieval benchmark on the same fragments: recall in [0, 1] over the queries that have a neighbour.
   const std::string rjson = tmp / "retrieval.json";
-  ASSERT_EQ(cli({"bench", "retrieval", tmp / "data", "--model", model, "--json", rjson}, &out, &err), 0) << err;
+  ASSERT_EQ(cli({"bench", "retrieval", tmp / "data", "--model", model, "--json", rjson}, &out, &err), 0)
+      << err;
   std::ifstream rin(rjson);
   const auto r = nlohmann::json::parse(rin);
   EXPECT_EQ(r["fragments"].get<int>(), 24);

@@ -42,7 +42,8 @@ class MethodSet {
   const place::KeypointMethod* learned() {
     if (!learned_) {
       model_ = std::make_unique<place::DescriptorModel>(place::DescriptorModel::load(model_path_));
-      learned_ = std::make_unique<place::LearnedMethod>(*model_, config_.pipeline.tsdf, config_.fragments.cloud);
+      learned_ =
+          std::make_unique<place::LearnedMethod>(*model_, config_.pipeline.tsdf, config_.fragments.cloud);
     }
     return learned_.get();
   }
@@ -67,8 +68,9 @@ class BenchCommand : public Command {
     reloc_->add_option("DATASET", dataset_, "Data-set folder with ground truth")->required();
     reloc_->add_option("--methods", methods_,
                        "Comma-separated: orb, fpfh, learned, combined (learned + orb; default orb,fpfh)");
-    reloc_->add_option("--model", model_, "Descriptor model for learned and combined (default: the shipped " +
-                                              place::default_model_path() + ")");
+    reloc_->add_option("--model", model_,
+                       "Descriptor model for learned and combined (default: the shipped " +
+                           place::default_model_path() + ")");
     pairs_opt_ =
         reloc_->add_option("--pairs", pairs_, "Pairs drawn (default 500)")->check(CLI::PositiveNumber);
     seed_opt_ = reloc_->add_option("--seed", seed_, "Seed of the pair draw and of RANSAC (default 1)");

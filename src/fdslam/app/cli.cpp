@@ -8,8 +8,8 @@
 
 #include <thread>
 
-#include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/core/error.hpp"
+#include "fdslam/place/descriptor_model.hpp"
 
 namespace fdslam::app {
 
@@ -66,7 +66,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   std::optional<tbb::global_control> thread_limit;
   if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   // libtorch starts with one thread here and runs 7-9x slower (docs/place/README.md).
-  place::set_inference_threads(threads > 0 ? int(threads) : int(std::max(1u, std::thread::hardware_concurrency())));
+  place::set_inference_threads(threads > 0 ? int(threads)
+                                           : int(std::max(1u, std::thread::hardware_concurrency())));
 
   try {
     AppConfig config = config_path.empty() ? AppConfig{} : load_config(config_path);

@@ -1,8 +1,8 @@
 // fdslam train --data DIR --out MODEL: trains the descriptor network (place/training.hpp) on fragment data
 // sets written by `fdslam dataset`, with a progress bar, a loss curve, checkpoints and --resume.
 #include <atomic>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -18,13 +18,18 @@ namespace fdslam::app {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_interrupt(int) { g_stop = true; }
+extern "C" void on_interrupt(int) {
+  g_stop = true;
+}
 
 std::string duration(double s) {
   std::ostringstream o;
-  if (s >= 3600) o << int(s / 3600) << "h" << int(std::fmod(s, 3600) / 60) << "m";
-  else if (s >= 60) o << int(s / 60) << "m" << int(std::fmod(s, 60)) << "s";
-  else o << int(s) << "s";
+  if (s >= 3600)
+    o << int(s / 3600) << "h" << int(std::fmod(s, 3600) / 60) << "m";
+  else if (s >= 60)
+    o << int(s / 60) << "m" << int(std::fmod(s, 60)) << "s";
+  else
+    o << int(s) << "s";
   return o.str();
 }
 
@@ -59,9 +64,9 @@ class TrainCommand : public Command {
     config.train.validate("train");
     const place::TrainingSet data = eval::load_training_set(data_);
     const place::TrainingPlan plan = place::plan_training(data, config.train);
-    out << "training on " << data.clouds.size() << " clouds of " << data_.size() << " data set(s): "
-        << plan.pairs.size() << " pairs for stage 1, " << plan.queries.size() << " queries for stage 2"
-        << std::endl;
+    out << "training on " << data.clouds.size() << " clouds of " << data_.size()
+        << " data set(s): " << plan.pairs.size() << " pairs for stage 1, " << plan.queries.size()
+        << " queries for stage 2" << std::endl;
     const place::TrainFiles files{checkpoints_.empty() ? out_ + ".checkpoints" : checkpoints_,
                                   curve_.empty() ? out_ + ".loss.csv" : curve_};
     const int batch = config.train.local.pairs_per_batch;

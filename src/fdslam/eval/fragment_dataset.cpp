@@ -177,8 +177,8 @@ place::TrainingSet load_training_set(const std::vector<std::string>& folders) {
       for (const auto& o : j.at("overlaps")) {
         const std::size_t a = o.at(0).get<std::size_t>(), b = o.at(1).get<std::size_t>();
         if (a >= count || b >= count)
-          throw InputError(index + ": an overlap names fragment " + std::to_string(std::max(a, b)) +
-                           " of " + std::to_string(count));
+          throw InputError(index + ": an overlap names fragment " + std::to_string(std::max(a, b)) + " of " +
+                           std::to_string(count));
         set.overlaps.push_back({first + a, first + b, o.at(2).get<double>(), o.at(3).get<double>()});
       }
     } catch (const nlohmann::json::exception& e) {

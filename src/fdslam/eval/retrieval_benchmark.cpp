@@ -42,8 +42,8 @@ double query_time_ms(int dim, std::size_t n) {
 
 }  // namespace
 
-RetrievalResult run_retrieval_benchmark(const place::TrainingSet& fragments, const place::DescriptorModel& model,
-                                        const RetrievalConfig& config,
+RetrievalResult run_retrieval_benchmark(const place::TrainingSet& fragments,
+                                        const place::DescriptorModel& model, const RetrievalConfig& config,
                                         const std::function<void(std::size_t, std::size_t)>& progress) {
   config.validate("retrieval benchmark");
   const std::size_t n = fragments.clouds.size();

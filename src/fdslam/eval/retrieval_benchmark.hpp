@@ -29,8 +29,8 @@ struct RetrievalResult {
 };
 
 /// Throws InputError when no fragment has a true neighbour.
-RetrievalResult run_retrieval_benchmark(const place::TrainingSet& fragments, const place::DescriptorModel& model,
-                                        const RetrievalConfig& config,
+RetrievalResult run_retrieval_benchmark(const place::TrainingSet& fragments,
+                                        const place::DescriptorModel& model, const RetrievalConfig& config,
                                         const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace fdslam::eval

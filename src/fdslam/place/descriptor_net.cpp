@@ -112,7 +112,8 @@ GlobalBranchImpl::GlobalBranchImpl(const NetConfig& c) : config(c) {
 }
 
 torch::Tensor GlobalBranchImpl::forward(const torch::Tensor& features, const torch::Tensor& offsets,
-                                        const torch::Tensor& neighbours, const std::vector<std::int64_t>& sizes) {
+                                        const torch::Tensor& neighbours,
+                                        const std::vector<std::int64_t>& sizes) {
   const torch::Tensor r = reduce(torch::relu(flex_bn(flex(features, offsets, neighbours))));
   std::vector<torch::Tensor> v;
   std::int64_t at = 0;
@@ -209,7 +210,8 @@ NetInput net_input(const ColouredCloud& cloud, int k_local) {
   return in;
 }
 
-KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency, const NetConfig& c) {
+KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency,
+                                   const NetConfig& c) {
   KeypointSelection s;
   s.kept = non_maximum_suppression(in.centred, saliency, c.nms_radius, c.keypoints);
   s.index = torch::tensor(s.kept, torch::kInt64);
@@ -368,10 +370,10 @@ CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud) const {
   }
   const torch::Tensor desc = local.descriptors.index_select(0, kp.index).contiguous();
   out.local = Eigen::Map<const decltype(out.local)>(desc.data_ptr<float>(), desc.size(0), desc.size(1));
-  const torch::Tensor g =
-      impl_->net->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours,
-                         std::vector<std::int64_t>{kp.index.size(0)})
-          .contiguous();
+  const torch::Tensor g = impl_->net
+                              ->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours,
+                                       std::vector<std::int64_t>{kp.index.size(0)})
+                              .contiguous();
   out.global = Eigen::Map<const Eigen::VectorXf>(g.data_ptr<float>(), g.numel());
   return out;
 }

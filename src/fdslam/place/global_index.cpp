@@ -19,8 +19,8 @@ void GlobalIndex::add(std::int64_t id, const Eigen::VectorXf& descriptor) {
 
 std::vector<IndexHit> GlobalIndex::nearest(const Eigen::VectorXf& query, std::size_t k) const {
   if (query.size() != dim_)
-    throw InputError("global index: a query of " + std::to_string(query.size()) + " entries, the index holds " +
-                     std::to_string(dim_));
+    throw InputError("global index: a query of " + std::to_string(query.size()) +
+                     " entries, the index holds " + std::to_string(dim_));
   const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> stored(
       data_.data(), Eigen::Index(ids_.size()), dim_);
   // |q - d|^2 = |q|^2 + |d|^2 - 2 q.d, with the stored norms ~1 but not assumed.

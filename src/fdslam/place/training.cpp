@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include <nanoflann.hpp>
@@ -50,7 +51,7 @@ struct PointsAdaptor {
   }
 };
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
-                                                    PointsAdaptor, 3, std::uint32_t>;
+                                                   PointsAdaptor, 3, std::uint32_t>;
 
 /// A drawn view of a training cloud: the augmented cloud as the network sees it, and the motion applied
 /// (x_aug = R x + noise).
@@ -162,8 +163,8 @@ LocalLoss local_loss(const std::vector<torch::Tensor>& fa, const std::vector<tor
     const torch::Tensor G = matrix_tensor(pairs[p].distance);
     const torch::Tensor pos = (G < c.positive_radius).to(torch::kFloat32);
     const torch::Tensor neg = (G > c.negative_radius).to(torch::kFloat32);
-    const torch::Tensor D = torch::sqrt(
-        (fa[p].unsqueeze(1) - fb[p].unsqueeze(0)).pow(2).sum(2) + 1e-10);  // (A, A)
+    const torch::Tensor D =
+        torch::sqrt((fa[p].unsqueeze(1) - fb[p].unsqueeze(0)).pow(2).sum(2) + 1e-10);  // (A, A)
     const torch::Tensor pos_term = (pos * D).sum() / pos.sum().clamp_min(1.0);
     const torch::Tensor neg_term = (neg * torch::relu(c.margin - D)).sum() / neg.sum().clamp_min(1.0);
     tuple_terms.push_back(pos_term + c.negative_weight * neg_term);
@@ -190,14 +191,16 @@ struct Tuple {
   std::size_t other = 0;
 };
 
-bool is_negative(const TrainingSet& d, const OverlapMap& m, std::size_t a, std::size_t b, double max_overlap) {
+bool is_negative(const TrainingSet& d, const OverlapMap& m, std::size_t a, std::size_t b,
+                 double max_overlap) {
   return a != b && (d.clouds[a].sequence != d.clouds[b].sequence || overlap(m, a, b) < max_overlap);
 }
 
 /// The query's positives and negatives drawn, and the other negative n* (PointNetVLAD): a negative of the
 /// query and of every drawn negative. n* is drawn first and the negatives among its negatives, so small
 /// data sets still make tuples. Empty positives mean the query cannot make one.
-Tuple draw_tuple(const TrainingSet& d, const OverlapMap& m, std::size_t q, const GlobalStageConfig& c, Rng& rng) {
+Tuple draw_tuple(const TrainingSet& d, const OverlapMap& m, std::size_t q, const GlobalStageConfig& c,
+                 Rng& rng) {
   std::vector<std::size_t> pos, neg;
   for (std::size_t i = 0; i < d.clouds.size(); ++i) {
     if (i == q) continue;
@@ -344,101 +347,157 @@ TrainingPlan plan_training(const TrainingSet& data, const TrainConfig& config) {
   return plan;
 }
 
-TrainResult train(const TrainingSet& data, const TrainConfig& config, const TrainFiles& files, bool resume,
-                      const TrainProgress& progress) {
-  config.validate("train");
-  for (const TrainingCloud& c : data.clouds)
-    if (c.cloud.size() < std::size_t(config.net.k_local))
-      throw InputError(c.name + ": a training cloud of " + std::to_string(c.cloud.size()) + " points");
-  const TrainingPlan plan = plan_training(data, config);
-  if (config.local.epochs > 0 && plan.pairs.empty())
-    throw InputError("train: no pair of clouds overlaps by " + std::to_string(config.local.min_overlap) +
-                     " to " + std::to_string(config.local.max_overlap) + " (stage 1 has nothing to learn)");
-  if (config.global.epochs > 0 && plan.queries.empty())
-    throw InputError("train: no cloud has " + std::to_string(config.global.positives) +
-                     " positives and enough negatives (stage 2 has nothing to learn)");
+namespace {
 
-  DescriptorModel model(config.net, config.seed);
-  Position at;
-  if (resume) {
-    at = read_position(files.checkpoint_dir);
-    DescriptorModel saved = DescriptorModel::load(path_in(files.checkpoint_dir, "model.pt"));
-    if (!(saved.config() == config.net))
-      throw InputError(files.checkpoint_dir + ": the checkpoint's network shape differs from this run's");
-    model = std::move(saved);
-  }
-  internal::DescriptorNet& n = model.impl().net;
-  std::vector<torch::Tensor> neighbours;  // the clean clouds' k-NN, drawn views keep them
-  for (const TrainingCloud& c : data.clouds) neighbours.push_back(internal::knn(c.cloud.points, config.net.k_local));
-  const OverlapMap overlaps = overlap_map(data);
-  CurveWriter curve(files.curve_csv, resume);
+/// What both stages share during one run.
+struct Run {
+  const TrainingSet& data;
+  const TrainConfig& config;
+  const TrainFiles& files;
+  const TrainProgress& progress;
+  TrainingPlan plan;
+  std::vector<torch::Tensor> neighbours;  ///< the clean clouds' k-NN; drawn views keep them
+  OverlapMap overlaps;
+  CurveWriter curve;
   Stopwatch clock;
+  DescriptorModel model;
 
-  // Stage 1.
-  if (at.stage == 1) {
-    torch::optim::Adam optim =
-        make_optimiser(n->local->parameters(), config.local.learning_rate, config.weight_decay);
-    if (resume && at.epochs_done > 0 && at.epochs_done < config.local.epochs)
-      torch::load(optim, path_in(files.checkpoint_dir, "optimiser.pt"));
-    const int per_batch = config.local.pairs_per_batch;
-    const int steps = epoch_steps(plan.pairs.size(), per_batch, config.local.steps_per_epoch);
-    for (int epoch = at.epochs_done; epoch < config.local.epochs; ++epoch) {
-      n->train();
-      Rng rng = epoch_rng(config.seed, 1, epoch);
-      std::vector<std::pair<std::size_t, std::size_t>> pairs = plan.pairs;
-      std::shuffle(pairs.begin(), pairs.end(), rng);
-      for (int step = 0; step < steps; ++step) {
-        std::vector<PairMatches> matches;
-        std::vector<View> views;
-        for (int k = 0; k < per_batch; ++k) {
-          auto [a, b] = pairs[(std::size_t(step * per_batch + k)) % pairs.size()];
-          if (rng() & 1) std::swap(a, b);
-          PairMatches m = match_pair(data.clouds[a], data.clouds[b], config.local, rng);
-          if (m.anchors.size() < 2) continue;
-          matches.push_back(std::move(m));
-          views.push_back(draw_view(data.clouds[a], neighbours[a], config.augment, rng));
-          views.push_back(draw_view(data.clouds[b], neighbours[b], config.augment, rng));
-        }
-        if (matches.empty()) continue;
-        // One forward over the stacked clouds: neighbour indices shift by each cloud's offset.
-        std::vector<torch::Tensor> pts, cols, nbrs;
-        std::vector<std::int64_t> offset;
-        std::int64_t total = 0;
-        for (const View& v : views) {
-          pts.push_back(v.input.points);
-          cols.push_back(v.input.colours);
-          nbrs.push_back(v.input.neighbours + total);
-          offset.push_back(total);
-          total += v.input.points.size(0);
-        }
-        const auto out = n->local(torch::cat(pts), torch::cat(cols), torch::cat(nbrs));
-        std::vector<torch::Tensor> fa, fb, sa;
-        for (std::size_t p = 0; p < matches.size(); ++p) {
-          const torch::Tensor ia = torch::tensor(matches[p].anchors) + offset[2 * p];
-          const torch::Tensor ib = torch::tensor(matches[p].matches) + offset[2 * p + 1];
-          fa.push_back(out.descriptors.index_select(0, ia));
-          fb.push_back(out.descriptors.index_select(0, ib));
-          sa.push_back(out.saliency.index_select(0, ia));
-        }
-        const LocalLoss loss = local_loss(fa, fb, sa, matches, config.local);
-        optim.zero_grad();
-        loss.total.backward();
-        optim.step();
-        TrainStep s{1, epoch, step, steps, loss.total.item<double>(), loss.tuple, loss.saliency,
-                    loss.accuracy, clock.elapsed_ms() / 1e3};
-        curve.write(s);
-        if (progress && !progress(s)) return {std::move(model), false};
-      }
-      save_checkpoint(files, model, optim, {1, epoch + 1});
-    }
-    at = {2, 0};
+  internal::DescriptorNet& net() { return model.impl().net; }
+  /// Logs a step; false when the caller asked to stop.
+  bool log(const TrainStep& s) {
+    curve.write(s);
+    return !progress || progress(s);
   }
+};
 
-  // Stage 2: the local branch frozen (its batch norm at its running statistics). A stage 2 that starts
-  // afresh starts from the seed's global branch, whatever the checkpoint holds (stage 1 never changes it,
-  // so this only matters when stage 2 is redone from a stage-1 model).
-  if (at.epochs_done == 0) {
-    const DescriptorModel initial(config.net, config.seed);
+/// One stage-1 step: `per_batch` pairs from `pairs` (at `first`), their drawn views through the local
+/// branch stacked (neighbour indices shift by each cloud's offset), the loss. Empty when no pair matched.
+std::optional<LocalLoss> local_step(Run& run, const std::vector<std::pair<std::size_t, std::size_t>>& pairs,
+                                    std::size_t first, Rng& rng) {
+  const LocalStageConfig& c = run.config.local;
+  std::vector<PairMatches> matches;
+  std::vector<View> views;
+  for (int k = 0; k < c.pairs_per_batch; ++k) {
+    auto [a, b] = pairs[(first + std::size_t(k)) % pairs.size()];
+    if (rng() & 1) std::swap(a, b);
+    PairMatches m = match_pair(run.data.clouds[a], run.data.clouds[b], c, rng);
+    if (m.anchors.size() < 2) continue;
+    matches.push_back(std::move(m));
+    views.push_back(draw_view(run.data.clouds[a], run.neighbours[a], run.config.augment, rng));
+    views.push_back(draw_view(run.data.clouds[b], run.neighbours[b], run.config.augment, rng));
+  }
+  if (matches.empty()) return std::nullopt;
+  std::vector<torch::Tensor> pts, cols, nbrs;
+  std::vector<std::int64_t> offset;
+  std::int64_t total = 0;
+  for (const View& v : views) {
+    pts.push_back(v.input.points);
+    cols.push_back(v.input.colours);
+    nbrs.push_back(v.input.neighbours + total);
+    offset.push_back(total);
+    total += v.input.points.size(0);
+  }
+  const auto out = run.net()->local(torch::cat(pts), torch::cat(cols), torch::cat(nbrs));
+  std::vector<torch::Tensor> fa, fb, sa;
+  for (std::size_t p = 0; p < matches.size(); ++p) {
+    const torch::Tensor ia = torch::tensor(matches[p].anchors) + offset[2 * p];
+    const torch::Tensor ib = torch::tensor(matches[p].matches) + offset[2 * p + 1];
+    fa.push_back(out.descriptors.index_select(0, ia));
+    fb.push_back(out.descriptors.index_select(0, ib));
+    sa.push_back(out.saliency.index_select(0, ia));
+  }
+  return local_loss(fa, fb, sa, matches, c);
+}
+
+/// Stage 1 from epoch `from`; false when stopped.
+bool local_stage(Run& run, int from, bool resume) {
+  const LocalStageConfig& c = run.config.local;
+  torch::optim::Adam optim =
+      make_optimiser(run.net()->local->parameters(), c.learning_rate, run.config.weight_decay);
+  if (resume && from > 0 && from < c.epochs)
+    torch::load(optim, path_in(run.files.checkpoint_dir, "optimiser.pt"));
+  const int steps = epoch_steps(run.plan.pairs.size(), c.pairs_per_batch, c.steps_per_epoch);
+  for (int epoch = from; epoch < c.epochs; ++epoch) {
+    run.net()->train();
+    Rng rng = epoch_rng(run.config.seed, 1, epoch);
+    std::vector<std::pair<std::size_t, std::size_t>> pairs = run.plan.pairs;
+    std::shuffle(pairs.begin(), pairs.end(), rng);
+    for (int step = 0; step < steps; ++step) {
+      const std::optional<LocalLoss> loss =
+          local_step(run, pairs, std::size_t(step) * std::size_t(c.pairs_per_batch), rng);
+      if (!loss) continue;
+      optim.zero_grad();
+      loss->total.backward();
+      optim.step();
+      if (!run.log({1, epoch, step, steps, loss->total.item<double>(), loss->tuple, loss->saliency,
+                    loss->accuracy, run.clock.elapsed_ms() / 1e3}))
+        return false;
+    }
+    save_checkpoint(run.files, run.model, optim, {1, epoch + 1});
+  }
+  return true;
+}
+
+struct QuadrupletLoss {
+  torch::Tensor total, first, second;
+  bool hit = false;  ///< the query's nearest of positives and negatives is a positive
+};
+
+/// One stage-2 step: the tuple's drawn views through the frozen local branch, their keypoints stacked
+/// through the global branch, and the lazy quadruplet loss (PointNetVLAD Eq. 4) on squared distances.
+QuadrupletLoss global_step(Run& run, const Tuple& t, Rng& rng) {
+  const GlobalStageConfig& c = run.config.global;
+  std::vector<std::size_t> members{t.query};
+  members.insert(members.end(), t.positives.begin(), t.positives.end());
+  members.insert(members.end(), t.negatives.begin(), t.negatives.end());
+  members.push_back(t.other);
+  std::vector<torch::Tensor> feats, offs, nbrs;
+  std::vector<std::int64_t> sizes;
+  std::int64_t stacked = 0;
+  for (const std::size_t i : members) {
+    const View v = draw_view(run.data.clouds[i], run.neighbours[i], run.config.augment, rng);
+    internal::LocalBranchImpl::Output local;
+    {
+      torch::NoGradGuard no_grad;
+      local = run.net()->local(v.input.points, v.input.colours, v.input.neighbours);
+    }
+    const torch::Tensor sal = local.saliency.contiguous();
+    const std::vector<float> saliency(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
+    const internal::KeypointSelection kp = internal::select_keypoints(v.input, saliency, run.config.net);
+    feats.push_back(local.features.index_select(0, kp.index));
+    offs.push_back(kp.offsets);
+    nbrs.push_back(kp.neighbours + stacked);
+    sizes.push_back(kp.index.size(0));
+    stacked += sizes.back();
+  }
+  const torch::Tensor g = run.net()->global(torch::cat(feats), torch::cat(offs), torch::cat(nbrs), sizes);
+  const auto sq = [&](std::size_t x, std::size_t y) {
+    return (g[std::int64_t(x)] - g[std::int64_t(y)]).pow(2).sum();
+  };
+  const std::size_t first_negative = 1 + std::size_t(c.positives), other = members.size() - 1;
+  std::vector<torch::Tensor> dp, dn, dother;
+  for (std::size_t i = 1; i < first_negative; ++i) dp.push_back(sq(0, i));
+  for (std::size_t i = first_negative; i < other; ++i) {
+    dn.push_back(sq(0, i));
+    dother.push_back(sq(other, i));
+  }
+  QuadrupletLoss l;
+  const torch::Tensor delta_p = torch::stack(dp).min();
+  l.first = torch::relu(c.margin1 + delta_p - torch::stack(dn)).max();
+  l.second = torch::relu(c.margin2 + delta_p - torch::stack(dother)).max();
+  l.total = l.first + l.second;
+  l.hit = delta_p.item<double>() < torch::stack(dn).min().item<double>();
+  return l;
+}
+
+/// Stage 2 from epoch `from`; false when stopped. A stage 2 that starts afresh starts from the seed's
+/// global branch, whatever the checkpoint holds (stage 1 never changes it, so this only matters when
+/// stage 2 is redone from a stage-1 model).
+bool global_stage(Run& run, int from, bool resume) {
+  const GlobalStageConfig& c = run.config.global;
+  internal::DescriptorNet& n = run.net();
+  if (from == 0) {
+    const DescriptorModel initial(run.config.net, run.config.seed);
     torch::NoGradGuard no_grad;
     const auto params = initial.impl().net->global->named_parameters();
     for (auto& p : n->global->named_parameters()) p.value().copy_(params[p.key()]);
@@ -447,74 +506,73 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
   }
   for (auto& p : n->local->parameters()) p.set_requires_grad(false);
   torch::optim::Adam optim =
-      make_optimiser(n->global->parameters(), config.global.learning_rate, config.weight_decay);
-  if (resume && at.stage == 2 && at.epochs_done > 0)
-    torch::load(optim, path_in(files.checkpoint_dir, "optimiser.pt"));
-  const int steps = epoch_steps(plan.queries.size(), 1, config.global.steps_per_epoch);
-  for (int epoch = at.epochs_done; epoch < config.global.epochs; ++epoch) {
+      make_optimiser(n->global->parameters(), c.learning_rate, run.config.weight_decay);
+  if (resume && from > 0) torch::load(optim, path_in(run.files.checkpoint_dir, "optimiser.pt"));
+  const int steps = epoch_steps(run.plan.queries.size(), 1, c.steps_per_epoch);
+  for (int epoch = from; epoch < c.epochs; ++epoch) {
     n->global->train();
-    n->local->eval();
-    Rng rng = epoch_rng(config.seed, 2, epoch);
-    std::vector<std::size_t> queries = plan.queries;
+    n->local->eval();  // frozen: batch norm at its running statistics
+    Rng rng = epoch_rng(run.config.seed, 2, epoch);
+    std::vector<std::size_t> queries = run.plan.queries;
     std::shuffle(queries.begin(), queries.end(), rng);
     for (int step = 0; step < steps; ++step) {
-      const Tuple t = draw_tuple(data, overlaps, queries[std::size_t(step)], config.global, rng);
+      const Tuple t = draw_tuple(run.data, run.overlaps, queries[std::size_t(step)], c, rng);
       if (t.positives.empty()) continue;  // no other negative fits this draw
-      std::vector<std::size_t> members{t.query};
-      members.insert(members.end(), t.positives.begin(), t.positives.end());
-      members.insert(members.end(), t.negatives.begin(), t.negatives.end());
-      members.push_back(t.other);
-      // The tuple's clouds through the frozen local branch, then their keypoints stacked through the global.
-      std::vector<torch::Tensor> feats, offs, nbrs;
-      std::vector<std::int64_t> sizes;
-      std::int64_t stacked = 0;
-      for (const std::size_t i : members) {
-        const View v = draw_view(data.clouds[i], neighbours[i], config.augment, rng);
-        internal::LocalBranchImpl::Output local;
-        {
-          torch::NoGradGuard no_grad;
-          local = n->local(v.input.points, v.input.colours, v.input.neighbours);
-        }
-        const torch::Tensor sal = local.saliency.contiguous();
-        const std::vector<float> saliency(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
-        const internal::KeypointSelection kp = internal::select_keypoints(v.input, saliency, config.net);
-        feats.push_back(local.features.index_select(0, kp.index));
-        offs.push_back(kp.offsets);
-        nbrs.push_back(kp.neighbours + stacked);
-        sizes.push_back(kp.index.size(0));
-        stacked += sizes.back();
-      }
-      const torch::Tensor G = n->global(torch::cat(feats), torch::cat(offs), torch::cat(nbrs), sizes);
-      std::vector<torch::Tensor> g;
-      for (std::int64_t i = 0; i < G.size(0); ++i) g.push_back(G[i]);
-      // Lazy quadruplet (PointNetVLAD Eq. 4), squared distances of unit descriptors.
-      const torch::Tensor q = g[0];
-      const auto sq = [](const torch::Tensor& x, const torch::Tensor& y) { return (x - y).pow(2).sum(); };
-      std::vector<torch::Tensor> dp, dn, dother;
-      for (int i = 0; i < config.global.positives; ++i) dp.push_back(sq(q, g[std::size_t(1 + i)]));
-      for (std::size_t i = 0; i < t.negatives.size(); ++i) {
-        const torch::Tensor& gn = g[std::size_t(1 + config.global.positives) + i];
-        dn.push_back(sq(q, gn));
-        dother.push_back(sq(g.back(), gn));
-      }
-      const torch::Tensor delta_p = torch::stack(dp).min();
-      const torch::Tensor first = torch::relu(config.global.margin1 + delta_p - torch::stack(dn)).max();
-      const torch::Tensor second = torch::relu(config.global.margin2 + delta_p - torch::stack(dother)).max();
-      const torch::Tensor loss = first + second;
+      const QuadrupletLoss loss = global_step(run, t, rng);
       optim.zero_grad();
-      loss.backward();
+      loss.total.backward();
       optim.step();
-      const double hit = delta_p.item<double>() < torch::stack(dn).min().item<double>() ? 1.0 : 0.0;
-      TrainStep s{2, epoch, step, steps, loss.item<double>(), first.item<double>(), second.item<double>(), hit,
-                  clock.elapsed_ms() / 1e3};
-      curve.write(s);
-      if (progress && !progress(s)) return {std::move(model), false};
+      if (!run.log({2, epoch, step, steps, loss.total.item<double>(), loss.first.item<double>(),
+                    loss.second.item<double>(), loss.hit ? 1.0 : 0.0, run.clock.elapsed_ms() / 1e3}))
+        return false;
     }
-    save_checkpoint(files, model, optim, {2, epoch + 1});
+    save_checkpoint(run.files, run.model, optim, {2, epoch + 1});
   }
-  n->eval();
   for (auto& p : n->local->parameters()) p.set_requires_grad(true);
-  return {std::move(model), true};
+  return true;
+}
+
+}  // namespace
+
+TrainResult train(const TrainingSet& data, const TrainConfig& config, const TrainFiles& files, bool resume,
+                  const TrainProgress& progress) {
+  config.validate("train");
+  for (const TrainingCloud& c : data.clouds)
+    if (c.cloud.size() < std::size_t(config.net.k_local))
+      throw InputError(c.name + ": a training cloud of " + std::to_string(c.cloud.size()) + " points");
+  Run run{data,
+          config,
+          files,
+          progress,
+          plan_training(data, config),
+          {},
+          overlap_map(data),
+          CurveWriter(files.curve_csv, resume),
+          Stopwatch(),
+          DescriptorModel(config.net, config.seed)};
+  if (config.local.epochs > 0 && run.plan.pairs.empty())
+    throw InputError("train: no pair of clouds overlaps by " + std::to_string(config.local.min_overlap) +
+                     " to " + std::to_string(config.local.max_overlap) + " (stage 1 has nothing to learn)");
+  if (config.global.epochs > 0 && run.plan.queries.empty())
+    throw InputError("train: no cloud has " + std::to_string(config.global.positives) +
+                     " positives and enough negatives (stage 2 has nothing to learn)");
+  Position at;
+  if (resume) {
+    at = read_position(files.checkpoint_dir);
+    DescriptorModel saved = DescriptorModel::load(path_in(files.checkpoint_dir, "model.pt"));
+    if (!(saved.config() == config.net))
+      throw InputError(files.checkpoint_dir + ": the checkpoint's network shape differs from this run's");
+    run.model = std::move(saved);
+  }
+  for (const TrainingCloud& c : data.clouds)
+    run.neighbours.push_back(internal::knn(c.cloud.points, config.net.k_local));
+  if (at.stage == 1) {
+    if (!local_stage(run, at.epochs_done, resume)) return {std::move(run.model), false};
+    at = {2, 0};
+  }
+  if (!global_stage(run, at.epochs_done, resume)) return {std::move(run.model), false};
+  run.net()->eval();
+  return {std::move(run.model), true};
 }
 
 }  // namespace fdslam::place

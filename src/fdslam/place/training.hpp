@@ -42,42 +42,42 @@ struct TrainingSet {
 /// Random rigid motion and noise applied to every cloud each time it is drawn (DH3D's augmentation, scaled
 /// to our point spacing).
 struct AugmentConfig {
-  double yaw = 0.785;              ///< rad; rotation about the camera's vertical (y) axis, uniform in ±yaw
-  double tilt_sigma = 0.06;        ///< rad; per-axis small rotation, Gaussian (DH3D: 0.06)
-  double tilt_clip = 0.18;         ///< rad; ... clipped here (DH3D: 0.18)
-  double jitter_sigma = 0.004;     ///< m; per-coordinate Gaussian noise
-  double jitter_clip = 0.01;       ///< m; ... clipped here
-  double colour_sigma = 0.03;      ///< per-channel Gaussian colour noise (clamped to [0, 1])
+  double yaw = 0.785;           ///< rad; rotation about the camera's vertical (y) axis, uniform in ±yaw
+  double tilt_sigma = 0.06;     ///< rad; per-axis small rotation, Gaussian (DH3D: 0.06)
+  double tilt_clip = 0.18;      ///< rad; ... clipped here (DH3D: 0.18)
+  double jitter_sigma = 0.004;  ///< m; per-coordinate Gaussian noise
+  double jitter_clip = 0.01;    ///< m; ... clipped here
+  double colour_sigma = 0.03;   ///< per-channel Gaussian colour noise (clamped to [0, 1])
 };
 
 /// Stage 1: the local branch.
 struct LocalStageConfig {
-  int epochs = 20;                    ///< passes over the training pairs
-  int pairs_per_batch = 6;            ///< cloud pairs per step (FD-SLAM: 6)
-  int steps_per_epoch = 0;            ///< at most this many steps, drawn afresh each epoch (0: all pairs)
-  int anchors = 256;                  ///< points of the first cloud with a true match, per pair
-  double min_overlap = 0.3;           ///< a pair is used when its larger overlap is in [min, max]
-  double max_overlap = 0.95;          ///< ... (above: two near-identical views teach little)
-  double positive_radius = 0.06;      ///< m; a candidate this close to the anchor's true place is positive
-  double negative_radius = 0.2;       ///< m; ... this far is negative (between: ignored)
-  double margin = 1.0;                ///< negative distances below it are penalised (DH3D: 1.0)
-  double negative_weight = 5.0;       ///< weight of the negative term (DH3D: 5)
-  double saliency_weight = 0.2;       ///< weight of the matchability loss (DH3D's detector weight: 0.2)
-  double learning_rate = 5e-4;        ///< Adam (DH3D: 5e-4)
+  int epochs = 20;                ///< passes over the training pairs
+  int pairs_per_batch = 6;        ///< cloud pairs per step (FD-SLAM: 6)
+  int steps_per_epoch = 0;        ///< at most this many steps, drawn afresh each epoch (0: all pairs)
+  int anchors = 256;              ///< points of the first cloud with a true match, per pair
+  double min_overlap = 0.3;       ///< a pair is used when its larger overlap is in [min, max]
+  double max_overlap = 0.95;      ///< ... (above: two near-identical views teach little)
+  double positive_radius = 0.06;  ///< m; a candidate this close to the anchor's true place is positive
+  double negative_radius = 0.2;   ///< m; ... this far is negative (between: ignored)
+  double margin = 1.0;            ///< negative distances below it are penalised (DH3D: 1.0)
+  double negative_weight = 5.0;   ///< weight of the negative term (DH3D: 5)
+  double saliency_weight = 0.2;   ///< weight of the matchability loss (DH3D's detector weight: 0.2)
+  double learning_rate = 5e-4;    ///< Adam (DH3D: 5e-4)
 };
 
 /// Stage 2: the global branch with the local branch frozen.
 struct GlobalStageConfig {
-  int epochs = 20;                    ///< passes over the queries
-  int steps_per_epoch = 0;            ///< at most this many queries, drawn afresh each epoch (0: all)
-  int positives = 2;                  ///< per tuple (PointNetVLAD, FD-SLAM: 2)
-  int negatives = 4;                  ///< per tuple (FD-SLAM: 4)
-  int same_sequence_negatives = 2;    ///< of them drawn from the query's sequence where it has any (hard)
-  double positive_overlap = 0.4;      ///< a positive shares view: larger overlap >= this (alpha)
-  double negative_overlap = 0.05;     ///< a negative: larger overlap below this
-  double margin1 = 0.5;               ///< lazy quadruplet margins (PointNetVLAD: 0.5, 0.2)
+  int epochs = 20;                  ///< passes over the queries
+  int steps_per_epoch = 0;          ///< at most this many queries, drawn afresh each epoch (0: all)
+  int positives = 2;                ///< per tuple (PointNetVLAD, FD-SLAM: 2)
+  int negatives = 4;                ///< per tuple (FD-SLAM: 4)
+  int same_sequence_negatives = 2;  ///< of them drawn from the query's sequence where it has any (hard)
+  double positive_overlap = 0.4;    ///< a positive shares view: larger overlap >= this (alpha)
+  double negative_overlap = 0.05;   ///< a negative: larger overlap below this
+  double margin1 = 0.5;             ///< lazy quadruplet margins (PointNetVLAD: 0.5, 0.2)
   double margin2 = 0.2;
-  double learning_rate = 5e-4;        ///< Adam (DH3D: 5e-4)
+  double learning_rate = 5e-4;  ///< Adam (DH3D: 5e-4)
 };
 
 struct TrainConfig {
@@ -134,7 +134,7 @@ struct TrainResult {
 /// Trains both stages (or continues a run from `files.checkpoint_dir` when `resume`) and returns the model.
 /// Throws InputError for a training set with no usable pair or query, or for a checkpoint that does not
 /// match `config`.
-TrainResult train(const TrainingSet& data, const TrainConfig& config, const TrainFiles& files,
-                      bool resume, const TrainProgress& progress = {});
+TrainResult train(const TrainingSet& data, const TrainConfig& config, const TrainFiles& files, bool resume,
+                  const TrainProgress& progress = {});
 
 }  // namespace fdslam::place

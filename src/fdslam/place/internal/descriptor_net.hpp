@@ -106,7 +106,8 @@ struct KeypointSelection {
   torch::Tensor neighbours;        ///< (M, k) into the keypoints
   torch::Tensor offsets;           ///< (M, k, 3) scaled
 };
-KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency, const NetConfig& c);
+KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency,
+                                   const NetConfig& c);
 
 /// The model file: a format version, the NetConfig as a float64 tensor, and every parameter and buffer
 /// under its module path with '/' for '.' (archive keys cannot hold '.').
