@@ -1,7 +1,6 @@
 #include "fdslam/eval/retrieval_benchmark.hpp"
 
 #include <algorithm>
-#include <map>
 #include <random>
 
 #include "fdslam/core/error.hpp"
@@ -58,37 +57,34 @@ RetrievalResult run_retrieval_benchmark(const place::TrainingSet& fragments,
     if (progress) progress(i + 1, n);
   }
   r.describe_ms = median(ms);
-  std::map<std::pair<std::size_t, std::size_t>, double> overlap;
-  for (const place::TrainingOverlap& o : fragments.overlaps)
-    overlap[{std::min(o.a, o.b), std::max(o.a, o.b)}] = std::max(o.a_in_b, o.b_in_a);
+  const place::OverlapTable overlap(fragments.overlaps);
   const auto candidate = [&](std::size_t q, std::size_t i) {
     if (i == q) return false;
     if (fragments.clouds[i].sequence != fragments.clouds[q].sequence) return true;
     const std::size_t gap = i > q ? i - q : q - i;  // clouds of a sequence are stored in order
     return gap > config.skip_adjacent;
   };
-  const auto is_true = [&](std::size_t q, std::size_t i) {
-    const auto it = overlap.find({std::min(q, i), std::max(q, i)});
-    return it != overlap.end() && it->second >= config.alpha;
-  };
+  const auto is_true = [&](std::size_t q, std::size_t i) { return overlap(q, i) >= config.alpha; };
+  place::GlobalIndex index(model.config().global_dim);
+  for (std::size_t i = 0; i < n; ++i) index.add(std::int64_t(i), global[i]);
   std::size_t hit1 = 0, hit5 = 0;
   for (std::size_t q = 0; q < n; ++q) {
-    place::GlobalIndex index(model.config().global_dim);
     bool has_true = false;
-    for (std::size_t i = 0; i < n; ++i)
-      if (candidate(q, i)) {
-        index.add(std::int64_t(i), global[i]);
-        has_true = has_true || is_true(q, i);
-      }
+    for (std::size_t i = 0; i < n && !has_true; ++i) has_true = candidate(q, i) && is_true(q, i);
     if (!has_true) continue;
     ++r.queries;
-    const auto hits = index.nearest(global[q], 5);
-    for (std::size_t k = 0; k < hits.size(); ++k)
-      if (is_true(q, std::size_t(hits[k].id))) {
-        hit1 += k == 0;
+    // The whole ranking, read until the 5th candidate: the same as an index of the candidates alone.
+    std::size_t rank = 0;
+    for (const place::IndexHit& h : index.nearest(global[q], n)) {
+      const std::size_t i = std::size_t(h.id);
+      if (!candidate(q, i)) continue;
+      if (is_true(q, i)) {
+        hit1 += rank == 0;
         ++hit5;
         break;
       }
+      if (++rank == 5) break;
+    }
   }
   if (r.queries == 0)
     throw InputError("retrieval benchmark: no fragment shares view (alpha " + std::to_string(config.alpha) +

@@ -20,16 +20,6 @@ torch::Tensor uniform(std::initializer_list<std::int64_t> shape, double bound) {
   return torch::empty(shape).uniform_(-bound, bound);
 }
 
-struct CloudAdaptor {
-  const std::vector<Vec3f>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*points)[i][int(d)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const {
-    return false;
-  }
-};
-
 }  // namespace
 
 FlexConvImpl::FlexConvImpl(int in, int out) {
@@ -132,18 +122,14 @@ DescriptorNetImpl::DescriptorNetImpl(const NetConfig& c) : config(c) {
 }
 
 torch::Tensor knn(const std::vector<Vec3f>& points, int k) {
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
-                                                   CloudAdaptor, 3, std::uint32_t>;
-  const CloudAdaptor adaptor{&points};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  tree.buildIndex();
+  const PointTree tree(points);
   const std::int64_t P = std::int64_t(points.size());
   torch::Tensor out = torch::empty({P, k}, torch::kInt64);
   auto acc = out.accessor<std::int64_t, 2>();
   std::vector<std::uint32_t> idx(static_cast<std::size_t>(k));
   std::vector<float> d2(static_cast<std::size_t>(k));
   for (std::int64_t i = 0; i < P; ++i) {
-    tree.knnSearch(points[std::size_t(i)].data(), std::size_t(k), idx.data(), d2.data());
+    tree.knn(points[std::size_t(i)], std::size_t(k), idx.data(), d2.data());
     // Ties at distance 0 (the point itself, duplicates) may come in any order: put i first.
     const auto self = std::find(idx.begin(), idx.end(), std::uint32_t(i));
     if (self != idx.end()) std::iter_swap(idx.begin(), self);
@@ -197,7 +183,7 @@ torch::Tensor to_tensor(const std::vector<Vec3f>& v) {
   return t;
 }
 
-NetInput net_input(const ColouredCloud& cloud, int k_local) {
+NetInput centred_input(const ColouredCloud& cloud, torch::Tensor neighbours) {
   Vec3f centroid = Vec3f::Zero();
   for (const Vec3f& p : cloud.points) centroid += p;
   centroid /= float(cloud.size());
@@ -206,17 +192,27 @@ NetInput net_input(const ColouredCloud& cloud, int k_local) {
   for (std::size_t i = 0; i < in.centred.size(); ++i) in.centred[i] = cloud.points[i] - centroid;
   in.points = to_tensor(in.centred);
   in.colours = to_tensor(cloud.colours);
+  in.neighbours = std::move(neighbours);
+  return in;
+}
+
+NetInput net_input(const ColouredCloud& cloud, int k_local) {
+  NetInput in = centred_input(cloud, {});
   in.neighbours = knn(in.centred, k_local);
   return in;
 }
 
-KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency,
-                                   const NetConfig& c) {
+KeypointSelection select_keypoints(const NetInput& in, const torch::Tensor& saliency, const NetConfig& c) {
+  const torch::Tensor sal = saliency.contiguous();
+  const std::vector<float> score(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
   KeypointSelection s;
-  s.kept = non_maximum_suppression(in.centred, saliency, c.nms_radius, c.keypoints);
+  s.kept = non_maximum_suppression(in.centred, score, c.nms_radius, c.keypoints);
   s.index = torch::tensor(s.kept, torch::kInt64);
   std::vector<Vec3f> kp;
-  for (const std::int64_t i : s.kept) kp.push_back(in.centred[std::size_t(i)]);
+  for (const std::int64_t i : s.kept) {
+    kp.push_back(in.centred[std::size_t(i)]);
+    s.saliency.push_back(score[std::size_t(i)]);
+  }
   s.neighbours = knn(kp, std::min<int>(c.k_global, int(kp.size())));
   s.offsets = neighbour_offsets(in.points.index_select(0, s.index), s.neighbours, c.offset_scale);
   return s;
@@ -360,14 +356,10 @@ CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud) const {
   torch::NoGradGuard no_grad;
   const internal::NetInput in = internal::net_input(cloud, c.k_local);
   const auto local = impl_->net->local(in.points, in.colours, in.neighbours);
-  const torch::Tensor sal = local.saliency.contiguous();
-  const std::vector<float> saliency(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
-  const internal::KeypointSelection kp = internal::select_keypoints(in, saliency, c);
+  const internal::KeypointSelection kp = internal::select_keypoints(in, local.saliency, c);
   CloudDescriptors out;
-  for (const std::int64_t i : kp.kept) {
-    out.keypoints.push_back(cloud.points[std::size_t(i)]);
-    out.saliency.push_back(saliency[std::size_t(i)]);
-  }
+  for (const std::int64_t i : kp.kept) out.keypoints.push_back(cloud.points[std::size_t(i)]);
+  out.saliency = kp.saliency;
   const torch::Tensor desc = local.descriptors.index_select(0, kp.index).contiguous();
   out.local = Eigen::Map<const decltype(out.local)>(desc.data_ptr<float>(), desc.size(0), desc.size(1));
   const torch::Tensor g = impl_->net

@@ -1,7 +1,8 @@
 #pragma once
 // Retrieval of stored global descriptors (unit vectors) by Euclidean distance: a flat scan, one matrix-vector
-// product per query. Measured (bench retrieval): a query against 1,000 descriptors of 256 floats takes tens
-// of microseconds here, so no approximate index is needed at the sizes a building-scale map reaches.
+// product per query. Measured (bench retrieval): a query against 1,000 descriptors of 256
+// floats takes tens of microseconds here, so no approximate index is needed at the sizes a building-scale
+// map reaches.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -31,7 +32,8 @@ class GlobalIndex {
  private:
   int dim_;
   std::vector<std::int64_t> ids_;
-  std::vector<float> data_;  ///< size() rows of dim_, row-major
+  std::vector<float> data_;   ///< size() rows of dim_, row-major
+  std::vector<float> norms_;  ///< squared norm of each row
 };
 
 }  // namespace fdslam::place

@@ -10,7 +10,6 @@
 #include <optional>
 #include <random>
 
-#include <nanoflann.hpp>
 #include <nlohmann/json.hpp>
 
 #include "fdslam/core/error.hpp"
@@ -26,57 +25,25 @@ using Rng = std::mt19937_64;
 
 // ---- data -------------------------------------------------------------------------------------------
 
-/// The larger of the two overlaps of every overlapping pair, by (a, b) with a < b.
-using OverlapMap = std::map<std::pair<std::size_t, std::size_t>, double>;
-
-OverlapMap overlap_map(const TrainingSet& data) {
-  OverlapMap m;
-  for (const TrainingOverlap& o : data.overlaps)
-    m[{std::min(o.a, o.b), std::max(o.a, o.b)}] = std::max(o.a_in_b, o.b_in_a);
-  return m;
-}
-
-double overlap(const OverlapMap& m, std::size_t a, std::size_t b) {
-  const auto it = m.find({std::min(a, b), std::max(a, b)});
-  return it == m.end() ? 0.0 : it->second;
-}
-
-struct PointsAdaptor {
-  const std::vector<Vec3f>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*points)[i][int(d)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
-                                                   PointsAdaptor, 3, std::uint32_t>;
-
-/// A drawn view of a training cloud: the augmented cloud as the network sees it, and the motion applied
-/// (x_aug = R x + noise).
-struct View {
-  internal::NetInput input;
-  Mat3 R = Mat3::Identity();
-};
-
 Mat3 rotation_about(const Vec3& axis, double angle) {
   return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
 }
 
-/// Equation: x' = R x + clip(N(0, sigma)), R = R_y(yaw) R_z R_y R_x (small tilts), as DH3D's augmentation.
-View draw_view(const TrainingCloud& c, const torch::Tensor& neighbours, const AugmentConfig& a, Rng& rng) {
+/// A drawn view of a training cloud as the network sees it: x' = R x + clip(N(0, sigma)) with
+/// R = R_y(yaw) R_z R_y R_x (small tilts), and colour noise, as DH3D's augmentation.
+internal::NetInput draw_view(const TrainingCloud& c, const torch::Tensor& neighbours, const AugmentConfig& a,
+                             Rng& rng) {
   std::uniform_real_distribution<double> yaw(-a.yaw, a.yaw);
   std::normal_distribution<double> tilt(0.0, a.tilt_sigma), jitter(0.0, a.jitter_sigma),
       colour(0.0, a.colour_sigma);
   const auto clipped = [&](std::normal_distribution<double>& d, double clip) {
     return std::clamp(d(rng), -clip, clip);
   };
-  View v;
-  v.R = rotation_about(Vec3::UnitY(), yaw(rng)) * rotation_about(Vec3::UnitZ(), clipped(tilt, a.tilt_clip)) *
-        rotation_about(Vec3::UnitY(), clipped(tilt, a.tilt_clip)) *
-        rotation_about(Vec3::UnitX(), clipped(tilt, a.tilt_clip));
-  const Eigen::Matrix3f Rf = v.R.cast<float>();
+  const Mat3 R = rotation_about(Vec3::UnitY(), yaw(rng)) *
+                 rotation_about(Vec3::UnitZ(), clipped(tilt, a.tilt_clip)) *
+                 rotation_about(Vec3::UnitY(), clipped(tilt, a.tilt_clip)) *
+                 rotation_about(Vec3::UnitX(), clipped(tilt, a.tilt_clip));
+  const Eigen::Matrix3f Rf = R.cast<float>();
   ColouredCloud aug;
   aug.points.reserve(c.cloud.size());
   aug.colours.reserve(c.cloud.size());
@@ -89,15 +56,7 @@ View draw_view(const TrainingCloud& c, const torch::Tensor& neighbours, const Au
     aug.colours.push_back(col);
   }
   // The neighbours of the clean cloud: a rotation keeps them, and the jitter is a fraction of the spacing.
-  v.input.centred = aug.points;
-  Vec3f centroid = Vec3f::Zero();
-  for (const Vec3f& p : aug.points) centroid += p;
-  centroid /= float(aug.size());
-  for (Vec3f& p : v.input.centred) p -= centroid;
-  v.input.points = internal::to_tensor(v.input.centred);
-  v.input.colours = internal::to_tensor(aug.colours);
-  v.input.neighbours = neighbours;
-  return v;
+  return internal::centred_input(aug, neighbours);
 }
 
 // ---- stage 1: local ---------------------------------------------------------------------------------
@@ -114,9 +73,7 @@ PairMatches match_pair(const TrainingCloud& a, const TrainingCloud& b, const Loc
   std::vector<Vec3f> b_in_a(b.cloud.size());
   for (std::size_t i = 0; i < b_in_a.size(); ++i)
     b_in_a[i] = T_a_b.topLeftCorner<3, 3>() * b.cloud.points[i] + T_a_b.topRightCorner<3, 1>();
-  const PointsAdaptor adaptor{&b_in_a};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  tree.buildIndex();
+  const internal::PointTree tree(b_in_a);
   std::vector<std::size_t> order(a.cloud.size());
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
@@ -126,7 +83,7 @@ PairMatches match_pair(const TrainingCloud& a, const TrainingCloud& b, const Loc
     if (int(m.anchors.size()) >= c.anchors) break;
     std::uint32_t j = 0;
     float d2 = 0.0f;
-    tree.knnSearch(a.cloud.points[i].data(), 1, &j, &d2);
+    tree.knn(a.cloud.points[i], 1, &j, &d2);
     if (d2 > r2) continue;
     m.anchors.push_back(std::int64_t(i));
     m.matches.push_back(std::int64_t(j));
@@ -191,20 +148,20 @@ struct Tuple {
   std::size_t other = 0;
 };
 
-bool is_negative(const TrainingSet& d, const OverlapMap& m, std::size_t a, std::size_t b,
+bool is_negative(const TrainingSet& d, const OverlapTable& m, std::size_t a, std::size_t b,
                  double max_overlap) {
-  return a != b && (d.clouds[a].sequence != d.clouds[b].sequence || overlap(m, a, b) < max_overlap);
+  return a != b && (d.clouds[a].sequence != d.clouds[b].sequence || m(a, b) < max_overlap);
 }
 
 /// The query's positives and negatives drawn, and the other negative n* (PointNetVLAD): a negative of the
 /// query and of every drawn negative. n* is drawn first and the negatives among its negatives, so small
 /// data sets still make tuples. Empty positives mean the query cannot make one.
-Tuple draw_tuple(const TrainingSet& d, const OverlapMap& m, std::size_t q, const GlobalStageConfig& c,
+Tuple draw_tuple(const TrainingSet& d, const OverlapTable& m, std::size_t q, const GlobalStageConfig& c,
                  Rng& rng) {
   std::vector<std::size_t> pos, neg;
   for (std::size_t i = 0; i < d.clouds.size(); ++i) {
     if (i == q) continue;
-    if (d.clouds[i].sequence == d.clouds[q].sequence && overlap(m, q, i) >= c.positive_overlap)
+    if (d.clouds[i].sequence == d.clouds[q].sequence && m(q, i) >= c.positive_overlap)
       pos.push_back(i);
     else if (is_negative(d, m, q, i, c.negative_overlap))
       neg.push_back(i);
@@ -302,6 +259,16 @@ class CurveWriter {
 
 }  // namespace
 
+OverlapTable::OverlapTable(const std::vector<TrainingOverlap>& overlaps) {
+  for (const TrainingOverlap& o : overlaps)
+    larger_[{std::min(o.a, o.b), std::max(o.a, o.b)}] = std::max(o.a_in_b, o.b_in_a);
+}
+
+double OverlapTable::operator()(std::size_t a, std::size_t b) const {
+  const auto it = larger_.find({std::min(a, b), std::max(a, b)});
+  return it == larger_.end() ? 0.0 : it->second;
+}
+
 int epoch_steps(std::size_t items, int per_step, int steps_per_epoch) {
   const int full = int((items + std::size_t(per_step) - 1) / std::size_t(per_step));
   return steps_per_epoch > 0 ? std::min(full, steps_per_epoch) : full;
@@ -340,7 +307,7 @@ TrainingPlan plan_training(const TrainingSet& data, const TrainConfig& config) {
     if (o.a != o.b && v >= config.local.min_overlap && v <= config.local.max_overlap)
       plan.pairs.emplace_back(o.a, o.b);
   }
-  const OverlapMap m = overlap_map(data);
+  const OverlapTable m(data.overlaps);
   Rng rng(config.seed);
   for (std::size_t q = 0; q < data.clouds.size(); ++q)
     if (!draw_tuple(data, m, q, config.global, rng).positives.empty()) plan.queries.push_back(q);
@@ -357,7 +324,7 @@ struct Run {
   const TrainProgress& progress;
   TrainingPlan plan;
   std::vector<torch::Tensor> neighbours;  ///< the clean clouds' k-NN; drawn views keep them
-  OverlapMap overlaps;
+  OverlapTable overlaps;
   CurveWriter curve;
   Stopwatch clock;
   DescriptorModel model;
@@ -376,7 +343,7 @@ std::optional<LocalLoss> local_step(Run& run, const std::vector<std::pair<std::s
                                     std::size_t first, Rng& rng) {
   const LocalStageConfig& c = run.config.local;
   std::vector<PairMatches> matches;
-  std::vector<View> views;
+  std::vector<internal::NetInput> views;
   for (int k = 0; k < c.pairs_per_batch; ++k) {
     auto [a, b] = pairs[(first + std::size_t(k)) % pairs.size()];
     if (rng() & 1) std::swap(a, b);
@@ -390,12 +357,12 @@ std::optional<LocalLoss> local_step(Run& run, const std::vector<std::pair<std::s
   std::vector<torch::Tensor> pts, cols, nbrs;
   std::vector<std::int64_t> offset;
   std::int64_t total = 0;
-  for (const View& v : views) {
-    pts.push_back(v.input.points);
-    cols.push_back(v.input.colours);
-    nbrs.push_back(v.input.neighbours + total);
+  for (const internal::NetInput& v : views) {
+    pts.push_back(v.points);
+    cols.push_back(v.colours);
+    nbrs.push_back(v.neighbours + total);
     offset.push_back(total);
-    total += v.input.points.size(0);
+    total += v.points.size(0);
   }
   const auto out = run.net()->local(torch::cat(pts), torch::cat(cols), torch::cat(nbrs));
   std::vector<torch::Tensor> fa, fb, sa;
@@ -455,15 +422,13 @@ QuadrupletLoss global_step(Run& run, const Tuple& t, Rng& rng) {
   std::vector<std::int64_t> sizes;
   std::int64_t stacked = 0;
   for (const std::size_t i : members) {
-    const View v = draw_view(run.data.clouds[i], run.neighbours[i], run.config.augment, rng);
+    const internal::NetInput v = draw_view(run.data.clouds[i], run.neighbours[i], run.config.augment, rng);
     internal::LocalBranchImpl::Output local;
     {
       torch::NoGradGuard no_grad;
-      local = run.net()->local(v.input.points, v.input.colours, v.input.neighbours);
+      local = run.net()->local(v.points, v.colours, v.neighbours);
     }
-    const torch::Tensor sal = local.saliency.contiguous();
-    const std::vector<float> saliency(sal.data_ptr<float>(), sal.data_ptr<float>() + sal.numel());
-    const internal::KeypointSelection kp = internal::select_keypoints(v.input, saliency, run.config.net);
+    const internal::KeypointSelection kp = internal::select_keypoints(v, local.saliency, run.config.net);
     feats.push_back(local.features.index_select(0, kp.index));
     offs.push_back(kp.offsets);
     nbrs.push_back(kp.neighbours + stacked);
@@ -546,7 +511,7 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
           progress,
           plan_training(data, config),
           {},
-          overlap_map(data),
+          OverlapTable(data.overlaps),
           CurveWriter(files.curve_csv, resume),
           Stopwatch(),
           DescriptorModel(config.net, config.seed)};

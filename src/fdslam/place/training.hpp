@@ -10,6 +10,7 @@
 // Thread-safety: train() is a long blocking call; it uses libtorch's thread pool (set_inference_threads).
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,16 @@ struct TrainingOverlap {
 struct TrainingSet {
   std::vector<TrainingCloud> clouds;
   std::vector<TrainingOverlap> overlaps;  ///< pairs absent here have no overlap
+};
+
+/// The larger of the two overlaps of any two clouds (0 for a pair the list does not have).
+class OverlapTable {
+ public:
+  explicit OverlapTable(const std::vector<TrainingOverlap>& overlaps);
+  double operator()(std::size_t a, std::size_t b) const;
+
+ private:
+  std::map<std::pair<std::size_t, std::size_t>, double> larger_;  ///< by (min, max) index
 };
 
 /// Random rigid motion and noise applied to every cloud each time it is drawn (DH3D's augmentation, scaled

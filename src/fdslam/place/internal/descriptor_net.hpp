@@ -2,6 +2,7 @@
 // The libtorch modules of the descriptor network (place/descriptor_model.hpp says what it computes). Shared
 // by inference and training; only place's .cpp files include this header.
 #include <torch/torch.h>
+#include <nanoflann.hpp>
 
 #include "fdslam/place/descriptor_model.hpp"
 
@@ -78,6 +79,33 @@ struct DescriptorNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(DescriptorNet);
 
+/// A k-d tree over points it does not own (they must outlive it).
+class PointTree {
+ public:
+  explicit PointTree(const std::vector<Vec3f>& points)
+      : adaptor_{&points}, tree_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
+    tree_.buildIndex();
+  }
+  /// The k nearest points of p: indices and squared distances, nearest first (k <= size()).
+  void knn(const Vec3f& p, std::size_t k, std::uint32_t* index, float* d2) const {
+    tree_.knnSearch(p.data(), k, index, d2);
+  }
+
+ private:
+  struct Adaptor {
+    const std::vector<Vec3f>* points;
+    std::size_t kdtree_get_point_count() const { return points->size(); }
+    float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*points)[i][int(d)]; }
+    template <class B>
+    bool kdtree_get_bbox(B&) const {
+      return false;
+    }
+  };
+  Adaptor adaptor_;
+  nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Adaptor>, Adaptor, 3, std::uint32_t>
+      tree_;
+};
+
 /// k nearest neighbours (the point itself first) of every point, as an int64 (P, k) tensor.
 torch::Tensor knn(const std::vector<Vec3f>& points, int k);
 /// Offsets p_j - p_i / scale for neighbours (P, k) of points (P, 3): (P, k, 3).
@@ -95,19 +123,23 @@ struct NetInput {
   torch::Tensor colours;     ///< (P, 3)
   torch::Tensor neighbours;  ///< (P, k_local), the point first
 };
+/// The cloud centred, with its k_local nearest neighbours.
 NetInput net_input(const ColouredCloud& cloud, int k_local);
+/// The cloud centred, with neighbours the caller already has (e.g. those of the cloud before a rigid motion).
+NetInput centred_input(const ColouredCloud& cloud, torch::Tensor neighbours);
 /// Tensor (P, 3) of the points.
 torch::Tensor to_tensor(const std::vector<Vec3f>& v);
 
 /// The keypoints the global branch sees: NMS on the saliency, their k-NN among themselves and offsets.
 struct KeypointSelection {
   std::vector<std::int64_t> kept;  ///< indices into the cloud, by descending saliency
-  torch::Tensor index;             ///< the same as an int64 tensor
+  std::vector<float> saliency;     ///< of each kept point
+  torch::Tensor index;             ///< `kept` as an int64 tensor
   torch::Tensor neighbours;        ///< (M, k) into the keypoints
   torch::Tensor offsets;           ///< (M, k, 3) scaled
 };
-KeypointSelection select_keypoints(const NetInput& in, const std::vector<float>& saliency,
-                                   const NetConfig& c);
+/// `saliency` (P) is the local branch's output for `in`.
+KeypointSelection select_keypoints(const NetInput& in, const torch::Tensor& saliency, const NetConfig& c);
 
 /// The model file: a format version, the NetConfig as a float64 tensor, and every parameter and buffer
 /// under its module path with '/' for '.' (archive keys cannot hold '.').
