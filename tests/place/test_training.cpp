@@ -110,7 +110,7 @@ TEST_F(Training, BothStagesLowerTheirLoss) {
   c.local.epochs = 20;
   c.global.epochs = 10;
   std::vector<TrainStep> steps;
-  const TrainResult r = train(*data_, c, {tmp / "ckpt", tmp / "curve.csv"}, false, [&](const TrainStep& s) {
+  const TrainResult r = train(*data_, c, {tmp / "ckpt", tmp / "curve.csv", ""}, false, [&](const TrainStep& s) {
     steps.push_back(s);
     return true;
   });
@@ -139,14 +139,14 @@ TEST_F(Training, AnInterruptedRunResumesToTheSameModel) {
   TrainConfig c = tiny_config();
   c.local.epochs = 3;
   c.global.epochs = 2;
-  const TrainResult straight = train(*data_, c, {tmp / "a", ""}, false);
+  const TrainResult straight = train(*data_, c, {tmp / "a", "", ""}, false);
   ASSERT_TRUE(straight.finished);
   // Stopped in the second epoch of stage 1: the checkpoint keeps epoch 1; a resume redoes epoch 2 on.
   int calls = 0;
   const TrainResult stopped =
-      train(*data_, c, {tmp / "b", ""}, false, [&](const TrainStep& s) { return ++calls, s.epoch < 1; });
+      train(*data_, c, {tmp / "b", "", ""}, false, [&](const TrainStep& s) { return ++calls, s.epoch < 1; });
   EXPECT_FALSE(stopped.finished);
-  const TrainResult resumed = train(*data_, c, {tmp / "b", ""}, true);
+  const TrainResult resumed = train(*data_, c, {tmp / "b", "", ""}, true);
   ASSERT_TRUE(resumed.finished);
   for (const TrainingCloud& cloud : {data_->clouds[0], data_->clouds[7]}) {
     const CloudDescriptors x = straight.model.describe(cloud.cloud), y = resumed.model.describe(cloud.cloud);
@@ -156,14 +156,42 @@ TEST_F(Training, AnInterruptedRunResumesToTheSameModel) {
   }
 }
 
+TEST_F(Training, AFineTuningRunStartsFromTheGivenModel) {
+  fdslam::testing::TempDir tmp;
+  TrainConfig c = tiny_config();
+  c.local.epochs = 3;
+  c.global.epochs = 0;
+  const TrainResult trained = train(*data_, c, {tmp / "a", "", ""}, false);
+  trained.model.save(tmp / "trained.pt");
+  // No epoch to run: the local branch is the given model's; a fresh seed's differs from it.
+  c.local.epochs = 0;
+  const TrainResult started = train(*data_, c, {tmp / "b", "", tmp / "trained.pt"}, false);
+  const TrainResult fresh = train(*data_, c, {tmp / "c", "", ""}, false);
+  const CloudDescriptors x = trained.model.describe(data_->clouds[3].cloud),
+                         y = started.model.describe(data_->clouds[3].cloud),
+                         z = fresh.model.describe(data_->clouds[3].cloud);
+  ASSERT_EQ(x.local.rows(), y.local.rows());
+  EXPECT_LT((x.local - y.local).norm(), 1e-5f);
+  EXPECT_GT((x.local - z.local).norm(), 1e-2f);
+  TrainConfig other = c;
+  other.net.local_dim = c.net.local_dim / 2;
+  try {
+    train(*data_, other, {tmp / "d", "", tmp / "trained.pt"}, false);
+    FAIL() << "started from a model of another shape";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trained.pt: the model's network shape differs"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Training, NamesWhatItCannotTrainOn) {
   fdslam::testing::TempDir tmp;
   TrainConfig c = tiny_config();
   TrainingSet none = *data_;
   none.overlaps.clear();
-  EXPECT_THROW(train(none, c, {tmp / "x", ""}, false), InputError);
+  EXPECT_THROW(train(none, c, {tmp / "x", "", ""}, false), InputError);
   try {
-    train(*data_, c, {tmp / "missing", ""}, true);
+    train(*data_, c, {tmp / "missing", "", ""}, true);
     FAIL() << "resumed without a checkpoint";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no checkpoint to resume from"), std::string::npos) << e.what();

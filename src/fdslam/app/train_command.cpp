@@ -46,6 +46,9 @@ class TrainCommand : public Command {
                      "Folder of the checkpoint written after every epoch (default: OUT.checkpoints)");
     sub_->add_option("--curve", curve_, "Loss curve, one CSV row per step (default: OUT.loss.csv)");
     sub_->add_flag("--resume", resume_, "Go on from the checkpoint (same data and settings)");
+    sub_->add_option("--init", init_, "Start from this model's weights (fine-tuning; a fresh optimiser)")
+        ->check(CLI::ExistingFile)
+        ->excludes("--resume");
     seed_opt_ = sub_->add_option("--seed", seed_, "Seed of weights, draws and augmentation (default 1)");
     local_opt_ = sub_->add_option("--local-epochs", local_epochs_, "Stage 1 epochs (default 20)")
                      ->check(CLI::NonNegativeNumber);
@@ -68,7 +71,7 @@ class TrainCommand : public Command {
         << " data set(s): " << plan.pairs.size() << " pairs for stage 1, " << plan.queries.size()
         << " queries for stage 2" << std::endl;
     const place::TrainFiles files{checkpoints_.empty() ? out_ + ".checkpoints" : checkpoints_,
-                                  curve_.empty() ? out_ + ".loss.csv" : curve_};
+                                  curve_.empty() ? out_ + ".loss.csv" : curve_, init_};
     const int batch = config.train.local.pairs_per_batch;
     const double total_steps =
         double(config.train.local.epochs) *
@@ -132,6 +135,7 @@ class TrainCommand : public Command {
   std::vector<std::string> data_;
   std::string out_, checkpoints_, curve_;
   bool resume_ = false;
+  std::string init_;
   std::uint64_t seed_ = 1;
   int local_epochs_ = 20, global_epochs_ = 20;
   CLI::Option *seed_opt_ = nullptr, *local_opt_ = nullptr, *global_opt_ = nullptr;

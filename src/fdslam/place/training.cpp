@@ -522,6 +522,12 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
     throw InputError("train: no cloud has " + std::to_string(config.global.positives) +
                      " positives and enough negatives (stage 2 has nothing to learn)");
   Position at;
+  if (!resume && !files.init_model.empty()) {
+    DescriptorModel init = DescriptorModel::load(files.init_model);
+    if (!(init.config() == config.net))
+      throw InputError(files.init_model + ": the model's network shape differs from this run's");
+    run.model = std::move(init);
+  }
   if (resume) {
     at = read_position(files.checkpoint_dir);
     DescriptorModel saved = DescriptorModel::load(path_in(files.checkpoint_dir, "model.pt"));

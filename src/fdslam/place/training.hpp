@@ -123,6 +123,7 @@ struct TrainStep {
 struct TrainFiles {
   std::string checkpoint_dir;
   std::string curve_csv;
+  std::string init_model;  ///< a model whose weights a fresh run starts from (fine-tuning); empty: the seed's
 };
 
 /// Called after every step; return false to stop (the last full epoch stays in the checkpoint).
