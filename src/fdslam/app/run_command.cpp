@@ -16,6 +16,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/eval/stats.hpp"
+#include "fdslam/io/frame_selection.hpp"
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/pipeline/system.hpp"
@@ -92,7 +93,14 @@ class RunCommand : public Command {
                      "Data-set folder (TUM, ICL-NUIM, 7-Scenes, ScanNet or 'fdslam synth' output)")
         ->required();
     sub_->add_option("--out", out_dir_, "Output folder (default out/run)");
-    sub_->add_option("--max-frames", max_frames_, "Process at most this many frames (default all)")
+    sub_->add_option("--frames", selection_.ranges,
+                     "Frame index ranges to run, half-open and in order, e.g. 0:400,650:1000 (a kidnapped "
+                     "camera); END may be left out (default all)");
+    sub_->add_option("--stride", selection_.stride,
+                     "Keep every N-th frame of the selection (a fast camera; default 1)")
+        ->check(CLI::PositiveNumber);
+    sub_->add_option("--max-frames", selection_.max_frames,
+                     "Process at most this many frames of the selection (default all)")
         ->check(CLI::PositiveNumber);
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
     sub_->add_flag("--no-backend", no_backend_,
@@ -112,13 +120,13 @@ class RunCommand : public Command {
       throw InputError("--out " + out_dir_ + " is the data-set folder; the run would overwrite its files (" +
                        "groundtruth.txt among them): choose another output folder");
     std::filesystem::create_directories(out_dir_);
-    const std::size_t n = std::min(dataset->size(), max_frames_ > 0 ? max_frames_ : dataset->size());
+    const std::vector<std::size_t> frames = io::select_frames(selection_, dataset->size());
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
     io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
     auto owned = std::make_unique<pipeline::System>(resolved.pipeline, dataset->camera());
     pipeline::System& system = *owned;
-    track_all(*dataset, n, system);
+    track_all(*dataset, frames, system);
     const Stopwatch wait;
     system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
@@ -132,7 +140,7 @@ class RunCommand : public Command {
     const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
     stats["peak_rss_mb_before_evaluation"] = peak_rss_mb();
     owned.reset();  // the system's frames and keyframes go back to the heap before the evaluation's trees
-    evaluate(*dataset, trajectory, mesh, resolved, stats);
+    evaluate(*dataset, frames, trajectory, mesh, resolved, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
     io::write_text_file(out_dir_ + "/stats.json", stats.dump(2) + "\n");
     print_summary(stats, out);
@@ -140,11 +148,12 @@ class RunCommand : public Command {
   }
 
  private:
-  void track_all(const io::Dataset& dataset, std::size_t n, pipeline::System& system) const {
-    ProgressBar bar("tracking", n);
+  void track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
+                 pipeline::System& system) const {
+    ProgressBar bar("tracking", frames.size());
     std::vector<double> recent;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& record = system.process(dataset.frame(i));
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const auto& record = system.process(dataset.frame(frames[i]));
       recent.push_back(record.timing.total);
       if (recent.size() > 30) recent.erase(recent.begin());
       const double fps = 1000.0 / std::max(1e-3, eval::median(recent));
@@ -253,10 +262,11 @@ class RunCommand : public Command {
     return mesh;
   }
 
-  void evaluate(const io::Dataset& dataset, const std::vector<io::StampedPose>& trajectory,
-                const io::TriangleMesh& mesh, const AppConfig& config, nlohmann::json& stats) const {
+  void evaluate(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
+                const std::vector<io::StampedPose>& trajectory, const io::TriangleMesh& mesh,
+                const AppConfig& config, nlohmann::json& stats) const {
     std::vector<io::StampedPose> groundtruth;
-    for (std::size_t i = 0; i < trajectory.size(); ++i)
+    for (const std::size_t i : frames)
       if (const auto T = dataset.ground_truth(i)) groundtruth.push_back({dataset.timestamp(i), *T});
     if (groundtruth.size() < 3) return;
     io::write_tum_trajectory(out_dir_ + "/groundtruth.txt", groundtruth);
@@ -318,7 +328,7 @@ class RunCommand : public Command {
 
   CLI::App* sub_ = nullptr;
   std::string folder_, out_dir_ = "out/run";
-  std::size_t max_frames_ = 0;
+  io::FrameSelection selection_;
   bool no_mesh_ = false;
   bool no_backend_ = false;
   DatasetFlags flags_;
