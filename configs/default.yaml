@@ -69,6 +69,15 @@ pipeline:
     min_inlier_fraction: 0.3
     sigma_translation: 0.005
     sigma_rotation: 0.002
+  recovery:
+    enabled: true
+    check_translation: 0.04
+    check_rotation_deg: 3
+    agree_translation: 0.03
+    agree_rotation_deg: 2
+    min_inliers: 20
+    inlier_threshold: 0.03
+    max_hamming: 64
 synth:
   scene: default
   random:

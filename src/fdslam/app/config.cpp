@@ -282,6 +282,16 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("sigma_translation", c.loops.sigma_translation);
     s.field("sigma_rotation", c.loops.sigma_rotation);
   });
+  io.section("recovery", [&](auto& s) {
+    s.field("enabled", c.recovery.enabled);
+    s.field("check_translation", c.recovery.check_translation);
+    s.field("check_rotation_deg", c.recovery.check_rotation_deg);
+    s.field("agree_translation", c.recovery.agree_translation);
+    s.field("agree_rotation_deg", c.recovery.agree_rotation_deg);
+    s.field("min_inliers", c.recovery.min_inliers);
+    s.field("inlier_threshold", c.recovery.inlier_threshold);
+    s.field("max_hamming", c.recovery.max_hamming);
+  });
 }
 
 template <class Io>

@@ -40,11 +40,11 @@ std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
 
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
   std::ostringstream out;
-  out << "frame,timestamp,submap,lost,inliers,pyramid_ms,tracking_ms,integration_ms,raycast_ms,total_ms\n";
+  out << "frame,timestamp,submap,lost,feature_checked,feature_guess,inliers,pyramid_ms,tracking_ms,integration_ms,raycast_ms,total_ms\n";
   out << std::fixed << std::setprecision(3);
   for (const auto& f : frames)
     out << f.index << "," << std::setprecision(6) << f.timestamp << std::setprecision(3) << "," << f.submap
-        << "," << (f.lost ? 1 : 0) << "," << f.inliers << "," << f.timing.pyramid << "," << f.timing.tracking
+        << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0) << "," << f.inliers << "," << f.timing.pyramid << "," << f.timing.tracking
         << "," << f.timing.integration << "," << f.timing.raycast << "," << f.timing.total << "\n";
   return out.str();
 }

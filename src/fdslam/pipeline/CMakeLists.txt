@@ -1,1 +1,1 @@
-fdslam_module(pipeline PUBLIC fdslam::core fdslam::io fdslam::map fdslam::odometry fdslam::backend)
+fdslam_module(pipeline PUBLIC fdslam::core fdslam::io fdslam::map fdslam::odometry fdslam::backend fdslam::place)

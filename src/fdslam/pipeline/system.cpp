@@ -9,12 +9,14 @@
 #include "fdslam/core/timer.hpp"
 #include "fdslam/odometry/motion.hpp"
 #include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/place/baselines.hpp"
 
 namespace fdslam::pipeline {
 
 void PipelineConfig::validate() const {
   tracker.validate();
   loops.validate();
+  recovery.validate();
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)
     throw InputError("pipeline.model_downscale must be 1, 2 or 4 (got " + std::to_string(model_downscale) +
                      ")");
@@ -55,10 +57,32 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   }
   record.timing.total = total.elapsed_ms();
   frames_.push_back(record);
+  if (record.lost_reason != odometry::LostReason::NoDepth) remember_previous(frame);
+  current_keypoints_.reset();
   return frames_.back();
 }
 
-Pose System::track(const RgbdFrame& frame, FrameRecord& record) const {
+void System::remember_previous(const RgbdFrame& frame) {
+  if (!config_.recovery.enabled) return;
+  frame.colour.copyTo(previous_colour_);
+  frame.depth.copyTo(previous_depth_);
+  previous_ = frames_.size() - 1;
+  have_previous_ = true;
+  previous_keypoints_ = std::move(current_keypoints_);  // this frame's, when the check computed them
+}
+
+std::optional<Pose> System::feature_pose(const RgbdFrame& frame) {
+  if (!have_previous_ || frame.colour.empty() || previous_colour_.empty()) return std::nullopt;
+  const place::OrbMethod orb(config_.backend.orb);
+  if (!previous_keypoints_) previous_keypoints_ = orb.describe({previous_colour_, previous_depth_, camera_});
+  current_keypoints_ = orb.describe({frame.colour, frame.depth, camera_});
+  const std::optional<Pose> T_last_camera =
+      feature_guess(*previous_keypoints_, *current_keypoints_, config_.recovery);
+  if (!T_last_camera) return std::nullopt;
+  return T_world_camera(frames_[previous_]) * *T_last_camera;
+}
+
+Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
   Stopwatch stage;
   // Geometry-only tracking needs no intensity pyramid.
   const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
@@ -66,9 +90,11 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) const {
                                                cv::Size(model_camera_.width, model_camera_.height));
   record.timing.pyramid = stage.elapsed_ms();
   const Pose T_world_guess = predict_T_world_camera();
-  const Pose T_world_model = this->T_world_model();
   stage.reset();
-  const auto result = tracker_.track(model_, pyramid, T_world_model.inverse() * T_world_guess);
+  Pose T_world_model = this->T_world_model();
+  odometry::TrackingResult result = tracker_.track(model_, pyramid, T_world_model.inverse() * T_world_guess);
+  if (needs_feature_check(result, T_world_guess, T_world_model))
+    check_with_features(frame, pyramid, result, T_world_model, record);
   record.timing.tracking = stage.elapsed_ms();
   record.inliers = result.inliers;
   if (!result.ok()) {
@@ -80,6 +106,42 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) const {
   // Chained products drift off SO(3) by rounding; Isometry inverses assume orthonormal rotations.
   T_world_camera.linear() = orthonormalize(T_world_camera.linear());
   return T_world_camera;
+}
+
+bool System::needs_feature_check(const odometry::TrackingResult& result, const Pose& T_world_guess,
+                                 const Pose& T_world_model) const {
+  const FeatureGuessConfig& c = config_.recovery;
+  if (!c.enabled || result.reason == odometry::LostReason::NoDepth) return false;
+  if (!result.ok()) return true;
+  const Pose step = T_world_camera(frames_.back()).inverse() * T_world_guess;
+  const Pose correction = T_world_guess.inverse() * T_world_model * result.T_model_camera;
+  return !within(step, c.check_translation, c.check_rotation_deg) ||
+         !within(correction, c.check_translation, c.check_rotation_deg);
+}
+
+/// The feature pose confirms the dense result, or tracking is redone from it (with the model ray-cast
+/// there) and the better of the two results kept. `T_world_model` follows the model the kept result used.
+void System::check_with_features(const RgbdFrame& frame, const odometry::FramePyramid& pyramid,
+                                 odometry::TrackingResult& result, Pose& T_world_model, FrameRecord& record) {
+  const FeatureGuessConfig& c = config_.recovery;
+  record.feature_checked = true;
+  const std::optional<Pose> T_world_feature = feature_pose(frame);
+  if (!T_world_feature) return;
+  if (result.ok() && within(T_world_feature->inverse() * T_world_model * result.T_model_camera,
+                            c.agree_translation, c.agree_rotation_deg))
+    return;
+  const std::size_t submap = model_submap_;
+  const Pose T_modelsubmap_model = T_modelsubmap_model_;
+  raycast_model(submap, *T_world_feature);
+  const odometry::TrackingResult retry = tracker_.track(model_, pyramid, Pose::Identity());
+  if (retry.ok() && (!result.ok() || retry.inlier_fraction > result.inlier_fraction)) {
+    result = retry;
+    T_world_model = *T_world_feature;
+    record.feature_guess = true;
+  } else if (result.ok()) {
+    model_submap_ = submap;  // the kept result's model (the buffer is ray-cast anew after the frame)
+    T_modelsubmap_model_ = T_modelsubmap_model;
+  }
 }
 
 void System::place(const RgbdFrame& frame, const Pose& T_world_camera, FrameRecord& record) {

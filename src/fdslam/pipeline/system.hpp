@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "fdslam/backend/sparse_backend.hpp"
@@ -18,6 +19,7 @@
 #include "fdslam/io/trajectory_io.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/odometry/tracker.hpp"
+#include "fdslam/pipeline/feature_guess.hpp"
 #include "fdslam/pipeline/loop_alignment.hpp"
 #include "fdslam/pipeline/submap.hpp"
 
@@ -46,6 +48,8 @@ struct PipelineConfig {
   backend::SparseBackendConfig backend;
   /// Dense loop constraints from each closed keyframe to the older sub-maps near it (with the back-end).
   LoopAlignmentConfig loops;
+  /// A frame the dense tracker loses is retried from an ORB + RANSAC pose against the previous frame.
+  FeatureGuessConfig recovery;
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;
@@ -68,6 +72,8 @@ struct FrameRecord {
   bool lost = false;  ///< tracking failed on this frame (its pose is a constant-velocity guess)
   odometry::LostReason lost_reason = odometry::LostReason::None;
   std::size_t inliers = 0;
+  bool feature_checked = false;  ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
+  bool feature_guess = false;  ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
   FrameTiming timing;
 };
 
@@ -105,7 +111,15 @@ class System {
 
  private:
   /// Tracks the frame against the model; returns its T_world_camera (the constant-velocity guess when lost).
-  Pose track(const RgbdFrame& frame, FrameRecord& record) const;
+  Pose track(const RgbdFrame& frame, FrameRecord& record);
+  /// T_world_camera of the frame from ORB + RANSAC against the previous frame with depth, or nullopt. A
+  /// lost previous frame started a sub-map at its guessed pose: the feature pose then tracks inside it.
+  std::optional<Pose> feature_pose(const RgbdFrame& frame);
+  bool needs_feature_check(const odometry::TrackingResult& result, const Pose& T_world_guess,
+                           const Pose& T_world_model) const;
+  void check_with_features(const RgbdFrame& frame, const odometry::FramePyramid& pyramid,
+                           odometry::TrackingResult& result, Pose& T_world_model, FrameRecord& record);
+  void remember_previous(const RgbdFrame& frame);
   /// Puts a tracked frame into the active sub-map, or starts a new one (keyframe threshold or loss).
   void place(const RgbdFrame& frame, const Pose& T_world_camera, FrameRecord& record);
   void start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost);
@@ -126,6 +140,13 @@ class System {
   Pose T_world_model() const;
   std::size_t model_submap() const;
   void raycast_model(std::size_t submap, const Pose& T_world_camera);
+
+  /// The previous frame with depth: its images (copied into reused buffers) and its index in frames_.
+  cv::Mat previous_colour_, previous_depth_;
+  /// ORB keypoints of the previous frame (computed when first needed) and of the current frame.
+  std::optional<place::Keypoints3d> previous_keypoints_, current_keypoints_;
+  std::size_t previous_ = 0;
+  bool have_previous_ = false;
 
   SurfaceImage model_;  ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
   std::size_t model_submap_ = 0;

@@ -1,0 +1,39 @@
+#include "fdslam/pipeline/feature_guess.hpp"
+
+#include <cmath>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/se3.hpp"
+
+namespace fdslam::pipeline {
+
+void FeatureGuessConfig::validate() const {
+  if (min_inliers < 3) throw InputError("recovery.min_inliers must be at least 3");
+  if (!(inlier_threshold > 0.0) || !std::isfinite(inlier_threshold))
+    throw InputError("recovery.inlier_threshold must be positive");
+  for (const double v : {check_translation, check_rotation_deg, agree_translation, agree_rotation_deg})
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError("recovery.check_* and recovery.agree_* must be positive");
+  if (max_hamming < 1 || max_hamming > 256) throw InputError("recovery.max_hamming must be in [1, 256]");
+}
+
+bool within(const Pose& T_a_b, double translation, double rotation_deg) {
+  return T_a_b.translation().norm() < translation && rotation_angle(T_a_b.linear()) < rotation_deg * M_PI / 180.0;
+}
+
+std::optional<Pose> feature_guess(const place::Keypoints3d& reference, const place::Keypoints3d& current,
+                                  const FeatureGuessConfig& config, std::size_t* inliers) {
+  if (inliers) *inliers = 0;
+  if (reference.size() < config.min_inliers || current.size() < config.min_inliers) return std::nullopt;
+  place::MatchConfig match;
+  match.max_hamming = config.max_hamming;
+  place::RansacConfig ransac;
+  ransac.inlier_threshold = config.inlier_threshold;
+  ransac.min_inliers = config.min_inliers;
+  const place::Registration r = place::register_keypoints({{&reference, &current}}, match, ransac);
+  if (inliers) *inliers = r.estimate.inliers.size();
+  if (!r.estimate.found) return std::nullopt;
+  return r.estimate.T_a_b;
+}
+
+}  // namespace fdslam::pipeline

@@ -1,0 +1,42 @@
+#pragma once
+// A coarse pose from ORB features for the dense tracker where the constant-velocity guess is too far off
+// (a fast camera): ORB keypoints with depth of the last tracked frame and of the current one, mutual
+// nearest matches, and RANSAC absolute orientation (place::estimate_rigid_ransac). The dense tracker then
+// starts from it. The same test relocalises a frame against a keyframe.
+#include <cstddef>
+#include <optional>
+
+#include "fdslam/core/types.hpp"
+#include "fdslam/place/keypoints.hpp"
+
+namespace fdslam::pipeline {
+
+struct FeatureGuessConfig {
+  bool enabled = true;             ///< check and retry frames from the feature pose (below)
+  /// A frame is checked against the feature pose when tracking fails, when the predicted motion from the
+  /// previous frame (constant velocity) is at least this large (a fast camera: the dense tracker may
+  /// converge to a wrong minimum and still pass its checks), or when the tracker corrected the prediction
+  /// by at least as much. At 30 fps a hand-held camera rarely moves this much per frame.
+  double check_translation = 0.04;   ///< m
+  double check_rotation_deg = 3.0;   ///< degrees
+  /// A feature pose within this of the dense pose confirms it; otherwise tracking is redone from the
+  /// feature pose and the result with the larger inlier fraction is kept.
+  double agree_translation = 0.03;   ///< m
+  double agree_rotation_deg = 2.0;   ///< degrees
+  std::size_t min_inliers = 20;    ///< RANSAC inliers for a usable pose
+  double inlier_threshold = 0.03;  ///< m, RANSAC inlier distance
+  int max_hamming = 64;            ///< of 256 bits: ORB matches farther apart are dropped
+
+  /// Throws InputError naming the field for values that cannot work.
+  void validate() const;
+};
+
+/// True when the motion T_a_b is below both limits.
+bool within(const Pose& T_a_b, double translation, double rotation_deg);
+
+/// T_reference_current from ORB keypoints (place::OrbMethod) of two views, or nullopt with fewer than
+/// config.min_inliers inliers. `inliers` (optional) receives the inlier count. Deterministic.
+std::optional<Pose> feature_guess(const place::Keypoints3d& reference, const place::Keypoints3d& current,
+                                  const FeatureGuessConfig& config, std::size_t* inliers = nullptr);
+
+}  // namespace fdslam::pipeline
