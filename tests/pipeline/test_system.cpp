@@ -65,6 +65,36 @@ TEST(System, TracksTheSyntheticLoopStartWithoutLosingFrames) {
   for (const auto& f : system.frames()) EXPECT_LT(f.submap, static_cast<int>(system.submaps().size()));
 }
 
+// A fast camera: every 8th frame of the synthetic loop (~13 cm and several degrees a frame). The dense
+// tracker alone loses or mis-tracks frames from the constant-velocity guess; checked against the ORB +
+// RANSAC pose from the previous frame, every frame is tracked and the trajectory stays accurate.
+TEST(System, AFastCameraIsTrackedFromTheFeaturePose) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const std::size_t stride = 8, n = 40;
+  std::vector<io::StampedPose> gt;
+  for (std::size_t k = 0; k < n; ++k) gt.push_back({1.0 + double(k * stride) / 30.0, seq.poses[k * stride]});
+  double ate[2] = {0.0, 0.0};
+  std::size_t lost[2] = {0, 0}, checked = 0, retried = 0;
+  for (const bool recovery : {false, true}) {
+    PipelineConfig c = small_config();
+    c.use_backend = false;
+    c.recovery.enabled = recovery;
+    System system(c, seq.camera());
+    for (std::size_t k = 0; k < n; ++k) system.process(seq.frame(k * stride));
+    ate[recovery] = eval::evaluate_ate(gt, system.trajectory()).translation.rmse;
+    lost[recovery] = system.lost_frames();
+    if (recovery)
+      for (const FrameRecord& f : system.frames()) checked += f.feature_checked, retried += f.feature_guess;
+  }
+  std::cout << "stride " << stride << ": without the feature check " << lost[0] << " lost, ATE " << ate[0]
+            << " m; with it " << lost[1] << " lost, ATE " << ate[1] << " m (" << checked << " checked, "
+            << retried << " tracked from the feature pose)\n";
+  EXPECT_EQ(lost[1], 0u);
+  EXPECT_LT(ate[1], 0.02);
+  EXPECT_GT(checked, n / 2) << "the motion is large: most frames are checked";
+  EXPECT_TRUE(lost[0] > 0 || ate[0] > 2 * ate[1]) << "the sequence must be hard without the check";
+}
+
 // End to end with the sparse back-end on the synthetic loop start (320x240, sub-maps every 0.5 m): every
 // closed sub-map becomes a keyframe, consecutive keyframes share features, bundle adjustment runs and its
 // poses reach the sub-maps, and the trajectory stays as accurate as without the back-end.
