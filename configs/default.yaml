@@ -75,9 +75,16 @@ pipeline:
     check_rotation_deg: 3
     agree_translation: 0.03
     agree_rotation_deg: 2
+    unconfirmed_min_fraction: 0.3
     min_inliers: 20
     inlier_threshold: 0.03
     max_hamming: 64
+  relocalisation:
+    enabled: true
+    every_frames: 5
+    min_inliers: 25
+    verify_candidates: 2
+    min_inlier_fraction: 0.3
 synth:
   scene: default
   random:

@@ -39,7 +39,7 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   std::string text, err;
   ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--out", out}, &text, &err), 0) << err;
   for (const char* file :
-       {"trajectory.txt", "mesh.ply", "submaps.txt", "timing.csv", "stats.json", "config.yaml"})
+       {"trajectory.txt", "lost_frames.txt", "mesh.ply", "submaps.txt", "timing.csv", "stats.json", "config.yaml"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   // The resolved config: the file's voxel size, and the photometric term kept (synth colour is registered).
   const AppConfig resolved = load_config(out + "/config.yaml");

@@ -95,6 +95,51 @@ TEST(System, AFastCameraIsTrackedFromTheFeaturePose) {
   EXPECT_TRUE(lost[0] > 0 || ate[0] > 2 * ate[1]) << "the sequence must be hard without the check";
 }
 
+// A kidnapped camera: frames 0-119 of the synthetic loop, then a jump to frames 480-599 (the loop's end,
+// which comes back to where it started). The jump is a loss; the new sub-map is unanchored, its frames
+// leave the trajectory, until a frame in it is relocalised against the first part's sub-maps. Then the
+// whole second part is in the first part's frame. (Without the feature check, the tracker locks frame 480
+// onto the wrong wall with 0.15 of its pixels and never reports the jump: ATE 0.59 m.)
+TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
+  const SyntheticSequence seq(/*noise=*/false);
+  std::vector<std::size_t> frames;
+  for (std::size_t i = 0; i < 120; i += 2) frames.push_back(i);
+  for (std::size_t i = 480; i < 600; i += 2) frames.push_back(i);
+  std::vector<io::StampedPose> gt;
+  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  for (const bool relocalise : {false, true}) {
+    PipelineConfig c = small_config();
+    c.relocalisation.enabled = relocalise;
+
+    System system(c, seq.camera());
+    for (const std::size_t i : frames) system.process(seq.frame(i));
+    system.finish();
+    EXPECT_TRUE(system.backend_errors().empty());
+    EXPECT_GE(system.lost_frames(), 1u) << "the jump loses the camera";
+    if (!relocalise) {
+      EXPECT_TRUE(system.relocalisations().empty());
+      EXPECT_LT(system.tracked_fraction(), 0.6) << "the second part is never put back";
+      EXPECT_EQ(system.trajectory().size(), std::size_t(system.tracked_fraction() * double(frames.size()) + 0.5));
+      continue;
+    }
+    ASSERT_GE(system.relocalisations().size(), 1u);
+    const RelocalisationEvent& r = system.relocalisations().front();
+    std::cout << "relocalised frame " << r.frame << " of sub-map " << r.submap << " against sub-map "
+              << r.target << " (" << r.feature_inliers << " ORB inliers, dense inlier fraction "
+              << r.inlier_fraction << "), tracked fraction " << system.tracked_fraction() << "\n";
+    EXPECT_GE(system.tracked_fraction(), 0.9);
+    const auto ate = eval::evaluate_ate(gt, system.trajectory());
+    EXPECT_LT(ate.translation.rmse, 0.02);
+    // The relocalised frame's world pose against the ground truth (the first frame defines the world).
+    for (const FrameRecord& f : system.frames())
+      if (f.index == r.frame) {
+        const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
+        EXPECT_LT(error.translation().norm(), 0.05);
+        EXPECT_LT(rotation_angle(error.linear()), 2.0 * M_PI / 180.0);
+      }
+  }
+}
+
 // End to end with the sparse back-end on the synthetic loop start (320x240, sub-maps every 0.5 m): every
 // closed sub-map becomes a keyframe, consecutive keyframes share features, bundle adjustment runs and its
 // poses reach the sub-maps, and the trajectory stays as accurate as without the back-end.

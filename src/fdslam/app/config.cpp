@@ -288,9 +288,17 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("check_rotation_deg", c.recovery.check_rotation_deg);
     s.field("agree_translation", c.recovery.agree_translation);
     s.field("agree_rotation_deg", c.recovery.agree_rotation_deg);
+    s.field("unconfirmed_min_fraction", c.recovery.unconfirmed_min_fraction);
     s.field("min_inliers", c.recovery.min_inliers);
     s.field("inlier_threshold", c.recovery.inlier_threshold);
     s.field("max_hamming", c.recovery.max_hamming);
+  });
+  io.section("relocalisation", [&](auto& s) {
+    s.field("enabled", c.relocalisation.enabled);
+    s.field("every_frames", c.relocalisation.every_frames);
+    s.field("min_inliers", c.relocalisation.min_inliers);
+    s.field("verify_candidates", c.relocalisation.verify_candidates);
+    s.field("min_inlier_fraction", c.relocalisation.min_inlier_fraction);
   });
 }
 

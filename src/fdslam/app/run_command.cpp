@@ -14,6 +14,7 @@
 #include "fdslam/app/progress.hpp"
 #include "fdslam/app/report.hpp"
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/eval/stats.hpp"
 #include "fdslam/io/frame_selection.hpp"
@@ -51,7 +52,7 @@ std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
 
 std::string submaps_text(const pipeline::System& system) {
   std::ostringstream out;
-  out << "# id first_frame last_frame keyframe_timestamp started_lost tx ty tz qx qy qz qw  "
+  out << "# id first_frame last_frame keyframe_timestamp started_lost anchored tx ty tz qx qy qz qw  "
          "(T_world_submap)\n";
   out << std::setprecision(9);
   for (const auto& s : system.submaps()) {
@@ -59,10 +60,15 @@ std::string submaps_text(const pipeline::System& system) {
     const Vec3 t = s.T_world_submap.translation();
     out << s.id << " " << s.first_frame << " " << s.last_frame << " " << std::fixed << std::setprecision(6)
         << s.keyframe.timestamp << std::defaultfloat << std::setprecision(9) << " "
-        << (s.started_lost ? 1 : 0) << " " << t.x() << " " << t.y() << " " << t.z() << " " << q.x() << " "
+        << (s.started_lost ? 1 : 0) << " " << (s.anchored ? 1 : 0) << " " << t.x() << " " << t.y() << " " << t.z() << " " << q.x() << " "
         << q.y() << " " << q.z() << " " << q.w() << "\n";
   }
   return out.str();
+}
+
+std::string dashed(std::string s) {
+  std::replace(s.begin(), s.end(), ' ', '-');
+  return s;
 }
 
 /// The pipeline config for this data set: the photometric term compares colour at pixels found through
@@ -133,6 +139,7 @@ class RunCommand : public Command {
 
     const auto trajectory = system.trajectory();
     io::write_tum_trajectory(out_dir_ + "/trajectory.txt", trajectory);
+    io::write_text_file(out_dir_ + "/lost_frames.txt", lost_frames_text(system));
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     io::write_text_file(out_dir_ + "/timing.csv", timing_csv(system.frames()));
     nlohmann::json stats = summary(system);
@@ -177,6 +184,8 @@ class RunCommand : public Command {
             {"frames", frames.size()},
             {"submaps", system.submaps().size()},
             {"lost_frames", system.lost_frames()},
+            {"tracked_fraction", system.tracked_fraction()},
+            {"relocalisations", relocalisations_json(system)},
             {"fps", 1000.0 / std::max(1e-6, median_total)},
             {"median_ms",
              {{"pyramid", eval::median(column(frames, &pipeline::FrameTiming::pyramid))},
@@ -187,6 +196,37 @@ class RunCommand : public Command {
               {"total_first_100", eval::median(first)},
               {"total_last_100", eval::median(last)}}},
             {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)}};
+  }
+
+  static nlohmann::json relocalisations_json(const pipeline::System& system) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : system.relocalisations()) {
+      const Quat q(r.T_target_submap.linear());
+      const Vec3 t = r.T_target_submap.translation();
+      out.push_back({{"frame", r.frame},
+                     {"submap", r.submap},
+                     {"target_submap", r.target},
+                     {"keyframe", system.submaps()[std::size_t(r.submap)].keyframe.frame_index},
+                     {"target_keyframe", system.submaps()[std::size_t(r.target)].keyframe.frame_index},
+                     {"feature_inliers", r.feature_inliers},
+                     {"inlier_fraction", r.inlier_fraction},
+                     {"T_target_submap", {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}}});
+    }
+    return out;
+  }
+
+  /// Frames the tracker lost and frames of sub-maps never anchored, with whether trajectory.txt has them
+  /// (a lost frame that started a sub-map has its pose once the sub-map is anchored).
+  static std::string lost_frames_text(const pipeline::System& system) {
+    std::ostringstream out;
+    out << "# frame timestamp submap reason in_trajectory\n" << std::fixed;
+    for (const auto& f : system.frames()) {
+      if (system.pose_known(f) && !f.lost) continue;
+      out << f.index << " " << std::setprecision(6) << f.timestamp << " " << f.submap << " "
+          << (f.lost ? dashed(odometry::to_string(f.lost_reason)) : std::string("unanchored-submap")) << " "
+          << (system.pose_known(f) ? 1 : 0) << "\n";
+    }
+    return out.str();
   }
 
   /// The back-end's figures: per keyframe and medians (BA time, features, matches, inlier ratio).
@@ -281,6 +321,7 @@ class RunCommand : public Command {
       spdlog::warn("RPE not computed: {}", e.what());  // sequences shorter than the RPE delta
     }
     add_drift(groundtruth, trajectory, stats);
+    check_relocalisations(dataset, stats);
     const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
       io::TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
@@ -288,6 +329,28 @@ class RunCommand : public Command {
       const auto recon = eval::evaluate_reconstruction(aligned, io::read_ply(gt_mesh), config.recon);
       stats["reconstruction"] = to_json(recon);
     }
+  }
+
+  /// Each relocalisation's T_target_submap against the ground truth of the two keyframes; one that is off
+  /// by more than 0.1 m or 5 degrees counts as false.
+  static void check_relocalisations(const io::Dataset& dataset, nlohmann::json& stats) {
+    int false_count = 0;
+    for (auto& r : stats["relocalisations"]) {
+      const auto T_world_target = dataset.ground_truth(r["target_keyframe"].get<std::size_t>());
+      const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
+      if (!T_world_target || !T_world_submap) continue;
+      const std::vector<double> v = r["T_target_submap"].get<std::vector<double>>();
+      Pose estimate = Pose::Identity();
+      estimate.linear() = Quat(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
+      estimate.translation() = Vec3(v[0], v[1], v[2]);
+      const Pose error = (T_world_target->inverse() * *T_world_submap).inverse() * estimate;
+      const double metres = error.translation().norm(), degrees = rotation_angle(error.linear()) * 180.0 / M_PI;
+      r["error_m"] = metres;
+      r["error_deg"] = degrees;
+      r["false"] = metres > 0.1 || degrees > 5.0;
+      false_count += (metres > 0.1 || degrees > 5.0) ? 1 : 0;
+    }
+    stats["false_relocalisations"] = false_count;
   }
 
   /// Drift per metre travelled: the RPE over pairs 1 m of estimated path apart (evaluate_rpe.py
@@ -306,11 +369,15 @@ class RunCommand : public Command {
 
   void print_summary(const nlohmann::json& stats, std::ostream& out) const {
     out << "frames " << stats["frames"] << ", sub-maps " << stats["submaps"] << ", lost "
-        << stats["lost_frames"] << ", median " << std::fixed << std::setprecision(1)
+        << stats["lost_frames"] << ", tracked fraction " << std::fixed << std::setprecision(3)
+        << stats["tracked_fraction"].get<double>() << ", relocalisations " << stats["relocalisations"].size()
+        << ", median " << std::fixed << std::setprecision(1)
         << stats["fps"].get<double>() << " fps, peak RSS " << std::setprecision(0)
         << stats["peak_rss_mb"].get<double>() << " MB\n";
     if (stats.contains("ate_rmse"))
-      out << std::setprecision(4) << "ATE rmse " << stats["ate_rmse"].get<double>() << " m"
+      out << std::setprecision(4) << "ATE rmse " << stats["ate_rmse"].get<double>() << " m over the "
+          << std::setprecision(1) << 100.0 * stats["tracked_fraction"].get<double>()
+          << " % of frames with a known pose" << std::setprecision(4)
           << (stats.contains("rpe_trans_rmse")
                   ? ", RPE rmse " + std::to_string(stats["rpe_trans_rmse"].get<double>()) + " m"
                   : std::string())
@@ -322,7 +389,7 @@ class RunCommand : public Command {
     if (stats.contains("reconstruction"))
       out << "reconstruction mean distance " << stats["reconstruction"]["mean"].get<double>()
           << " m, completeness " << stats["reconstruction"]["completeness"].get<double>() << "\n";
-    out << "outputs in " << out_dir_ << ": trajectory.txt " << (no_mesh_ ? "" : "mesh.ply ")
+    out << "outputs in " << out_dir_ << ": trajectory.txt lost_frames.txt " << (no_mesh_ ? "" : "mesh.ply ")
         << "submaps.txt timing.csv stats.json config.yaml\n";
   }
 

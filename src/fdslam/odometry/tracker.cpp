@@ -160,6 +160,8 @@ std::string to_string(LostReason reason) {
       return "ill-conditioned";
     case LostReason::Diverged:
       return "diverged";
+    case LostReason::Unconfirmed:
+      return "unconfirmed";
   }
   return "unknown";
 }

@@ -111,6 +111,9 @@ enum class LostReason {
   LargeResidual,   ///< geometric or photometric RMSE over the inliers above the limit
   IllConditioned,  ///< the normal equations do not constrain all six degrees of freedom
   Diverged,        ///< non-finite update, or a correction beyond the limits from the guess
+  /// Set by the pipeline, not the tracker: a fast or large correction that neither the ORB features nor
+  /// the overlap with the model confirm (a kidnapped camera the tracker locked onto the wrong surface).
+  Unconfirmed,
 };
 
 std::string to_string(LostReason reason);

@@ -14,6 +14,8 @@ void FeatureGuessConfig::validate() const {
   for (const double v : {check_translation, check_rotation_deg, agree_translation, agree_rotation_deg})
     if (!(v > 0.0) || !std::isfinite(v))
       throw InputError("recovery.check_* and recovery.agree_* must be positive");
+  if (!(unconfirmed_min_fraction >= 0.0) || unconfirmed_min_fraction > 1.0)
+    throw InputError("recovery.unconfirmed_min_fraction must be in [0, 1]");
   if (max_hamming < 1 || max_hamming > 256) throw InputError("recovery.max_hamming must be in [1, 256]");
 }
 

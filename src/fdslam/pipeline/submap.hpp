@@ -27,6 +27,10 @@ struct Submap {
   std::size_t first_frame = 0;  ///< frame range [first_frame, last_frame]
   std::size_t last_frame = 0;
   bool started_lost = false;  ///< started because tracking was lost (its pose is a guess until relocalised)
+  /// Its pose relative to the map is known: false from a tracking loss (and for the sub-maps that follow it)
+  /// until a frame is relocalised (pipeline/relocalisation.hpp). The frames of a sub-map that is never
+  /// anchored have no known world pose.
+  bool anchored = true;
 };
 
 }  // namespace fdslam::pipeline

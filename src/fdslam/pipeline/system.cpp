@@ -17,6 +17,7 @@ void PipelineConfig::validate() const {
   tracker.validate();
   loops.validate();
   recovery.validate();
+  relocalisation.validate();
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)
     throw InputError("pipeline.model_downscale must be 1, 2 or 4 (got " + std::to_string(model_downscale) +
                      ")");
@@ -57,6 +58,10 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   }
   record.timing.total = total.elapsed_ms();
   frames_.push_back(record);
+  if (!submaps_.back().anchored && !record.lost && config_.relocalisation.enabled &&
+      (++frames_unanchored_ <= config_.relocalisation.every_frames ||
+       frames_unanchored_ % config_.relocalisation.every_frames == 0))
+    try_relocalise(frame);
   if (record.lost_reason != odometry::LostReason::NoDepth) remember_previous(frame);
   current_keypoints_.reset();
   return frames_.back();
@@ -126,9 +131,16 @@ void System::check_with_features(const RgbdFrame& frame, const odometry::FramePy
   const FeatureGuessConfig& c = config_.recovery;
   record.feature_checked = true;
   const std::optional<Pose> T_world_feature = feature_pose(frame);
-  if (!T_world_feature) return;
-  if (result.ok() && within(T_world_feature->inverse() * T_world_model * result.T_model_camera,
-                            c.agree_translation, c.agree_rotation_deg))
+  if (!T_world_feature) {
+    if (result.ok() && result.inlier_fraction < c.unconfirmed_min_fraction) {
+      result.state = odometry::TrackingState::Lost;
+      result.reason = odometry::LostReason::Unconfirmed;
+    }
+    return;
+  }
+  if (result.ok() && (result.inlier_fraction >= c.unconfirmed_min_fraction ||
+                      within(T_world_feature->inverse() * T_world_model * result.T_model_camera,
+                             c.agree_translation, c.agree_rotation_deg)))
     return;
   const std::size_t submap = model_submap_;
   const Pose T_modelsubmap_model = T_modelsubmap_model_;
@@ -162,7 +174,12 @@ void System::place(const RgbdFrame& frame, const Pose& T_world_camera, FrameReco
 }
 
 void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost) {
-  if (!submaps_.empty()) submit_keyframe(submaps_.size() - 1);  // the active sub-map is closed
+  if (!submaps_.empty()) {
+    // The active sub-map is closed. A loss while unanchored gives up the segment: it stays unanchored.
+    const bool give_up = lost && !submaps_.back().anchored;
+    if (give_up) pending_reloc_.reset();
+    submit_keyframe(submaps_.size() - 1, give_up);
+  }
   Submap s;
   s.id = static_cast<int>(submaps_.size());
   s.T_world_submap = T_world_camera;
@@ -170,6 +187,17 @@ void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bo
   s.volume = std::make_unique<map::TsdfVolume>(config_.tsdf);
   s.first_frame = s.last_frame = frame.index;
   s.started_lost = lost;
+  s.anchored = submaps_.empty() || (!lost && submaps_.back().anchored);
+  if (lost && !submaps_.empty()) {
+    segment_start_ = submaps_.size();
+    frames_unanchored_ = 0;
+    before_loss_orb_.reset();
+    if (have_previous_ && !frames_[previous_].lost && submaps_[std::size_t(frames_[previous_].submap)].anchored) {
+      before_loss_orb_ = place::OrbMethod(config_.backend.orb).describe({previous_colour_, previous_depth_, camera_});
+      before_loss_submap_ = std::size_t(frames_[previous_].submap);
+      T_submap_before_loss_ = frames_[previous_].T_submap_camera;
+    }
+  }
   submaps_.push_back(std::move(s));
 }
 
@@ -195,23 +223,86 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   active.last_frame = frame.index;
 }
 
-void System::submit_keyframe(std::size_t index) {
-  if (!backend_ || index < submitted_keyframes_) return;
-  const Submap& s = submaps_[index];
-  backend::KeyframeJob job;
-  job.keyframe = static_cast<int>(index);
-  if (index > 0) job.T_previous_keyframe = submaps_[index - 1].T_world_submap.inverse() * s.T_world_submap;
-  job.odometry_lost = s.started_lost;
-  job.colour = s.keyframe.colour;
-  // The sub-map is closed: nothing integrates into it any more, so its const ray-cast may run on the
-  // back-end's thread while tracking still ray-casts it during the hand-over.
-  job.points = [volume = s.volume.get(), camera = camera_] {
-    return volume->raycast(camera, Pose::Identity()).points;
-  };
-  if (config_.loops.enabled && (index >= 2 || (index == 1 && s.started_lost)))
-    job.loop_constraints = loop_constraints_of(index);
-  backend_->submit(std::move(job));
-  submitted_keyframes_ = index + 1;
+void System::submit_keyframe(std::size_t last, bool force) {
+  if (!backend_) return;
+  for (std::size_t index = submitted_keyframes_; index <= last && index < submaps_.size(); ++index) {
+    const Submap& s = submaps_[index];
+    if (!s.anchored && !force) return;  // waits for its relocalisation
+    backend::KeyframeJob job;
+    job.keyframe = static_cast<int>(index);
+    if (index > 0) job.T_previous_keyframe = submaps_[index - 1].T_world_submap.inverse() * s.T_world_submap;
+    job.odometry_lost = s.started_lost;
+    job.colour = s.keyframe.colour;
+    // The sub-map is closed: nothing integrates into it any more, so its const ray-cast may run on the
+    // back-end's thread while tracking still ray-casts it during the hand-over.
+    job.points = [volume = s.volume.get(), camera = camera_] {
+      return volume->raycast(camera, Pose::Identity()).points;
+    };
+    if (config_.loops.enabled && (index >= 2 || (index == 1 && s.started_lost)))
+      job.loop_constraints = loop_constraints_of(index);
+    if (pending_reloc_ && pending_reloc_->to == static_cast<int>(index)) {
+      auto dense = std::move(job.loop_constraints);
+      job.loop_constraints = [dense, reloc = *pending_reloc_](const std::vector<Pose>& poses) {
+        std::vector<backend::RelativePoseConstraint> out = dense ? dense(poses) : decltype(out){};
+        out.push_back(reloc);
+        return out;
+      };
+      pending_reloc_.reset();
+    }
+    backend_->submit(std::move(job));
+    submitted_keyframes_ = index + 1;
+  }
+}
+
+const place::Keypoints3d& System::keyframe_orb(std::size_t submap) {
+  if (keyframe_orb_.size() < submaps_.size()) keyframe_orb_.resize(submaps_.size());
+  std::optional<place::Keypoints3d>& k = keyframe_orb_[submap];
+  if (!k) {
+    const Keyframe& kf = submaps_[submap].keyframe;
+    k = place::OrbMethod(config_.backend.orb).describe({kf.colour, kf.depth, camera_});
+  }
+  return *k;
+}
+
+void System::try_relocalise(const RgbdFrame& frame) {
+  if (frame.colour.empty()) return;
+  std::vector<RelocalisationTarget> targets;
+  for (std::size_t j = 0; j < segment_start_; ++j)
+    if (submaps_[j].anchored)
+      targets.push_back({submaps_[j].id, &keyframe_orb(j), Pose::Identity(), submaps_[j].volume.get()});
+  if (before_loss_orb_)
+    targets.push_back({submaps_[before_loss_submap_].id, &*before_loss_orb_, T_submap_before_loss_,
+                       submaps_[before_loss_submap_].volume.get()});
+  if (targets.empty()) return;
+  const place::Keypoints3d orb = place::OrbMethod(config_.backend.orb).describe({frame.colour, frame.depth, camera_});
+  const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
+  const auto pyramid = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
+                                               cv::Size(model_camera_.width, model_camera_.height));
+  const std::optional<Relocalisation> r = relocalise_frame(orb, pyramid, targets, tracker_, model_camera_,
+                                                           config_.recovery, config_.relocalisation);
+  if (r) anchor_segment(*r, frames_.back().T_submap_camera, frame.index);
+}
+
+/// The unanchored segment (sub-maps segment_start_ .. active) moves rigidly so that the relocalised frame
+/// sits where the target sub-map puts it; the back-end gets the segment and the relocalisation constraint.
+void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index) {
+  const std::size_t active = submaps_.size() - 1;
+  const Pose T_target_active = r.T_submap_camera * T_active_camera.inverse();
+  const Pose T_world_active = submaps_[std::size_t(r.submap)].T_world_submap * T_target_active;
+  Pose correction = T_world_active * submaps_[active].T_world_submap.inverse();
+  correction.linear() = orthonormalize(correction.linear());
+  for (std::size_t i = segment_start_; i <= active; ++i) {
+    Pose T = correction * submaps_[i].T_world_submap;
+    T.linear() = orthonormalize(T.linear());
+    submaps_[i].T_world_submap = T;
+    submaps_[i].anchored = true;
+  }
+  relocalisations_.push_back(
+      {frame_index, submaps_[active].id, r.submap, r.feature_inliers, r.inlier_fraction, T_target_active});
+  pending_reloc_ = backend::RelativePoseConstraint{r.submap, static_cast<int>(active), T_target_active,
+                                                   config_.loops.sigma_translation,
+                                                   config_.loops.sigma_rotation};
+  if (active > 0) submit_keyframe(active - 1);  // the segment's closed sub-maps
 }
 
 /// Sub-maps 0..index are closed (nothing integrates into them any more), so the back-end's worker may
@@ -249,7 +340,7 @@ void System::apply_backend_poses() {
 void System::finish() {
   finished_ = true;
   if (!backend_ || submaps_.empty()) return;
-  submit_keyframe(submaps_.size() - 1);
+  submit_keyframe(submaps_.size() - 1, /*force=*/true);
   if (config_.backend.final_global_ba) backend_->request_global_ba();
   backend_->finish();
   apply_backend_poses();
@@ -304,10 +395,22 @@ Pose System::T_world_camera(const FrameRecord& record) const {
   return submaps_[static_cast<std::size_t>(record.submap)].T_world_submap * record.T_submap_camera;
 }
 
+bool System::pose_known(const FrameRecord& record) const {
+  return submaps_[static_cast<std::size_t>(record.submap)].anchored &&
+         record.lost_reason != odometry::LostReason::NoDepth;
+}
+
+double System::tracked_fraction() const {
+  std::size_t known = 0;
+  for (const auto& f : frames_) known += pose_known(f) ? 1 : 0;
+  return frames_.empty() ? 0.0 : static_cast<double>(known) / static_cast<double>(frames_.size());
+}
+
 std::vector<io::StampedPose> System::trajectory() const {
   std::vector<io::StampedPose> out;
   out.reserve(frames_.size());
-  for (const auto& f : frames_) out.push_back({f.timestamp, T_world_camera(f)});
+  for (const auto& f : frames_)
+    if (pose_known(f)) out.push_back({f.timestamp, T_world_camera(f)});
   return out;
 }
 

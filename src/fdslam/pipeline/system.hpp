@@ -21,6 +21,7 @@
 #include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
 #include "fdslam/pipeline/loop_alignment.hpp"
+#include "fdslam/pipeline/relocalisation.hpp"
 #include "fdslam/pipeline/submap.hpp"
 
 namespace fdslam::pipeline {
@@ -50,6 +51,8 @@ struct PipelineConfig {
   LoopAlignmentConfig loops;
   /// A frame the dense tracker loses is retried from an ORB + RANSAC pose against the previous frame.
   FeatureGuessConfig recovery;
+  /// A sub-map started after a loss is unanchored until a frame in it is relocalised against an older one.
+  RelocalisationConfig relocalisation;
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;
@@ -77,6 +80,16 @@ struct FrameRecord {
   FrameTiming timing;
 };
 
+/// An unanchored sub-map put into the map frame by relocalising one of its frames.
+struct RelocalisationEvent {
+  std::size_t frame = 0;  ///< data-set index of the relocalised frame
+  int submap = 0;         ///< the unanchored (active) sub-map
+  int target = 0;         ///< the anchored sub-map it was relocalised against
+  std::size_t feature_inliers = 0;
+  double inlier_fraction = 0.0;
+  Pose T_target_submap = Pose::Identity();
+};
+
 /// Not thread-safe: one thread calls process() and finish(); the accessors read the state they leave. The
 /// back-end's worker thread reads closed sub-maps only (const ray-casts), and its optimised sub-map poses
 /// are applied by process() and finish() on the caller's thread.
@@ -97,8 +110,14 @@ class System {
   const std::vector<Submap>& submaps() const { return submaps_; }
   std::size_t lost_frames() const;
   Pose T_world_camera(const FrameRecord& record) const;
-  /// Every frame's T_world_camera at its sub-map's current pose.
+  /// The frame's world pose is known: its sub-map is anchored and the frame was tracked or started a
+  /// sub-map (a frame lost for want of depth keeps a guess).
+  bool pose_known(const FrameRecord& record) const;
+  /// Frames with a known pose over all frames (0 for none).
+  double tracked_fraction() const;
+  /// T_world_camera of the frames whose pose is known, at their sub-maps' current poses.
   std::vector<io::StampedPose> trajectory() const;
+  const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
   /// All sub-maps resampled into one TSDF in the world frame (global fusion).
   map::TsdfVolume fuse_global() const;
   /// fuse_global at the end of a run, freeing each sub-map's volume once it is fused: memory peaks near the
@@ -123,7 +142,13 @@ class System {
   /// Puts a tracked frame into the active sub-map, or starts a new one (keyframe threshold or loss).
   void place(const RgbdFrame& frame, const Pose& T_world_camera, FrameRecord& record);
   void start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost);
-  void submit_keyframe(std::size_t submap);
+  /// Submits the closed sub-maps up to `submap` in order; an unanchored one (and those after it) waits
+  /// until it is anchored, unless `force` (its segment was given up, or the sequence ended).
+  void submit_keyframe(std::size_t submap, bool force = false);
+  /// Every few frames while the active sub-map is unanchored: relocalises the frame and anchors it.
+  void try_relocalise(const RgbdFrame& frame);
+  void anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index);
+  const place::Keypoints3d& keyframe_orb(std::size_t submap);
   /// The back-end job's loop_constraints for closed sub-map `index` (see LoopAlignmentConfig).
   std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)> loop_constraints_of(
       std::size_t index) const;
@@ -147,6 +172,17 @@ class System {
   std::optional<place::Keypoints3d> previous_keypoints_, current_keypoints_;
   std::size_t previous_ = 0;
   bool have_previous_ = false;
+
+  std::vector<std::optional<place::Keypoints3d>> keyframe_orb_;  ///< per sub-map, computed when first needed
+  std::vector<RelocalisationEvent> relocalisations_;
+  /// The last frame tracked before the loss that opened the segment: ORB, sub-map and pose in it.
+  std::optional<place::Keypoints3d> before_loss_orb_;
+  std::size_t before_loss_submap_ = 0;
+  Pose T_submap_before_loss_ = Pose::Identity();
+  std::size_t segment_start_ = 0;  ///< first sub-map of the unanchored segment (while the active one is)
+  int frames_unanchored_ = 0;
+  /// The relocalisation constraint for the active sub-map's back-end job (from = target, to = active).
+  std::optional<backend::RelativePoseConstraint> pending_reloc_;
 
   SurfaceImage model_;  ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
   std::size_t model_submap_ = 0;

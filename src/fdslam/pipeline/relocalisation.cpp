@@ -1,0 +1,56 @@
+#include "fdslam/pipeline/relocalisation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/se3.hpp"
+
+namespace fdslam::pipeline {
+
+void RelocalisationConfig::validate() const {
+  if (every_frames < 1) throw InputError("relocalisation.every_frames must be at least 1");
+  if (min_inliers < 3) throw InputError("relocalisation.min_inliers must be at least 3");
+  if (verify_candidates < 1) throw InputError("relocalisation.verify_candidates must be at least 1");
+  if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
+    throw InputError("relocalisation.min_inlier_fraction must be in (0, 1]");
+}
+
+std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_orb,
+                                               const odometry::FramePyramid& frame,
+                                               const std::vector<RelocalisationTarget>& targets,
+                                               const odometry::Tracker& tracker,
+                                               const PinholeCamera& model_camera,
+                                               const FeatureGuessConfig& features,
+                                               const RelocalisationConfig& config) {
+  FeatureGuessConfig f = features;
+  f.min_inliers = config.min_inliers;
+  struct Candidate {
+    std::size_t target = 0, inliers = 0;
+    Pose T_submap_camera;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    std::size_t inliers = 0;
+    if (const auto T_view_camera = feature_guess(*targets[t].view_orb, frame_orb, f, &inliers))
+      candidates.push_back({t, inliers, targets[t].T_submap_view * *T_view_camera});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.inliers > b.inliers; });
+  if (candidates.size() > std::size_t(config.verify_candidates)) candidates.resize(config.verify_candidates);
+  std::optional<Relocalisation> best;
+  SurfaceImage model;
+  for (const Candidate& c : candidates) {
+    const RelocalisationTarget& target = targets[c.target];
+    target.volume->raycast(model_camera, c.T_submap_camera, model);
+    const odometry::TrackingResult r = tracker.track(model, frame, Pose::Identity());
+    if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
+    if (best && best->inlier_fraction >= r.inlier_fraction) continue;
+    Pose T = c.T_submap_camera * r.T_model_camera;
+    T.linear() = orthonormalize(T.linear());
+    best = Relocalisation{target.submap, T, c.inliers, r.inlier_fraction};
+  }
+  return best;
+}
+
+}  // namespace fdslam::pipeline

@@ -1,0 +1,58 @@
+#pragma once
+// Relocalisation of a frame against the keyframes of anchored sub-maps: ORB + RANSAC (feature_guess)
+// against each keyframe, the best candidates verified densely (the frame tracked against the sub-map's
+// ray-cast from the RANSAC pose, with the overlap test of the dense loop constraints). A sub-map started
+// after a tracking loss is unanchored (its pose relative to the map is unknown) until a frame in it is
+// relocalised this way.
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "fdslam/core/camera.hpp"
+#include "fdslam/core/types.hpp"
+#include "fdslam/map/tsdf_volume.hpp"
+#include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/odometry/tracker.hpp"
+#include "fdslam/pipeline/feature_guess.hpp"
+
+namespace fdslam::pipeline {
+
+struct RelocalisationConfig {
+  bool enabled = true;
+  /// An unanchored sub-map tries each of its first every_frames tracked frames, then every every_frames-th.
+  int every_frames = 5;
+  std::size_t min_inliers = 25;   ///< ORB + RANSAC inliers for a candidate keyframe
+  int verify_candidates = 2;      ///< the candidates with most inliers that are verified densely
+  double min_inlier_fraction = 0.3;  ///< of the frame's valid pixels matching the sub-map's ray-cast
+
+  /// Throws InputError naming the field for values that cannot work.
+  void validate() const;
+};
+
+/// One view in an anchored sub-map that a frame may be relocalised against: its keyframe, or the last
+/// frame tracked before the loss.
+struct RelocalisationTarget {
+  int submap = 0;
+  const place::Keypoints3d* view_orb = nullptr;  ///< ORB of the view
+  Pose T_submap_view = Pose::Identity();         ///< the view's pose in the sub-map (keyframe: identity)
+  const map::TsdfVolume* volume = nullptr;
+};
+
+struct Relocalisation {
+  int submap = 0;
+  Pose T_submap_camera = Pose::Identity();  ///< the verified pose of the frame in that sub-map
+  std::size_t feature_inliers = 0;
+  double inlier_fraction = 0.0;  ///< of the dense verification
+};
+
+/// The frame's pose in one of the targets, or nullopt when no candidate passes. Thread-safety: const
+/// ray-casts of the volumes only.
+std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_orb,
+                                               const odometry::FramePyramid& frame,
+                                               const std::vector<RelocalisationTarget>& targets,
+                                               const odometry::Tracker& tracker,
+                                               const PinholeCamera& model_camera,
+                                               const FeatureGuessConfig& features,
+                                               const RelocalisationConfig& config);
+
+}  // namespace fdslam::pipeline
