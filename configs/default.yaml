@@ -100,6 +100,8 @@ synth:
     texturing: mixed
   frames: 600
   first_frames: 0
+  blackout_begin: 0
+  blackout_end: 0
   width: 640
   height: 480
   noise: true

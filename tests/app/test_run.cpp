@@ -69,6 +69,37 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   EXPECT_TRUE(stats["backend"]["errors"].empty());
 }
 
+// --frames and --stride select frames; frames of a blackout are lost for want of depth, listed in
+// lost_frames.txt and left out of trajectory.txt and the tracked fraction.
+TEST(RunCommand, SelectsFramesAndListsTheLostOnes) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "40", "--width", "320", "--height", "240", "--noise", "off",
+                 "--blackout", "20:24"}),
+            0);
+  { std::ofstream(tmp / "c.yaml") << "pipeline:\n  tsdf:\n    voxel_size: 0.02\n    truncation: 0.08\n"; }
+  std::string text, err;
+  ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--out", out, "--no-mesh", "--frames", "0:10,18:40",
+                 "--stride", "2"},
+                &text, &err),
+            0)
+      << err;
+  const auto stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["frames"], 16);  // 0, 2, .., 8 and 18, 20, .., 38
+  EXPECT_EQ(stats["lost_frames"], 2);  // 20 and 22
+  EXPECT_DOUBLE_EQ(stats["tracked_fraction"].get<double>(), 14.0 / 16.0);
+  EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 14u);
+  EXPECT_LT(stats["ate_rmse"].get<double>(), 0.01);
+  EXPECT_NE(text.find("tracked fraction 0.875"), std::string::npos) << text;
+  const std::string lost = read_text(out + "/lost_frames.txt");
+  EXPECT_NE(lost.find("\n20 "), std::string::npos) << lost;
+  EXPECT_NE(lost.find(" no-depth 0\n"), std::string::npos) << lost;
+  EXPECT_NE(cli({"run", seq, "--out", out, "--frames", "10:5"}, nullptr, &err), 0);
+  EXPECT_NE(err.find("'10:5': is empty"), std::string::npos) << err;
+  EXPECT_NE(cli({"synth", tmp / "x", "--blackout", "5"}, nullptr, &err), 0);
+  EXPECT_NE(err.find("--blackout '5': expected BEGIN:END"), std::string::npos) << err;
+}
+
 TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {
   fdslam::testing::TempDir tmp;
   const std::string seq = tmp / "seq", out = tmp / "out";

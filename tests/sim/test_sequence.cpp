@@ -137,6 +137,26 @@ TEST(Sequence, Deterministic) {
         << f;
 }
 
+TEST(Sequence, BlackedOutFramesHaveNoDepthOrColourButKeepTheirGroundTruth) {
+  TempDir dir;
+  SynthConfig config = small_config();
+  config.frames = 4;
+  config.blackout_begin = 1;
+  config.blackout_end = 3;
+  write_sequence(dir / "seq", config);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::string ts = frame_timestamp(config, i);
+    const cv::Mat depth = cv::imread(dir / ("seq/depth/" + ts + ".png"), cv::IMREAD_UNCHANGED);
+    const cv::Mat colour = cv::imread(dir / ("seq/rgb/" + ts + ".png"), cv::IMREAD_UNCHANGED);
+    const bool dark = i == 1 || i == 2;
+    EXPECT_EQ(cv::countNonZero(depth) == 0, dark) << i;
+    EXPECT_EQ(cv::countNonZero(colour.reshape(1)) == 0, dark) << i;
+  }
+  EXPECT_EQ(data_lines(dir / "seq/groundtruth.txt").size(), 4u);
+  config.blackout_end = 5;
+  EXPECT_THROW(config.validate(), InputError);
+}
+
 TEST(Sequence, RejectsBadInput) {
   TempDir dir;
   SynthConfig config = small_config();

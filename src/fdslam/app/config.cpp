@@ -177,6 +177,8 @@ void visit_synth(Io& io, sim::SynthConfig& c) {
   });
   io.field("frames", c.frames);
   io.field("first_frames", c.first_frames);
+  io.field("blackout_begin", c.blackout_begin);
+  io.field("blackout_end", c.blackout_end);
   io.field("width", c.width);
   io.field("height", c.height);
   io.field("noise", c.noise);

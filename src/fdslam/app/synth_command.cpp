@@ -3,6 +3,7 @@
 
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
+#include "fdslam/core/error.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/sim/random_scene.hpp"
 #include "fdslam/sim/sequence.hpp"
@@ -21,6 +22,9 @@ class SynthCommand : public Command {
     first_opt_ =
         sub_->add_option("--first", first_, "Write only the first N frames of the loop (default all)")
             ->check(CLI::PositiveNumber);
+    blackout_opt_ = sub_->add_option("--blackout", blackout_,
+                                     "Frames BEGIN:END (half-open) written black with no depth while the "
+                                     "camera moves on: a kidnapped camera");
     noise_opt_ = sub_->add_option("--noise", noise_, "Sensor noise model: on or off (default on)")
                      ->check(CLI::IsMember({"on", "off"}));
     seed_opt_ = sub_->add_option("--seed", seed_, "Texture and noise seed (default 1)");
@@ -43,6 +47,21 @@ class SynthCommand : public Command {
     if (frames_opt_->count()) c.synth.frames = frames_;
     if (first_opt_->count()) c.synth.first_frames = first_;
     if (noise_opt_->count()) c.synth.noise = noise_ == "on";
+    if (blackout_opt_->count()) {
+      const std::size_t colon = blackout_.find(':');
+      try {
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        std::size_t end = 0;
+        c.synth.blackout_begin = std::stoul(blackout_.substr(0, colon), &end);
+        if (end != colon || blackout_[0] == '-') throw std::invalid_argument("begin");
+        c.synth.blackout_end = std::stoul(blackout_.substr(colon + 1), &end);
+        if (end != blackout_.size() - colon - 1 || blackout_[colon + 1] == '-') throw std::invalid_argument("end");
+      } catch (const std::exception&) {
+        throw InputError("--blackout '" + blackout_ + "': expected BEGIN:END (frame indices)");
+      }
+      if (c.synth.blackout_end <= c.synth.blackout_begin)
+        throw InputError("--blackout '" + blackout_ + "': END must be greater than BEGIN");
+    }
     if (seed_opt_->count()) c.synth.seed = seed_;
     if (width_opt_->count()) c.synth.width = width_;
     if (height_opt_->count()) c.synth.height = height_;
@@ -62,6 +81,9 @@ class SynthCommand : public Command {
     });
     const double seconds = clock.elapsed_ms() / 1000.0;
     bar.finish();
+    if (config.synth.blackout_end > config.synth.blackout_begin)
+      out << "frames " << config.synth.blackout_begin << " to " << config.synth.blackout_end - 1
+          << " are blacked out (no colour, no depth; ground truth kept)\n";
     const auto camera = config.synth.camera();
     out << "wrote " << frames << " frames (" << camera.width << "x" << camera.height << ", noise "
         << (config.synth.noise ? "on" : "off") << ", " << sim::to_string(config.synth.scene) << " scene"
@@ -76,11 +98,11 @@ class SynthCommand : public Command {
 
  private:
   CLI::App* sub_ = nullptr;
-  std::string out_dir_, noise_, scene_, texturing_;
+  std::string out_dir_, noise_, scene_, texturing_, blackout_;
   std::size_t frames_ = 0, first_ = 0;
   std::uint64_t seed_ = 1;
   int width_ = 0, height_ = 0;
-  CLI::Option *frames_opt_ = nullptr, *first_opt_ = nullptr, *noise_opt_ = nullptr, *seed_opt_ = nullptr,
+  CLI::Option *frames_opt_ = nullptr, *blackout_opt_ = nullptr, *first_opt_ = nullptr, *noise_opt_ = nullptr, *seed_opt_ = nullptr,
               *width_opt_ = nullptr, *height_opt_ = nullptr, *scene_opt_ = nullptr, *texturing_opt_ = nullptr;
 };
 

@@ -98,8 +98,12 @@ void write_frames(const fs::path& out, const SynthConfig& config, const Scene& s
                   const std::vector<Pose>& poses, std::size_t begin, std::size_t end) {
   const PinholeCamera camera = config.camera();
   tbb::parallel_for(begin, end, [&](std::size_t i) {
-    const RgbdFrame f =
+    RgbdFrame f =
         render_frame(scene, camera, poses[i], config.noise, frame_seed(config.seed, i), config.noise_model);
+    if (config.blacked_out(i)) {
+      f.colour.setTo(cv::Scalar::all(0));
+      f.depth.setTo(cv::Scalar::all(0));
+    }
     const std::string ts = frame_timestamp(config, i);
     io::write_colour((out / "rgb" / (ts + ".png")).string(), f.colour);
     io::write_depth((out / "depth" / (ts + ".png")).string(), f.depth, config.depth_scale);

@@ -54,6 +54,11 @@ struct SynthConfig {
   std::size_t written_frames() const {
     return first_frames > 0 && first_frames < frames ? first_frames : frames;
   }
+  /// Frames [blackout_begin, blackout_end) are written black with no depth (a covered lens) while the
+  /// camera moves on along the loop: a kidnapped camera with exact ground truth. Equal: none.
+  std::size_t blackout_begin = 0;
+  std::size_t blackout_end = 0;
+  bool blacked_out(std::size_t i) const { return i >= blackout_begin && i < blackout_end; }
   int width = 640;  ///< image size (px)
   int height = 480;
   /// fx, fy, cx, cy (its width / height are ignored). Unset: 525 / 525 / 319.5 / 239.5 at 640 x 480, and
