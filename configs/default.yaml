@@ -79,6 +79,15 @@ pipeline:
     min_inliers: 20
     inlier_threshold: 0.03
     max_hamming: 64
+  place_recognition:
+    enabled: true
+    model: ""
+    max_points: 4096
+    candidates: 3
+    skip_recent: 1
+    min_inliers: 12
+    inlier_threshold: 0.05
+    min_inlier_fraction: 0.3
   relocalisation:
     enabled: true
     every_frames: 5

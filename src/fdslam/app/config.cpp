@@ -295,6 +295,16 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("inlier_threshold", c.recovery.inlier_threshold);
     s.field("max_hamming", c.recovery.max_hamming);
   });
+  io.section("place_recognition", [&](auto& s) {
+    s.field("enabled", c.place_recognition.enabled);
+    s.field("model", c.place_recognition.model);
+    s.field("max_points", c.place_recognition.cloud.max_points);
+    s.field("candidates", c.place_recognition.candidates);
+    s.field("skip_recent", c.place_recognition.skip_recent);
+    s.field("min_inliers", c.place_recognition.min_inliers);
+    s.field("inlier_threshold", c.place_recognition.inlier_threshold);
+    s.field("min_inlier_fraction", c.place_recognition.min_inlier_fraction);
+  });
   io.section("relocalisation", [&](auto& s) {
     s.field("enabled", c.relocalisation.enabled);
     s.field("every_frames", c.relocalisation.every_frames);

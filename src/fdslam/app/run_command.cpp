@@ -21,6 +21,7 @@
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/pipeline/system.hpp"
+#include "fdslam/place/descriptor_model.hpp"
 
 namespace fdslam::app {
 namespace {
@@ -130,6 +131,9 @@ class RunCommand : public Command {
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
     io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
+    // The back-end describes each closed sub-map with libtorch while tracking runs: one intra-op thread
+    // leaves the other core to the front-end (RedKitchen: 32.6 fps with 2, 40 fps without descriptors).
+    place::set_inference_threads(1);
     auto owned = std::make_unique<pipeline::System>(resolved.pipeline, dataset->camera());
     pipeline::System& system = *owned;
     track_all(*dataset, frames, system);
@@ -186,6 +190,7 @@ class RunCommand : public Command {
             {"lost_frames", system.lost_frames()},
             {"tracked_fraction", system.tracked_fraction()},
             {"relocalisations", relocalisations_json(system)},
+            {"loops", loops_json(system)},
             {"fps", 1000.0 / std::max(1e-6, median_total)},
             {"median_ms",
              {{"pyramid", eval::median(column(frames, &pipeline::FrameTiming::pyramid))},
@@ -198,11 +203,51 @@ class RunCommand : public Command {
             {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)}};
   }
 
+  static nlohmann::json pose_json(const Pose& T) {
+    const Quat q(T.linear());
+    const Vec3 t = T.translation();
+    return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+  }
+
+  /// Every loop candidate of the learned place recognition (stats.json `loops`).
+  static nlohmann::json loops_json(const pipeline::System& system) {
+    nlohmann::json candidates = nlohmann::json::array();
+    int accepted = 0;
+    for (const auto& c : system.loop_candidates()) {
+      accepted += c.accepted ? 1 : 0;
+      candidates.push_back({{"submap", c.submap},
+                            {"target_submap", c.candidate},
+                            {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
+                            {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
+                            {"rank", c.rank},
+                            {"distance", c.distance},
+                            {"matches", c.matches},
+                            {"ransac_inliers", c.inliers},
+                            {"tracked", c.tracked},
+                            {"inlier_fraction", c.inlier_fraction},
+                            {"accepted", c.accepted},
+                            {"reason", c.reason}});
+      if (c.inliers > 0) candidates.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
+    }
+    nlohmann::json timing = nlohmann::json::array();
+    std::vector<double> total;
+    for (const auto& t : system.place_timings()) {
+      timing.push_back({{"submap", t.submap},
+                        {"describe_ms", t.describe_ms},
+                        {"retrieval_ms", t.retrieval_ms},
+                        {"alignment_ms", t.alignment_ms}});
+      total.push_back(t.describe_ms + t.retrieval_ms + t.alignment_ms);
+    }
+    return {{"accepted", accepted},
+            {"rejected", int(candidates.size()) - accepted},
+            {"median_ms_per_submap", total.empty() ? 0.0 : eval::median(total)},
+            {"candidates", candidates},
+            {"per_submap", timing}};
+  }
+
   static nlohmann::json relocalisations_json(const pipeline::System& system) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : system.relocalisations()) {
-      const Quat q(r.T_target_submap.linear());
-      const Vec3 t = r.T_target_submap.translation();
       out.push_back({{"frame", r.frame},
                      {"submap", r.submap},
                      {"target_submap", r.target},
@@ -210,7 +255,7 @@ class RunCommand : public Command {
                      {"target_keyframe", system.submaps()[std::size_t(r.target)].keyframe.frame_index},
                      {"feature_inliers", r.feature_inliers},
                      {"inlier_fraction", r.inlier_fraction},
-                     {"T_target_submap", {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}}});
+                     {"T_target_submap", pose_json(r.T_target_submap)}});
     }
     return out;
   }
@@ -321,7 +366,8 @@ class RunCommand : public Command {
       spdlog::warn("RPE not computed: {}", e.what());  // sequences shorter than the RPE delta
     }
     add_drift(groundtruth, trajectory, stats);
-    check_relocalisations(dataset, stats);
+    stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"]);
+    stats["loops"]["false"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
     const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
       io::TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
@@ -331,26 +377,29 @@ class RunCommand : public Command {
     }
   }
 
-  /// Each relocalisation's T_target_submap against the ground truth of the two keyframes; one that is off
-  /// by more than 0.1 m or 5 degrees counts as false.
-  static void check_relocalisations(const io::Dataset& dataset, nlohmann::json& stats) {
+  /// Each entry's T_target_submap (relocalisations, loop candidates) against the ground truth of the two
+  /// keyframes; an accepted one that is off by more than 0.1 m or 5 degrees counts as false. Returns the
+  /// false count.
+  static int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entries) {
     int false_count = 0;
-    for (auto& r : stats["relocalisations"]) {
+    for (auto& r : entries) {
       const auto T_world_target = dataset.ground_truth(r["target_keyframe"].get<std::size_t>());
       const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
-      if (!T_world_target || !T_world_submap) continue;
+      if (!T_world_target || !T_world_submap || !r.contains("T_target_submap")) continue;
       const std::vector<double> v = r["T_target_submap"].get<std::vector<double>>();
       Pose estimate = Pose::Identity();
       estimate.linear() = Quat(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
       estimate.translation() = Vec3(v[0], v[1], v[2]);
       const Pose error = (T_world_target->inverse() * *T_world_submap).inverse() * estimate;
       const double metres = error.translation().norm(), degrees = rotation_angle(error.linear()) * 180.0 / M_PI;
+      const bool wrong = metres > 0.1 || degrees > 5.0;
       r["error_m"] = metres;
       r["error_deg"] = degrees;
-      r["false"] = metres > 0.1 || degrees > 5.0;
-      false_count += (metres > 0.1 || degrees > 5.0) ? 1 : 0;
+      r["false"] = wrong;
+      const bool accepted = !r.contains("accepted") || r["accepted"].get<bool>();
+      false_count += (accepted && wrong) ? 1 : 0;
     }
-    stats["false_relocalisations"] = false_count;
+    return false_count;
   }
 
   /// Drift per metre travelled: the RPE over pairs 1 m of estimated path apart (evaluate_rpe.py
@@ -371,6 +420,8 @@ class RunCommand : public Command {
     out << "frames " << stats["frames"] << ", sub-maps " << stats["submaps"] << ", lost "
         << stats["lost_frames"] << ", tracked fraction " << std::fixed << std::setprecision(3)
         << stats["tracked_fraction"].get<double>() << ", relocalisations " << stats["relocalisations"].size()
+        << ", learned loops " << stats["loops"]["accepted"].get<int>() << " of "
+        << stats["loops"]["accepted"].get<int>() + stats["loops"]["rejected"].get<int>() << " candidates"
         << ", median " << std::fixed << std::setprecision(1)
         << stats["fps"].get<double>() << " fps, peak RSS " << std::setprecision(0)
         << stats["peak_rss_mb"].get<double>() << " MB\n";

@@ -18,6 +18,7 @@ void PipelineConfig::validate() const {
   loops.validate();
   recovery.validate();
   relocalisation.validate();
+  place_recognition.validate();
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)
     throw InputError("pipeline.model_downscale must be 1, 2 or 4 (got " + std::to_string(model_downscale) +
                      ")");
@@ -34,6 +35,8 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
                      " is not divisible by pipeline.model_downscale " +
                      std::to_string(config_.model_downscale));
   model_camera_ = camera_.scaled(1.0 / config_.model_downscale);
+  if (config_.use_backend && config_.place_recognition.enabled)
+    places_ = std::make_shared<PlaceDatabase>(config_.place_recognition);
   if (config_.use_backend) backend_ = std::make_unique<backend::SparseBackend>(camera_, config_.backend);
 }
 
@@ -238,8 +241,7 @@ void System::submit_keyframe(std::size_t last, bool force) {
     job.points = [volume = s.volume.get(), camera = camera_] {
       return volume->raycast(camera, Pose::Identity()).points;
     };
-    if (config_.loops.enabled && (index >= 2 || (index == 1 && s.started_lost)))
-      job.loop_constraints = loop_constraints_of(index);
+    job.loop_constraints = loop_constraints_of(index);
     if (pending_reloc_ && pending_reloc_->to == static_cast<int>(index)) {
       auto dense = std::move(job.loop_constraints);
       job.loop_constraints = [dense, reloc = *pending_reloc_](const std::vector<Pose>& poses) {
@@ -310,16 +312,36 @@ void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera
 /// the back-end) and the keyframe images it needs.
 std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)>
 System::loop_constraints_of(std::size_t index) const {
+  const bool lost = submaps_[index].started_lost;
+  const bool dense = config_.loops.enabled && (index >= 2 || (index == 1 && lost));
+  if (!dense && !places_) return {};
   std::vector<const map::TsdfVolume*> volumes;
   for (std::size_t j = 0; j <= index; ++j) volumes.push_back(submaps_[j].volume.get());
   const Keyframe& kf = submaps_[index].keyframe;
-  return [volumes, k = static_cast<int>(index), lost = submaps_[index].started_lost, depth = kf.depth,
+  return [volumes, k = static_cast<int>(index), lost, dense, places = places_, depth = kf.depth,
           colour = kf.colour, camera = camera_, model_camera = model_camera_, tracker = tracker_,
           config = config_.loops](const std::vector<Pose>& poses) {
     const auto pyramid = odometry::build_pyramid(depth, colour, camera, tracker.config().levels,
                                                  cv::Size(model_camera.width, model_camera.height));
-    return align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
+    std::vector<backend::RelativePoseConstraint> out;
+    if (dense) out = align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
+    if (places) {
+      std::vector<int> linked;
+      for (const auto& c : out) linked.push_back(c.from);
+      for (const auto& c : places->add_submap(k, volumes, pyramid, linked, tracker, model_camera,
+                                              config.sigma_translation, config.sigma_rotation))
+        out.push_back(c);
+    }
+    return out;
   };
+}
+
+std::vector<LoopCandidate> System::loop_candidates() const {
+  return places_ ? places_->candidates() : std::vector<LoopCandidate>{};
+}
+
+std::vector<PlaceTiming> System::place_timings() const {
+  return places_ ? places_->timings() : std::vector<PlaceTiming>{};
 }
 
 /// Optimised sub-maps take their new poses; later ones (not yet optimised) move rigidly with the newest

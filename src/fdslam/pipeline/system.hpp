@@ -21,6 +21,7 @@
 #include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
 #include "fdslam/pipeline/loop_alignment.hpp"
+#include "fdslam/pipeline/place_recognition.hpp"
 #include "fdslam/pipeline/relocalisation.hpp"
 #include "fdslam/pipeline/submap.hpp"
 
@@ -49,6 +50,8 @@ struct PipelineConfig {
   backend::SparseBackendConfig backend;
   /// Dense loop constraints from each closed keyframe to the older sub-maps near it (with the back-end).
   LoopAlignmentConfig loops;
+  /// Loops found by the learned descriptors among all older sub-maps (with the back-end).
+  PlaceRecognitionConfig place_recognition;
   /// A frame the dense tracker loses is retried from an ORB + RANSAC pose against the previous frame.
   FeatureGuessConfig recovery;
   /// A sub-map started after a loss is unanchored until a frame in it is relocalised against an older one.
@@ -105,6 +108,9 @@ class System {
   /// The back-end's per-keyframe reports and errors (empty without a back-end).
   std::vector<backend::KeyframeReport> backend_reports() const;
   std::vector<std::string> backend_errors() const;
+  /// Every loop candidate of the learned place recognition, and its per-sub-map times (empty without).
+  std::vector<LoopCandidate> loop_candidates() const;
+  std::vector<PlaceTiming> place_timings() const;
 
   const std::vector<FrameRecord>& frames() const { return frames_; }
   const std::vector<Submap>& submaps() const { return submaps_; }
@@ -193,6 +199,7 @@ class System {
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;
   std::uint64_t backend_version_ = 0;
+  std::shared_ptr<PlaceDatabase> places_;  ///< used by the back-end's worker only (and the logs)
   std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
 };
 

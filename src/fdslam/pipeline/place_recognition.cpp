@@ -1,0 +1,132 @@
+#include "fdslam/pipeline/place_recognition.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/core/eigen.hpp>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/se3.hpp"
+#include "fdslam/core/timer.hpp"
+#include "fdslam/place/keypoints.hpp"
+#include "fdslam/place/learned_method.hpp"
+
+namespace fdslam::pipeline {
+
+void PlaceRecognitionConfig::validate() const {
+  if (candidates < 1) throw InputError("place_recognition.candidates must be at least 1");
+  if (skip_recent < 1) throw InputError("place_recognition.skip_recent must be at least 1");
+  if (min_inliers < 3) throw InputError("place_recognition.min_inliers must be at least 3");
+  if (!(inlier_threshold > 0.0) || !std::isfinite(inlier_threshold))
+    throw InputError("place_recognition.inlier_threshold must be positive");
+  if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
+    throw InputError("place_recognition.min_inlier_fraction must be in (0, 1]");
+}
+
+namespace {
+
+place::Keypoints3d keypoints_of(const place::CloudDescriptors& d) {
+  place::Keypoints3d k;
+  for (const Vec3f& p : d.keypoints) k.points.push_back(p.cast<double>());
+  cv::eigen2cv(d.local, k.descriptors);
+  return k;
+}
+
+}  // namespace
+
+PlaceDatabase::PlaceDatabase(const PlaceRecognitionConfig& config)
+    : config_(config),
+      model_(place::DescriptorModel::load(config.model.empty() ? place::default_model_path() : config.model)),
+      index_(model_.config().global_dim) {
+  config_.validate();
+}
+
+std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
+    int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
+    const std::vector<int>& linked, const odometry::Tracker& tracker, const PinholeCamera& model_camera,
+    double sigma_translation, double sigma_rotation) {
+  PlaceTiming timing{k, 0.0, 0.0, 0.0};
+  Stopwatch clock;
+  const place::CloudExtraction e = place::extract_cloud(*volumes[std::size_t(k)], config_.cloud);
+  if (described_.size() <= std::size_t(k)) described_.resize(std::size_t(k) + 1);
+  const bool usable = e.status == place::CloudStatus::Ok && e.cloud.size() >= std::size_t(model_.config().k_local);
+  if (usable) described_[std::size_t(k)] = model_.describe(e.cloud);
+  timing.describe_ms = clock.elapsed_ms();
+
+  std::vector<backend::RelativePoseConstraint> out;
+  std::vector<LoopCandidate> log;
+  if (usable) {
+    const place::CloudDescriptors& query = described_[std::size_t(k)];
+    clock.reset();
+    // The nearest among the older sub-maps, skipping the recent ones (ids >= k - skip_recent).
+    std::vector<place::IndexHit> hits = index_.nearest(query.global, index_.size());
+    hits.erase(std::remove_if(hits.begin(), hits.end(),
+                              [&](const place::IndexHit& h) { return h.id >= k - config_.skip_recent; }),
+               hits.end());
+    if (hits.size() > std::size_t(config_.candidates)) hits.resize(std::size_t(config_.candidates));
+    timing.retrieval_ms = clock.elapsed_ms();
+    clock.reset();
+    const place::Keypoints3d query_kp = keypoints_of(query);
+    place::MatchConfig match;
+    place::RansacConfig ransac;
+    ransac.inlier_threshold = config_.inlier_threshold;
+    ransac.min_inliers = config_.min_inliers;
+    SurfaceImage model;
+    for (std::size_t rank = 0; rank < hits.size(); ++rank) {
+      const int j = static_cast<int>(hits[rank].id);
+      LoopCandidate c;
+      c.submap = k;
+      c.candidate = j;
+      c.rank = static_cast<int>(rank);
+      c.distance = hits[rank].distance;
+      if (std::find(linked.begin(), linked.end(), j) != linked.end()) {
+        c.reason = "linked";
+        log.push_back(c);
+        continue;
+      }
+      const place::Keypoints3d candidate_kp = keypoints_of(described_[std::size_t(j)]);
+      const place::Registration r = place::register_keypoints({{&candidate_kp, &query_kp}}, match, ransac);
+      c.matches = r.correspondences;
+      c.inliers = r.estimate.inliers.size();
+      if (!r.estimate.found) {
+        c.reason = "few inliers";
+        log.push_back(c);
+        continue;
+      }
+      volumes[std::size_t(j)]->raycast(model_camera, r.estimate.T_a_b, model);
+      const odometry::TrackingResult t = tracker.track(model, keyframe, Pose::Identity());
+      c.tracked = t.ok();
+      c.inlier_fraction = t.inlier_fraction;
+      Pose T_j_k = r.estimate.T_a_b * t.T_model_camera;
+      T_j_k.linear() = orthonormalize(T_j_k.linear());
+      c.T_candidate_submap = T_j_k;
+      if (!t.ok()) {
+        c.reason = "not tracked (" + odometry::to_string(t.reason) + ")";
+      } else if (t.inlier_fraction < config_.min_inlier_fraction) {
+        c.reason = "small overlap";
+      } else {
+        c.accepted = true;
+        out.push_back({j, k, T_j_k, sigma_translation, sigma_rotation});
+      }
+      log.push_back(c);
+    }
+    timing.alignment_ms = clock.elapsed_ms();
+    index_.add(k, query.global);
+  }
+  std::lock_guard lock(mutex_);
+  log_.insert(log_.end(), log.begin(), log.end());
+  timings_.push_back(timing);
+  return out;
+}
+
+std::vector<LoopCandidate> PlaceDatabase::candidates() const {
+  std::lock_guard lock(mutex_);
+  return log_;
+}
+
+std::vector<PlaceTiming> PlaceDatabase::timings() const {
+  std::lock_guard lock(mutex_);
+  return timings_;
+}
+
+}  // namespace fdslam::pipeline

@@ -1,0 +1,91 @@
+#pragma once
+// Loop detection with the learned descriptors (place/descriptor_model.hpp): when a sub-map closes, its
+// coloured zero-level cloud is described (M keypoints with local descriptors, one global descriptor); its k
+// nearest older sub-maps in global-descriptor space, among all of them (not only those near the pose
+// guess), are candidates; each is aligned by RANSAC absolute orientation on mutual local-descriptor
+// matches and verified densely (the keyframe tracked against the candidate's ray-cast from the RANSAC
+// pose, with the overlap test of the dense loop constraints). Every candidate is logged with why it was
+// accepted or not.
+#include <cstddef>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "fdslam/backend/bundle_adjustment.hpp"
+#include "fdslam/core/camera.hpp"
+#include "fdslam/map/tsdf_volume.hpp"
+#include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/odometry/tracker.hpp"
+#include "fdslam/place/descriptor_model.hpp"
+#include "fdslam/place/global_index.hpp"
+#include "fdslam/place/point_cloud.hpp"
+
+namespace fdslam::pipeline {
+
+struct PlaceRecognitionConfig {
+  bool enabled = true;
+  std::string model;                 ///< descriptor model file; empty: the shipped one
+  place::CloudConfig cloud;          ///< the sub-map cloud (budget N)
+  int candidates = 3;                ///< k nearest older sub-maps in global-descriptor space
+  int skip_recent = 1;               ///< sub-maps k-1 .. k-skip_recent are no candidates (odometry links them)
+  std::size_t min_inliers = 12;      ///< RANSAC inliers among the mutual local-descriptor matches
+  double inlier_threshold = 0.05;    ///< m, RANSAC
+  double min_inlier_fraction = 0.3;  ///< dense verification: keyframe pixels matching the candidate
+
+  /// Throws InputError naming the field for values that cannot work.
+  void validate() const;
+};
+
+/// One candidate of one closed sub-map, as stats.json `loops` reports it.
+struct LoopCandidate {
+  int submap = 0;           ///< the closed sub-map (the query)
+  int candidate = 0;        ///< the older sub-map
+  int rank = 0;             ///< 0: nearest in global-descriptor space
+  float distance = 0.0f;    ///< between the global descriptors
+  std::size_t matches = 0;  ///< mutual local-descriptor matches
+  std::size_t inliers = 0;  ///< RANSAC inliers among them
+  bool tracked = false;     ///< dense verification converged and passed the tracker's checks
+  double inlier_fraction = 0.0;
+  bool accepted = false;
+  std::string reason;  ///< why not accepted ("few inliers", "not tracked", "small overlap", "linked")
+  Pose T_candidate_submap = Pose::Identity();
+};
+
+/// Per sub-map times of the learned path (ms, on the back-end's thread).
+struct PlaceTiming {
+  int submap = 0;
+  double describe_ms = 0.0, retrieval_ms = 0.0, alignment_ms = 0.0;
+};
+
+/// The sub-maps' descriptors and the loop log. add_submap() runs on the back-end's worker only (one call
+/// at a time); the log accessors may be called from any thread.
+class PlaceDatabase {
+ public:
+  /// Loads the model (InputError naming the file when it cannot be read).
+  explicit PlaceDatabase(const PlaceRecognitionConfig& config);
+
+  /// Describes closed sub-map k (volumes[k], in its keyframe frame), finds and verifies its loop candidates
+  /// among the sub-maps described before, then stores it. Candidates in `linked` (already constrained to
+  /// k) are logged but not aligned again. Returns the accepted constraints {candidate, k, T_candidate_k}.
+  std::vector<backend::RelativePoseConstraint> add_submap(int k, const std::vector<const map::TsdfVolume*>& volumes,
+                                                          const odometry::FramePyramid& keyframe,
+                                                          const std::vector<int>& linked,
+                                                          const odometry::Tracker& tracker,
+                                                          const PinholeCamera& model_camera, double sigma_translation,
+                                                          double sigma_rotation);
+
+  std::vector<LoopCandidate> candidates() const;
+  std::vector<PlaceTiming> timings() const;
+
+ private:
+  PlaceRecognitionConfig config_;
+  place::DescriptorModel model_;
+  place::GlobalIndex index_;
+  std::vector<place::CloudDescriptors> described_;  ///< by sub-map id (empty for one too small)
+  mutable std::mutex mutex_;                        // guards the two logs
+  std::vector<LoopCandidate> log_;
+  std::vector<PlaceTiming> timings_;
+};
+
+}  // namespace fdslam::pipeline
