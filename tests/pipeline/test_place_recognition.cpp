@@ -1,0 +1,97 @@
+// pipeline::PlaceDatabase on the synthetic loop with exact ground truth: a sub-map of a place seen before
+// (from 0.3 m away) is found among the older ones and aligned; one of another place is not accepted.
+#include <gtest/gtest.h>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/se3.hpp"
+#include "fdslam/pipeline/place_recognition.hpp"
+#include "fdslam/sim/render.hpp"
+#include "fdslam/sim/scene.hpp"
+#include "fdslam/sim/synth_config.hpp"
+#include "fdslam/sim/trajectory.hpp"
+
+namespace fdslam::pipeline {
+namespace {
+
+struct Loop {
+  sim::SynthConfig config;
+  sim::Scene scene = sim::make_default_scene(1);
+  std::vector<Pose> poses;
+  Loop() {
+    config.width = 320;
+    config.height = 240;
+    poses = sim::trajectory(config);
+  }
+  RgbdFrame frame(std::size_t i) const {
+    return sim::render_frame(scene, config.camera(), poses[i], false, 1, {});
+  }
+  /// Frames first..first+9 fused in the frame of `first` (the sub-map's keyframe).
+  std::unique_ptr<map::TsdfVolume> submap(std::size_t first) const {
+    auto v = std::make_unique<map::TsdfVolume>(map::TsdfConfig{});
+    for (std::size_t i = first; i < first + 10; ++i) {
+      const RgbdFrame f = frame(i);
+      v->integrate(f.depth, f.colour, config.camera(), poses[first].inverse() * poses[i]);
+    }
+    return v;
+  }
+};
+
+TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
+  const Loop loop;
+  const PinholeCamera camera = loop.config.camera();
+  const odometry::Tracker tracker;
+  // Sub-maps by id: 0 and 2 see the loop's start (frames 0-9 and 20-29), 1 and 3 the far side (300-309
+  // and 320-329). Sub-map 3's candidates are 0 (another place: never accepted) and 1.
+  const std::size_t first[] = {0, 300, 20, 320};
+  std::vector<std::unique_ptr<map::TsdfVolume>> owned;
+  std::vector<const map::TsdfVolume*> volumes;
+  PlaceDatabase db(PlaceRecognitionConfig{});
+  std::vector<backend::RelativePoseConstraint> found;
+  for (int k = 0; k < 4; ++k) {
+    owned.push_back(loop.submap(first[k]));
+    volumes.push_back(owned.back().get());
+    const RgbdFrame kf = loop.frame(first[k]);
+    const auto pyramid = odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+                                                 cv::Size(camera.width, camera.height));
+    for (const auto& c : db.add_submap(k, volumes, pyramid, {}, tracker, camera, 0.005, 0.002)) found.push_back(c);
+  }
+  const std::vector<LoopCandidate> log = db.candidates();
+  ASSERT_EQ(log.size(), 3u) << "sub-map 2's only candidate is 0 (1 is its predecessor); 3 has 0 and 1";
+  EXPECT_EQ(log[0].candidate, 0);
+  for (const LoopCandidate& c : log) {
+    std::cout << c.submap << " -> " << c.candidate << ": rank " << c.rank << ", distance " << c.distance << ", "
+              << c.inliers << " inliers of " << c.matches << " matches, overlap " << c.inlier_fraction
+              << (c.accepted ? ", accepted" : ", rejected: " + c.reason) << "\n";
+    if (c.submap == 3 && c.candidate == 0) {
+      EXPECT_FALSE(c.accepted) << "another place";
+    }
+  }
+  ASSERT_GE(found.size(), 1u) << log[0].reason << ", " << log[0].inliers << " inliers of " << log[0].matches;
+  for (const auto& f : found) {
+    const Pose truth = loop.poses[first[f.from]].inverse() * loop.poses[first[f.to]];
+    const Pose error = truth.inverse() * f.T_from_to;
+    EXPECT_LT(error.translation().norm(), 0.02) << f.from << " -> " << f.to;
+    EXPECT_LT(rotation_angle(error.linear()), 1.0 * M_PI / 180.0) << f.from << " -> " << f.to;
+  }
+  EXPECT_EQ(found[0].from, 0);
+  EXPECT_EQ(found[0].to, 2);
+  EXPECT_EQ(db.timings().size(), 4u);
+  EXPECT_GT(db.timings()[0].describe_ms, 0.0);
+}
+
+TEST(PlaceRecognition, AMissingModelIsNamed) {
+  PlaceRecognitionConfig c;
+  c.model = "/nonexistent/model.pt";
+  try {
+    PlaceDatabase db(c);
+    FAIL() << "loaded a missing model";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/model.pt"), std::string::npos) << e.what();
+  }
+  c = {};
+  c.candidates = 0;
+  EXPECT_THROW(c.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace fdslam::pipeline
