@@ -8,6 +8,9 @@
 #     BA time per keyframe, features / matches / inlier ratios.
 #  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid.
 #  4. Describing one RedKitchen sub-map (cloud extraction + descriptor network) for point budgets 1024-8192.
+#  5. Losing and finding the camera (issue 16): RedKitchen as a fast camera (--stride 10, 20, 30) and as a
+#     kidnapped one (--frames 0:400,650:1000), and the synthetic loop with a blackout of frames 200-299:
+#     tracked fraction, ATE over the written trajectory, relocalisations (and false ones), learned loops.
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -60,6 +63,30 @@ for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth" "$out/syn
   grep -E '"(keyframes|total_loop_constraints|median_ba_ms|median_keyframe_ms|median_keypoints|median_matches|median_inlier_ratio)"' \
     "$out/${name}_backend/stats.json" | sed 's/^ */  /; s/,$//'
 done
+
+value() {  # key stats.json: the first value of "key"
+  grep -m1 "\"$1\"" "$2" | sed 's/.*: *//; s/,$//'
+}
+recovery_line() {  # label stats.json
+  printf '  %-24s frames %-5s lost %-4s tracked %-6.3f ATE %-8.4f relocalisations %s (false %s) loops %s (false %s) fps %.1f\n' \
+    "$1" "$(value frames "$2")" "$(value lost_frames "$2")" "$(value tracked_fraction "$2")" \
+    "$(value ate_rmse "$2")" "$(grep -c '"target_keyframe"' "$2" || true)" "$(value false_relocalisations "$2")" \
+    "$(value accepted "$2")" "$(value false_loops "$2")" "$(value fps "$2")"
+}
+echo "== losing and finding the camera"
+if [[ ! -d $out/synth_blackout ]]; then
+  "$fdslam" synth "$out/synth_blackout" --frames 600 --blackout 200:300 >/dev/null
+fi
+"$fdslam" run "$out/synth_blackout" --out "$out/synth_blackout_run" --no-mesh >/dev/null 2>&1
+recovery_line "synth blackout 200:300" "$out/synth_blackout_run/stats.json"
+if [[ -d $data/7scenes_redkitchen ]]; then
+  for stride in 10 20 30; do
+    "$fdslam" run "$data/7scenes_redkitchen" --stride $stride --out "$out/redkitchen_stride$stride" --no-mesh >/dev/null 2>&1
+    recovery_line "RedKitchen --stride $stride" "$out/redkitchen_stride$stride/stats.json"
+  done
+  "$fdslam" run "$data/7scenes_redkitchen" --frames 0:400,650:1000 --out "$out/redkitchen_kidnap" --no-mesh >/dev/null 2>&1
+  recovery_line "RedKitchen kidnap" "$out/redkitchen_kidnap/stats.json"
+fi
 
 echo "== TSDF integrate + ray-cast vs Open3D VoxelBlockGrid (RedKitchen, 200 frames)"
 "$build/bench/bench_tsdf_vs_open3d" "$data/7scenes_redkitchen" 200

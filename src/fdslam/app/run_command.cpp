@@ -212,9 +212,11 @@ class RunCommand : public Command {
   /// Every loop candidate of the learned place recognition (stats.json `loops`).
   static nlohmann::json loops_json(const pipeline::System& system) {
     nlohmann::json candidates = nlohmann::json::array();
-    int accepted = 0;
+    int accepted = 0, learned = 0, learned_accepted = 0;
     for (const auto& c : system.loop_candidates()) {
       accepted += c.accepted ? 1 : 0;
+      learned += c.rank >= 0 ? 1 : 0;
+      learned_accepted += c.rank >= 0 && c.accepted ? 1 : 0;
       candidates.push_back({{"submap", c.submap},
                             {"target_submap", c.candidate},
                             {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
@@ -227,7 +229,7 @@ class RunCommand : public Command {
                             {"inlier_fraction", c.inlier_fraction},
                             {"accepted", c.accepted},
                             {"reason", c.reason}});
-      if (c.inliers > 0) candidates.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
+      if (c.inliers > 0 || c.rank < 0) candidates.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
     }
     nlohmann::json timing = nlohmann::json::array();
     std::vector<double> total;
@@ -239,6 +241,8 @@ class RunCommand : public Command {
       total.push_back(t.describe_ms + t.retrieval_ms + t.alignment_ms);
     }
     return {{"accepted", accepted},
+            {"learned_candidates", learned},
+            {"learned_accepted", learned_accepted},
             {"rejected", int(candidates.size()) - accepted},
             {"median_ms_per_submap", total.empty() ? 0.0 : eval::median(total)},
             {"candidates", candidates},
@@ -255,7 +259,8 @@ class RunCommand : public Command {
                      {"target_keyframe", system.submaps()[std::size_t(r.target)].keyframe.frame_index},
                      {"feature_inliers", r.feature_inliers},
                      {"inlier_fraction", r.inlier_fraction},
-                     {"T_target_submap", pose_json(r.T_target_submap)}});
+                     {"T_target_submap", pose_json(r.T_target_submap)},
+                     {"by", r.by_loop ? "loop" : "frame"}});
     }
     return out;
   }
@@ -367,7 +372,7 @@ class RunCommand : public Command {
     }
     add_drift(groundtruth, trajectory, stats);
     stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"]);
-    stats["loops"]["false"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
+    stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
     const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
       io::TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
@@ -420,8 +425,9 @@ class RunCommand : public Command {
     out << "frames " << stats["frames"] << ", sub-maps " << stats["submaps"] << ", lost "
         << stats["lost_frames"] << ", tracked fraction " << std::fixed << std::setprecision(3)
         << stats["tracked_fraction"].get<double>() << ", relocalisations " << stats["relocalisations"].size()
-        << ", learned loops " << stats["loops"]["accepted"].get<int>() << " of "
-        << stats["loops"]["accepted"].get<int>() + stats["loops"]["rejected"].get<int>() << " candidates"
+        << ", loops " << stats["loops"]["accepted"].get<int>() << " (learned: "
+        << stats["loops"]["learned_accepted"].get<int>() << " of " << stats["loops"]["learned_candidates"].get<int>()
+        << " candidates)"
         << ", median " << std::fixed << std::setprecision(1)
         << stats["fps"].get<double>() << " fps, peak RSS " << std::setprecision(0)
         << stats["peak_rss_mb"].get<double>() << " MB\n";

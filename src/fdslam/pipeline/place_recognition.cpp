@@ -119,6 +119,20 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
   return out;
 }
 
+void PlaceDatabase::log_dense_loops(int k, const std::vector<backend::RelativePoseConstraint>& constraints) {
+  std::lock_guard lock(mutex_);
+  for (const auto& c : constraints) {
+    LoopCandidate l;
+    l.submap = k;
+    l.candidate = c.from;
+    l.rank = -1;
+    l.tracked = l.accepted = true;
+    l.reason = "near the pose guess";
+    l.T_candidate_submap = c.T_from_to;
+    log_.push_back(l);
+  }
+}
+
 std::vector<LoopCandidate> PlaceDatabase::candidates() const {
   std::lock_guard lock(mutex_);
   return log_;

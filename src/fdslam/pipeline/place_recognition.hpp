@@ -41,7 +41,7 @@ struct PlaceRecognitionConfig {
 struct LoopCandidate {
   int submap = 0;           ///< the closed sub-map (the query)
   int candidate = 0;        ///< the older sub-map
-  int rank = 0;             ///< 0: nearest in global-descriptor space
+  int rank = 0;             ///< 0: nearest in global-descriptor space; -1: found near the pose guess
   float distance = 0.0f;    ///< between the global descriptors
   std::size_t matches = 0;  ///< mutual local-descriptor matches
   std::size_t inliers = 0;  ///< RANSAC inliers among them
@@ -74,6 +74,10 @@ class PlaceDatabase {
                                                           const odometry::Tracker& tracker,
                                                           const PinholeCamera& model_camera, double sigma_translation,
                                                           double sigma_rotation);
+
+  /// Logs the loops that the dense alignment near the pose guess found for sub-map k (rank -1), so that
+  /// the log lists every loop constraint.
+  void log_dense_loops(int k, const std::vector<backend::RelativePoseConstraint>& constraints);
 
   std::vector<LoopCandidate> candidates() const;
   std::vector<PlaceTiming> timings() const;

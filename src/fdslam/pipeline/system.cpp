@@ -326,6 +326,7 @@ System::loop_constraints_of(std::size_t index) const {
     std::vector<backend::RelativePoseConstraint> out;
     if (dense) out = align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
     if (places) {
+      places->log_dense_loops(k, out);
       std::vector<int> linked;
       for (const auto& c : out) linked.push_back(c.from);
       for (const auto& c : places->add_submap(k, volumes, pyramid, linked, tracker, model_camera,
@@ -366,6 +367,33 @@ void System::finish() {
   if (config_.backend.final_global_ba) backend_->request_global_ba();
   backend_->finish();
   apply_backend_poses();
+  anchor_by_loops();
+}
+
+void System::anchor_by_loops() {
+  const std::vector<LoopCandidate> loops = loop_candidates();
+  const auto segment = [&](std::size_t i) {  // [first, end) of the sub-maps sharing i's anchoring
+    std::size_t first = i, end = i + 1;
+    while (first > 0 && !submaps_[first].started_lost) --first;
+    while (end < submaps_.size() && !submaps_[end].started_lost) ++end;
+    return std::pair{first, end};
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const LoopCandidate& l : loops) {
+      if (!l.accepted) continue;
+      const std::size_t a = std::size_t(l.submap), b = std::size_t(l.candidate);
+      if (submaps_[a].anchored == submaps_[b].anchored) continue;
+      const std::size_t loose = submaps_[a].anchored ? b : a, fixed = loose == a ? b : a;
+      const auto [first, end] = segment(loose);
+      for (std::size_t i = first; i < end; ++i) submaps_[i].anchored = true;
+      relocalisations_.push_back({submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers,
+                                  l.inlier_fraction,
+                                  submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap,
+                                  true});
+      changed = true;
+    }
+  }
 }
 
 std::vector<backend::KeyframeReport> System::backend_reports() const {

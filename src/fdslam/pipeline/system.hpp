@@ -91,6 +91,9 @@ struct RelocalisationEvent {
   std::size_t feature_inliers = 0;
   double inlier_fraction = 0.0;
   Pose T_target_submap = Pose::Identity();
+  /// false: a frame relocalised while tracking; true: at the end of the run, a loop the back-end accepted
+  /// between the sub-map and an anchored one (its pose is then the bundle adjustment's).
+  bool by_loop = false;
 };
 
 /// Not thread-safe: one thread calls process() and finish(); the accessors read the state they leave. The
@@ -154,6 +157,9 @@ class System {
   /// Every few frames while the active sub-map is unanchored: relocalises the frame and anchors it.
   void try_relocalise(const RgbdFrame& frame);
   void anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index);
+  /// After the final bundle adjustment: an unanchored segment that an accepted loop ties to an anchored
+  /// sub-map takes the back-end's poses as known.
+  void anchor_by_loops();
   const place::Keypoints3d& keyframe_orb(std::size_t submap);
   /// The back-end job's loop_constraints for closed sub-map `index` (see LoopAlignmentConfig).
   std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)> loop_constraints_of(
