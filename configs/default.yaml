@@ -72,7 +72,7 @@ pipeline:
   recovery:
     enabled: true
     check_translation: 0.04
-    check_rotation_deg: 3
+    check_rotation_deg: 5
     agree_translation: 0.03
     agree_rotation_deg: 2
     unconfirmed_min_fraction: 0.3

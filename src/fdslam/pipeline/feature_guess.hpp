@@ -18,7 +18,7 @@ struct FeatureGuessConfig {
   /// converge to a wrong minimum and still pass its checks), or when the tracker corrected the prediction
   /// by at least as much. At 30 fps a hand-held camera rarely moves this much per frame.
   double check_translation = 0.04;   ///< m
-  double check_rotation_deg = 3.0;   ///< degrees
+  double check_rotation_deg = 5.0;   ///< degrees
   /// A feature pose within this of the dense pose confirms it; otherwise tracking is redone from the
   /// feature pose and the result with the larger inlier fraction is kept.
   double agree_translation = 0.03;   ///< m
