@@ -38,8 +38,8 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   { std::ofstream(tmp / "c.yaml") << "pipeline:\n  tsdf:\n    voxel_size: 0.02\n    truncation: 0.08\n"; }
   std::string text, err;
   ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--out", out}, &text, &err), 0) << err;
-  for (const char* file :
-       {"trajectory.txt", "lost_frames.txt", "mesh.ply", "submaps.txt", "timing.csv", "stats.json", "config.yaml"})
+  for (const char* file : {"trajectory.txt", "lost_frames.txt", "mesh.ply", "submaps.txt", "timing.csv",
+                           "stats.json", "config.yaml"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   // The resolved config: the file's voxel size, and the photometric term kept (synth colour is registered).
   const AppConfig resolved = load_config(out + "/config.yaml");
@@ -85,7 +85,7 @@ TEST(RunCommand, SelectsFramesAndListsTheLostOnes) {
             0)
       << err;
   const auto stats = read_json(out + "/stats.json");
-  EXPECT_EQ(stats["frames"], 16);  // 0, 2, .., 8 and 18, 20, .., 38
+  EXPECT_EQ(stats["frames"], 16);      // 0, 2, .., 8 and 18, 20, .., 38
   EXPECT_EQ(stats["lost_frames"], 2);  // 20 and 22
   EXPECT_DOUBLE_EQ(stats["tracked_fraction"].get<double>(), 14.0 / 16.0);
   EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 14u);

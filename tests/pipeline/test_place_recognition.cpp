@@ -46,6 +46,7 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
   std::vector<std::unique_ptr<map::TsdfVolume>> owned;
   std::vector<const map::TsdfVolume*> volumes;
   PlaceDatabase db(PlaceRecognitionConfig{});
+  LoopLog loop_log;
   std::vector<backend::RelativePoseConstraint> found;
   for (int k = 0; k < 4; ++k) {
     owned.push_back(loop.submap(first[k]));
@@ -53,14 +54,15 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
     const RgbdFrame kf = loop.frame(first[k]);
     const auto pyramid = odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
                                                  cv::Size(camera.width, camera.height));
-    for (const auto& c : db.add_submap(k, volumes, pyramid, {}, tracker, camera, 0.005, 0.002)) found.push_back(c);
+    for (const auto& c : db.add_submap(k, volumes, pyramid, {}, tracker, camera, 0.005, 0.002, loop_log))
+      found.push_back(c);
   }
-  const std::vector<LoopCandidate> log = db.candidates();
+  const std::vector<LoopCandidate> log = loop_log.entries();
   ASSERT_EQ(log.size(), 3u) << "sub-map 2's only candidate is 0 (1 is its predecessor); 3 has 0 and 1";
   EXPECT_EQ(log[0].candidate, 0);
   for (const LoopCandidate& c : log) {
-    std::cout << c.submap << " -> " << c.candidate << ": rank " << c.rank << ", distance " << c.distance << ", "
-              << c.inliers << " inliers of " << c.matches << " matches, overlap " << c.inlier_fraction
+    std::cout << c.submap << " -> " << c.candidate << ": rank " << c.rank << ", distance " << c.distance
+              << ", " << c.inliers << " inliers of " << c.matches << " matches, overlap " << c.inlier_fraction
               << (c.accepted ? ", accepted" : ", rejected: " + c.reason) << "\n";
     if (c.submap == 3 && c.candidate == 0) {
       EXPECT_FALSE(c.accepted) << "another place";

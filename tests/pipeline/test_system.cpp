@@ -119,7 +119,8 @@ TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
     if (!relocalise) {
       EXPECT_TRUE(system.relocalisations().empty());
       EXPECT_LT(system.tracked_fraction(), 0.6) << "the second part is never put back";
-      EXPECT_EQ(system.trajectory().size(), std::size_t(system.tracked_fraction() * double(frames.size()) + 0.5));
+      EXPECT_EQ(system.trajectory().size(),
+                std::size_t(system.tracked_fraction() * double(frames.size()) + 0.5));
       continue;
     }
     ASSERT_GE(system.relocalisations().size(), 1u);

@@ -110,10 +110,11 @@ TEST_F(Training, BothStagesLowerTheirLoss) {
   c.local.epochs = 20;
   c.global.epochs = 10;
   std::vector<TrainStep> steps;
-  const TrainResult r = train(*data_, c, {tmp / "ckpt", tmp / "curve.csv", ""}, false, [&](const TrainStep& s) {
-    steps.push_back(s);
-    return true;
-  });
+  const TrainResult r =
+      train(*data_, c, {tmp / "ckpt", tmp / "curve.csv", ""}, false, [&](const TrainStep& s) {
+        steps.push_back(s);
+        return true;
+      });
   ASSERT_TRUE(r.finished);
   const double local_first = mean_loss(steps, 1, true, 4), local_last = mean_loss(steps, 1, false, 4);
   EXPECT_LT(local_last, 0.9 * local_first) << local_first << " -> " << local_last;

@@ -42,12 +42,14 @@ std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
 
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
   std::ostringstream out;
-  out << "frame,timestamp,submap,lost,feature_checked,feature_guess,inliers,pyramid_ms,tracking_ms,integration_ms,raycast_ms,total_ms\n";
+  out << "frame,timestamp,submap,lost,feature_checked,feature_guess,inliers,pyramid_ms,tracking_ms,"
+         "integration_ms,raycast_ms,total_ms\n";
   out << std::fixed << std::setprecision(3);
   for (const auto& f : frames)
     out << f.index << "," << std::setprecision(6) << f.timestamp << std::setprecision(3) << "," << f.submap
-        << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0) << "," << f.inliers << "," << f.timing.pyramid << "," << f.timing.tracking
-        << "," << f.timing.integration << "," << f.timing.raycast << "," << f.timing.total << "\n";
+        << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
+        << "," << f.inliers << "," << f.timing.pyramid << "," << f.timing.tracking << ","
+        << f.timing.integration << "," << f.timing.raycast << "," << f.timing.total << "\n";
   return out.str();
 }
 
@@ -61,8 +63,8 @@ std::string submaps_text(const pipeline::System& system) {
     const Vec3 t = s.T_world_submap.translation();
     out << s.id << " " << s.first_frame << " " << s.last_frame << " " << std::fixed << std::setprecision(6)
         << s.keyframe.timestamp << std::defaultfloat << std::setprecision(9) << " "
-        << (s.started_lost ? 1 : 0) << " " << (s.anchored ? 1 : 0) << " " << t.x() << " " << t.y() << " " << t.z() << " " << q.x() << " "
-        << q.y() << " " << q.z() << " " << q.w() << "\n";
+        << (s.started_lost ? 1 : 0) << " " << (s.anchored ? 1 : 0) << " " << t.x() << " " << t.y() << " "
+        << t.z() << " " << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
   }
   return out.str();
 }
@@ -217,18 +219,19 @@ class RunCommand : public Command {
       accepted += c.accepted ? 1 : 0;
       learned += c.rank >= 0 ? 1 : 0;
       learned_accepted += c.rank >= 0 && c.accepted ? 1 : 0;
-      candidates.push_back({{"submap", c.submap},
-                            {"target_submap", c.candidate},
-                            {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
-                            {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
-                            {"rank", c.rank},
-                            {"distance", c.distance},
-                            {"matches", c.matches},
-                            {"ransac_inliers", c.inliers},
-                            {"tracked", c.tracked},
-                            {"inlier_fraction", c.inlier_fraction},
-                            {"accepted", c.accepted},
-                            {"reason", c.reason}});
+      candidates.push_back(
+          {{"submap", c.submap},
+           {"target_submap", c.candidate},
+           {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
+           {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
+           {"rank", c.rank},
+           {"distance", c.distance},
+           {"matches", c.matches},
+           {"ransac_inliers", c.inliers},
+           {"tracked", c.tracked},
+           {"inlier_fraction", c.inlier_fraction},
+           {"accepted", c.accepted},
+           {"reason", c.reason}});
       if (c.inliers > 0 || c.rank < 0) candidates.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
     }
     nlohmann::json timing = nlohmann::json::array();
@@ -396,7 +399,8 @@ class RunCommand : public Command {
       estimate.linear() = Quat(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
       estimate.translation() = Vec3(v[0], v[1], v[2]);
       const Pose error = (T_world_target->inverse() * *T_world_submap).inverse() * estimate;
-      const double metres = error.translation().norm(), degrees = rotation_angle(error.linear()) * 180.0 / M_PI;
+      const double metres = error.translation().norm(),
+                   degrees = rotation_angle(error.linear()) * 180.0 / M_PI;
       const bool wrong = metres > 0.1 || degrees > 5.0;
       r["error_m"] = metres;
       r["error_deg"] = degrees;
@@ -425,12 +429,11 @@ class RunCommand : public Command {
     out << "frames " << stats["frames"] << ", sub-maps " << stats["submaps"] << ", lost "
         << stats["lost_frames"] << ", tracked fraction " << std::fixed << std::setprecision(3)
         << stats["tracked_fraction"].get<double>() << ", relocalisations " << stats["relocalisations"].size()
-        << ", loops " << stats["loops"]["accepted"].get<int>() << " (learned: "
-        << stats["loops"]["learned_accepted"].get<int>() << " of " << stats["loops"]["learned_candidates"].get<int>()
-        << " candidates)"
-        << ", median " << std::fixed << std::setprecision(1)
-        << stats["fps"].get<double>() << " fps, peak RSS " << std::setprecision(0)
-        << stats["peak_rss_mb"].get<double>() << " MB\n";
+        << ", loops " << stats["loops"]["accepted"].get<int>()
+        << " (learned: " << stats["loops"]["learned_accepted"].get<int>() << " of "
+        << stats["loops"]["learned_candidates"].get<int>() << " candidates)"
+        << ", median " << std::fixed << std::setprecision(1) << stats["fps"].get<double>()
+        << " fps, peak RSS " << std::setprecision(0) << stats["peak_rss_mb"].get<double>() << " MB\n";
     if (stats.contains("ate_rmse"))
       out << std::setprecision(4) << "ATE rmse " << stats["ate_rmse"].get<double>() << " m over the "
           << std::setprecision(1) << 100.0 * stats["tracked_fraction"].get<double>()

@@ -55,7 +55,8 @@ class SynthCommand : public Command {
         c.synth.blackout_begin = std::stoul(blackout_.substr(0, colon), &end);
         if (end != colon || blackout_[0] == '-') throw std::invalid_argument("begin");
         c.synth.blackout_end = std::stoul(blackout_.substr(colon + 1), &end);
-        if (end != blackout_.size() - colon - 1 || blackout_[colon + 1] == '-') throw std::invalid_argument("end");
+        if (end != blackout_.size() - colon - 1 || blackout_[colon + 1] == '-')
+          throw std::invalid_argument("end");
       } catch (const std::exception&) {
         throw InputError("--blackout '" + blackout_ + "': expected BEGIN:END (frame indices)");
       }
@@ -102,8 +103,9 @@ class SynthCommand : public Command {
   std::size_t frames_ = 0, first_ = 0;
   std::uint64_t seed_ = 1;
   int width_ = 0, height_ = 0;
-  CLI::Option *frames_opt_ = nullptr, *blackout_opt_ = nullptr, *first_opt_ = nullptr, *noise_opt_ = nullptr, *seed_opt_ = nullptr,
-              *width_opt_ = nullptr, *height_opt_ = nullptr, *scene_opt_ = nullptr, *texturing_opt_ = nullptr;
+  CLI::Option *frames_opt_ = nullptr, *blackout_opt_ = nullptr, *first_opt_ = nullptr, *noise_opt_ = nullptr,
+              *seed_opt_ = nullptr, *width_opt_ = nullptr, *height_opt_ = nullptr, *scene_opt_ = nullptr,
+              *texturing_opt_ = nullptr;
 };
 
 }  // namespace

@@ -32,8 +32,7 @@ Range parse_range(std::string_view text, std::size_t size) {
   if (r.begin >= size)
     throw InputError(what + ": starts at or past the data set's last frame (it has " + std::to_string(size) +
                      " frames)");
-  if (r.end > size)
-    throw InputError(what + ": ends past the data set's " + std::to_string(size) + " frames");
+  if (r.end > size) throw InputError(what + ": ends past the data set's " + std::to_string(size) + " frames");
   if (r.end <= r.begin) throw InputError(what + ": is empty (END must be greater than BEGIN)");
   return r;
 }

@@ -20,7 +20,8 @@ void FeatureGuessConfig::validate() const {
 }
 
 bool within(const Pose& T_a_b, double translation, double rotation_deg) {
-  return T_a_b.translation().norm() < translation && rotation_angle(T_a_b.linear()) < rotation_deg * M_PI / 180.0;
+  return T_a_b.translation().norm() < translation &&
+         rotation_angle(T_a_b.linear()) < rotation_deg * M_PI / 180.0;
 }
 
 std::optional<Pose> feature_guess(const place::Keypoints3d& reference, const place::Keypoints3d& current,

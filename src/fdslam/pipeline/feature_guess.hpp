@@ -12,17 +12,17 @@
 namespace fdslam::pipeline {
 
 struct FeatureGuessConfig {
-  bool enabled = true;             ///< check and retry frames from the feature pose (below)
+  bool enabled = true;  ///< check and retry frames from the feature pose (below)
   /// A frame is checked against the feature pose when tracking fails, when the predicted motion from the
   /// previous frame (constant velocity) is at least this large (a fast camera: the dense tracker may
   /// converge to a wrong minimum and still pass its checks), or when the tracker corrected the prediction
   /// by at least as much. At 30 fps a hand-held camera rarely moves this much per frame.
-  double check_translation = 0.04;   ///< m
-  double check_rotation_deg = 5.0;   ///< degrees
+  double check_translation = 0.04;  ///< m
+  double check_rotation_deg = 5.0;  ///< degrees
   /// A feature pose within this of the dense pose confirms it; otherwise tracking is redone from the
   /// feature pose and the result with the larger inlier fraction is kept.
-  double agree_translation = 0.03;   ///< m
-  double agree_rotation_deg = 2.0;   ///< degrees
+  double agree_translation = 0.03;  ///< m
+  double agree_rotation_deg = 2.0;  ///< degrees
   /// A checked frame whose feature pose cannot be found (too few ORB inliers) keeps its dense pose only
   /// when at least this fraction of its valid pixels matched the model; otherwise it is lost
   /// (LostReason::Unconfirmed). A kidnapped camera can lock onto a wrong wall with 0.1-0.2 of its pixels.

@@ -44,12 +44,13 @@ PlaceDatabase::PlaceDatabase(const PlaceRecognitionConfig& config)
 std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
     int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
     const std::vector<int>& linked, const odometry::Tracker& tracker, const PinholeCamera& model_camera,
-    double sigma_translation, double sigma_rotation) {
+    double sigma_translation, double sigma_rotation, LoopLog& loop_log) {
   PlaceTiming timing{k, 0.0, 0.0, 0.0};
   Stopwatch clock;
   const place::CloudExtraction e = place::extract_cloud(*volumes[std::size_t(k)], config_.cloud);
   if (described_.size() <= std::size_t(k)) described_.resize(std::size_t(k) + 1);
-  const bool usable = e.status == place::CloudStatus::Ok && e.cloud.size() >= std::size_t(model_.config().k_local);
+  const bool usable =
+      e.status == place::CloudStatus::Ok && e.cloud.size() >= std::size_t(model_.config().k_local);
   if (usable) described_[std::size_t(k)] = model_.describe(e.cloud);
   timing.describe_ms = clock.elapsed_ms();
 
@@ -113,13 +114,18 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
     timing.alignment_ms = clock.elapsed_ms();
     index_.add(k, query.global);
   }
+  loop_log.add(log);
   std::lock_guard lock(mutex_);
-  log_.insert(log_.end(), log.begin(), log.end());
   timings_.push_back(timing);
   return out;
 }
 
-void PlaceDatabase::log_dense_loops(int k, const std::vector<backend::RelativePoseConstraint>& constraints) {
+void LoopLog::add(const std::vector<LoopCandidate>& candidates) {
+  std::lock_guard lock(mutex_);
+  entries_.insert(entries_.end(), candidates.begin(), candidates.end());
+}
+
+void LoopLog::add_dense(int k, const std::vector<backend::RelativePoseConstraint>& constraints) {
   std::lock_guard lock(mutex_);
   for (const auto& c : constraints) {
     LoopCandidate l;
@@ -129,13 +135,13 @@ void PlaceDatabase::log_dense_loops(int k, const std::vector<backend::RelativePo
     l.tracked = l.accepted = true;
     l.reason = "near the pose guess";
     l.T_candidate_submap = c.T_from_to;
-    log_.push_back(l);
+    entries_.push_back(l);
   }
 }
 
-std::vector<LoopCandidate> PlaceDatabase::candidates() const {
+std::vector<LoopCandidate> LoopLog::entries() const {
   std::lock_guard lock(mutex_);
-  return log_;
+  return entries_;
 }
 
 std::vector<PlaceTiming> PlaceDatabase::timings() const {

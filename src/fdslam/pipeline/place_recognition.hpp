@@ -25,12 +25,12 @@ namespace fdslam::pipeline {
 
 struct PlaceRecognitionConfig {
   bool enabled = true;
-  std::string model;                 ///< descriptor model file; empty: the shipped one
-  place::CloudConfig cloud;          ///< the sub-map cloud (budget N)
-  int candidates = 3;                ///< k nearest older sub-maps in global-descriptor space
-  int skip_recent = 1;               ///< sub-maps k-1 .. k-skip_recent are no candidates (odometry links them)
-  std::size_t min_inliers = 12;      ///< RANSAC inliers among the mutual local-descriptor matches
-  double inlier_threshold = 0.05;    ///< m, RANSAC
+  std::string model;               ///< descriptor model file; empty: the shipped one
+  place::CloudConfig cloud;        ///< the sub-map cloud (budget N)
+  int candidates = 3;              ///< k nearest older sub-maps in global-descriptor space
+  int skip_recent = 1;             ///< sub-maps k-1 .. k-skip_recent are no candidates (odometry links them)
+  std::size_t min_inliers = 12;    ///< RANSAC inliers among the mutual local-descriptor matches
+  double inlier_threshold = 0.05;  ///< m, RANSAC
   double min_inlier_fraction = 0.3;  ///< dense verification: keyframe pixels matching the candidate
 
   /// Throws InputError naming the field for values that cannot work.
@@ -58,8 +58,22 @@ struct PlaceTiming {
   double describe_ms = 0.0, retrieval_ms = 0.0, alignment_ms = 0.0;
 };
 
-/// The sub-maps' descriptors and the loop log. add_submap() runs on the back-end's worker only (one call
-/// at a time); the log accessors may be called from any thread.
+/// Every loop candidate of a run, learned or dense (rank -1: found near the pose guess by
+/// align_to_older_submaps). Thread-safe.
+class LoopLog {
+ public:
+  void add(const std::vector<LoopCandidate>& candidates);
+  /// Logs the constraints that the dense alignment near the pose guess found for sub-map k.
+  void add_dense(int k, const std::vector<backend::RelativePoseConstraint>& constraints);
+  std::vector<LoopCandidate> entries() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<LoopCandidate> entries_;
+};
+
+/// The sub-maps' descriptors. add_submap() runs on the back-end's worker only (one call at a time);
+/// timings() may be called from any thread.
 class PlaceDatabase {
  public:
   /// Loads the model (InputError naming the file when it cannot be read).
@@ -67,19 +81,13 @@ class PlaceDatabase {
 
   /// Describes closed sub-map k (volumes[k], in its keyframe frame), finds and verifies its loop candidates
   /// among the sub-maps described before, then stores it. Candidates in `linked` (already constrained to
-  /// k) are logged but not aligned again. Returns the accepted constraints {candidate, k, T_candidate_k}.
-  std::vector<backend::RelativePoseConstraint> add_submap(int k, const std::vector<const map::TsdfVolume*>& volumes,
-                                                          const odometry::FramePyramid& keyframe,
-                                                          const std::vector<int>& linked,
-                                                          const odometry::Tracker& tracker,
-                                                          const PinholeCamera& model_camera, double sigma_translation,
-                                                          double sigma_rotation);
+  /// k) are logged but not aligned again. Every candidate goes to `log`. Returns the accepted constraints
+  /// {candidate, k, T_candidate_k}.
+  std::vector<backend::RelativePoseConstraint> add_submap(
+      int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
+      const std::vector<int>& linked, const odometry::Tracker& tracker, const PinholeCamera& model_camera,
+      double sigma_translation, double sigma_rotation, LoopLog& log);
 
-  /// Logs the loops that the dense alignment near the pose guess found for sub-map k (rank -1), so that
-  /// the log lists every loop constraint.
-  void log_dense_loops(int k, const std::vector<backend::RelativePoseConstraint>& constraints);
-
-  std::vector<LoopCandidate> candidates() const;
   std::vector<PlaceTiming> timings() const;
 
  private:
@@ -87,8 +95,7 @@ class PlaceDatabase {
   place::DescriptorModel model_;
   place::GlobalIndex index_;
   std::vector<place::CloudDescriptors> described_;  ///< by sub-map id (empty for one too small)
-  mutable std::mutex mutex_;                        // guards the two logs
-  std::vector<LoopCandidate> log_;
+  mutable std::mutex mutex_;                        // guards timings_
   std::vector<PlaceTiming> timings_;
 };
 

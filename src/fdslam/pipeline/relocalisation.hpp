@@ -21,8 +21,8 @@ struct RelocalisationConfig {
   bool enabled = true;
   /// An unanchored sub-map tries each of its first every_frames tracked frames, then every every_frames-th.
   int every_frames = 5;
-  std::size_t min_inliers = 25;   ///< ORB + RANSAC inliers for a candidate keyframe
-  int verify_candidates = 2;      ///< the candidates with most inliers that are verified densely
+  std::size_t min_inliers = 25;      ///< ORB + RANSAC inliers for a candidate keyframe
+  int verify_candidates = 2;         ///< the candidates with most inliers that are verified densely
   double min_inlier_fraction = 0.3;  ///< of the frame's valid pixels matching the sub-map's ray-cast
 
   /// Throws InputError naming the field for values that cannot work.

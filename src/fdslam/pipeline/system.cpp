@@ -37,6 +37,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
   model_camera_ = camera_.scaled(1.0 / config_.model_downscale);
   if (config_.use_backend && config_.place_recognition.enabled)
     places_ = std::make_shared<PlaceDatabase>(config_.place_recognition);
+  if (config_.use_backend) loop_log_ = std::make_shared<LoopLog>();
   if (config_.use_backend) backend_ = std::make_unique<backend::SparseBackend>(camera_, config_.backend);
 }
 
@@ -195,8 +196,10 @@ void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bo
     segment_start_ = submaps_.size();
     frames_unanchored_ = 0;
     before_loss_orb_.reset();
-    if (have_previous_ && !frames_[previous_].lost && submaps_[std::size_t(frames_[previous_].submap)].anchored) {
-      before_loss_orb_ = place::OrbMethod(config_.backend.orb).describe({previous_colour_, previous_depth_, camera_});
+    if (have_previous_ && !frames_[previous_].lost &&
+        submaps_[std::size_t(frames_[previous_].submap)].anchored) {
+      before_loss_orb_ =
+          place::OrbMethod(config_.backend.orb).describe({previous_colour_, previous_depth_, camera_});
       before_loss_submap_ = std::size_t(frames_[previous_].submap);
       T_submap_before_loss_ = frames_[previous_].T_submap_camera;
     }
@@ -276,7 +279,8 @@ void System::try_relocalise(const RgbdFrame& frame) {
     targets.push_back({submaps_[before_loss_submap_].id, &*before_loss_orb_, T_submap_before_loss_,
                        submaps_[before_loss_submap_].volume.get()});
   if (targets.empty()) return;
-  const place::Keypoints3d orb = place::OrbMethod(config_.backend.orb).describe({frame.colour, frame.depth, camera_});
+  const place::Keypoints3d orb =
+      place::OrbMethod(config_.backend.orb).describe({frame.colour, frame.depth, camera_});
   const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
   const auto pyramid = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
                                                cv::Size(model_camera_.width, model_camera_.height));
@@ -301,9 +305,9 @@ void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera
   }
   relocalisations_.push_back(
       {frame_index, submaps_[active].id, r.submap, r.feature_inliers, r.inlier_fraction, T_target_active});
-  pending_reloc_ = backend::RelativePoseConstraint{r.submap, static_cast<int>(active), T_target_active,
-                                                   config_.loops.sigma_translation,
-                                                   config_.loops.sigma_rotation};
+  pending_reloc_ =
+      backend::RelativePoseConstraint{r.submap, static_cast<int>(active), T_target_active,
+                                      config_.loops.sigma_translation, config_.loops.sigma_rotation};
   if (active > 0) submit_keyframe(active - 1);  // the segment's closed sub-maps
 }
 
@@ -318,19 +322,19 @@ System::loop_constraints_of(std::size_t index) const {
   std::vector<const map::TsdfVolume*> volumes;
   for (std::size_t j = 0; j <= index; ++j) volumes.push_back(submaps_[j].volume.get());
   const Keyframe& kf = submaps_[index].keyframe;
-  return [volumes, k = static_cast<int>(index), lost, dense, places = places_, depth = kf.depth,
-          colour = kf.colour, camera = camera_, model_camera = model_camera_, tracker = tracker_,
-          config = config_.loops](const std::vector<Pose>& poses) {
+  return [volumes, k = static_cast<int>(index), lost, dense, places = places_, log = loop_log_,
+          depth = kf.depth, colour = kf.colour, camera = camera_, model_camera = model_camera_,
+          tracker = tracker_, config = config_.loops](const std::vector<Pose>& poses) {
     const auto pyramid = odometry::build_pyramid(depth, colour, camera, tracker.config().levels,
                                                  cv::Size(model_camera.width, model_camera.height));
     std::vector<backend::RelativePoseConstraint> out;
     if (dense) out = align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
+    log->add_dense(k, out);
     if (places) {
-      places->log_dense_loops(k, out);
       std::vector<int> linked;
       for (const auto& c : out) linked.push_back(c.from);
       for (const auto& c : places->add_submap(k, volumes, pyramid, linked, tracker, model_camera,
-                                              config.sigma_translation, config.sigma_rotation))
+                                              config.sigma_translation, config.sigma_rotation, *log))
         out.push_back(c);
     }
     return out;
@@ -338,7 +342,7 @@ System::loop_constraints_of(std::size_t index) const {
 }
 
 std::vector<LoopCandidate> System::loop_candidates() const {
-  return places_ ? places_->candidates() : std::vector<LoopCandidate>{};
+  return loop_log_ ? loop_log_->entries() : std::vector<LoopCandidate>{};
 }
 
 std::vector<PlaceTiming> System::place_timings() const {
@@ -387,10 +391,9 @@ void System::anchor_by_loops() {
       const std::size_t loose = submaps_[a].anchored ? b : a, fixed = loose == a ? b : a;
       const auto [first, end] = segment(loose);
       for (std::size_t i = first; i < end; ++i) submaps_[i].anchored = true;
-      relocalisations_.push_back({submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers,
-                                  l.inlier_fraction,
-                                  submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap,
-                                  true});
+      relocalisations_.push_back(
+          {submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers, l.inlier_fraction,
+           submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap, true});
       changed = true;
     }
   }

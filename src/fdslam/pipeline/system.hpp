@@ -79,7 +79,7 @@ struct FrameRecord {
   odometry::LostReason lost_reason = odometry::LostReason::None;
   std::size_t inliers = 0;
   bool feature_checked = false;  ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
-  bool feature_guess = false;  ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
+  bool feature_guess = false;    ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
   FrameTiming timing;
 };
 
@@ -111,7 +111,8 @@ class System {
   /// The back-end's per-keyframe reports and errors (empty without a back-end).
   std::vector<backend::KeyframeReport> backend_reports() const;
   std::vector<std::string> backend_errors() const;
-  /// Every loop candidate of the learned place recognition, and its per-sub-map times (empty without).
+  /// Every loop candidate (dense near the pose guess, and learned), and the learned path's per-sub-map
+  /// times (empty without the back-end / place recognition).
   std::vector<LoopCandidate> loop_candidates() const;
   std::vector<PlaceTiming> place_timings() const;
 
@@ -205,7 +206,8 @@ class System {
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;
   std::uint64_t backend_version_ = 0;
-  std::shared_ptr<PlaceDatabase> places_;  ///< used by the back-end's worker only (and the logs)
+  std::shared_ptr<PlaceDatabase> places_;            ///< used by the back-end's worker only (and its timings)
+  std::shared_ptr<LoopLog> loop_log_;                ///< with the back-end: every loop candidate
   std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
 };
 
