@@ -89,6 +89,7 @@ TEST(PlaceRecognition, AMissingModelIsNamed) {
     FAIL() << "loaded a missing model";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/model.pt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("place_recognition.enabled: false"), std::string::npos) << e.what();
   }
   c = {};
   c.candidates = 0;

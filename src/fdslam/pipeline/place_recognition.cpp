@@ -34,10 +34,23 @@ place::Keypoints3d keypoints_of(const place::CloudDescriptors& d) {
 
 }  // namespace
 
+namespace {
+
+place::DescriptorModel load_model(const PlaceRecognitionConfig& config) {
+  try {
+    return place::DescriptorModel::load(config.model.empty() ? place::default_model_path() : config.model);
+  } catch (const InputError& e) {
+    throw InputError(
+        std::string(e.what()) +
+        " (the place-recognition model: set pipeline.place_recognition.model to another file, or "
+        "pipeline.place_recognition.enabled: false to run without learned loops)");
+  }
+}
+
+}  // namespace
+
 PlaceDatabase::PlaceDatabase(const PlaceRecognitionConfig& config)
-    : config_(config),
-      model_(place::DescriptorModel::load(config.model.empty() ? place::default_model_path() : config.model)),
-      index_(model_.config().global_dim) {
+    : config_(config), model_(load_model(config)), index_(model_.config().global_dim) {
   config_.validate();
 }
 
