@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/core/eigen.hpp>
-
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
@@ -22,17 +20,6 @@ void PlaceRecognitionConfig::validate() const {
   if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
     throw InputError("place_recognition.min_inlier_fraction must be in (0, 1]");
 }
-
-namespace {
-
-place::Keypoints3d keypoints_of(const place::CloudDescriptors& d) {
-  place::Keypoints3d k;
-  for (const Vec3f& p : d.keypoints) k.points.push_back(p.cast<double>());
-  cv::eigen2cv(d.local, k.descriptors);
-  return k;
-}
-
-}  // namespace
 
 namespace {
 
@@ -61,16 +48,19 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
   PlaceTiming timing{k, 0.0, 0.0, 0.0};
   Stopwatch clock;
   const place::CloudExtraction e = place::extract_cloud(*volumes[std::size_t(k)], config_.cloud);
-  if (described_.size() <= std::size_t(k)) described_.resize(std::size_t(k) + 1);
+  if (keypoints_.size() <= std::size_t(k)) keypoints_.resize(std::size_t(k) + 1);
   const bool usable =
       e.status == place::CloudStatus::Ok && e.cloud.size() >= std::size_t(model_.config().k_local);
-  if (usable) described_[std::size_t(k)] = model_.describe(e.cloud);
+  place::CloudDescriptors query;
+  if (usable) {
+    query = model_.describe(e.cloud);
+    keypoints_[std::size_t(k)] = place::keypoints_of(query);
+  }
   timing.describe_ms = clock.elapsed_ms();
 
   std::vector<backend::RelativePoseConstraint> out;
   std::vector<LoopCandidate> log;
   if (usable) {
-    const place::CloudDescriptors& query = described_[std::size_t(k)];
     clock.reset();
     // The nearest among the older sub-maps, skipping the recent ones (ids >= k - skip_recent).
     std::vector<place::IndexHit> hits = index_.nearest(query.global, index_.size());
@@ -80,7 +70,6 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
     if (hits.size() > std::size_t(config_.candidates)) hits.resize(std::size_t(config_.candidates));
     timing.retrieval_ms = clock.elapsed_ms();
     clock.reset();
-    const place::Keypoints3d query_kp = keypoints_of(query);
     place::MatchConfig match;
     place::RansacConfig ransac;
     ransac.inlier_threshold = config_.inlier_threshold;
@@ -98,8 +87,8 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
         log.push_back(c);
         continue;
       }
-      const place::Keypoints3d candidate_kp = keypoints_of(described_[std::size_t(j)]);
-      const place::Registration r = place::register_keypoints({{&candidate_kp, &query_kp}}, match, ransac);
+      const place::Registration r = place::register_keypoints(
+          {{&keypoints_[std::size_t(j)], &keypoints_[std::size_t(k)]}}, match, ransac);
       c.matches = r.correspondences;
       c.inliers = r.estimate.inliers.size();
       if (!r.estimate.found) {

@@ -19,6 +19,7 @@
 #include "fdslam/odometry/tracker.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/place/global_index.hpp"
+#include "fdslam/place/keypoints.hpp"
 #include "fdslam/place/point_cloud.hpp"
 
 namespace fdslam::pipeline {
@@ -94,8 +95,8 @@ class PlaceDatabase {
   PlaceRecognitionConfig config_;
   place::DescriptorModel model_;
   place::GlobalIndex index_;
-  std::vector<place::CloudDescriptors> described_;  ///< by sub-map id (empty for one too small)
-  mutable std::mutex mutex_;                        // guards timings_
+  std::vector<place::Keypoints3d> keypoints_;  ///< local descriptors by sub-map id (none for one too small)
+  mutable std::mutex mutex_;                   // guards timings_
   std::vector<PlaceTiming> timings_;
 };
 

@@ -16,7 +16,11 @@ Keypoints3d LearnedMethod::describe(const RgbdView& view) const {
   const CloudExtraction e = extract_cloud(volume, cloud_);
   Keypoints3d k;
   if (e.status != CloudStatus::Ok || e.cloud.size() < std::size_t(model_.config().k_local)) return k;
-  const CloudDescriptors d = model_.describe(e.cloud);
+  return keypoints_of(model_.describe(e.cloud));
+}
+
+Keypoints3d keypoints_of(const CloudDescriptors& d) {
+  Keypoints3d k;
   for (const Vec3f& p : d.keypoints) k.points.push_back(p.cast<double>());
   cv::eigen2cv(d.local, k.descriptors);
   return k;

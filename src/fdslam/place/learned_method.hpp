@@ -26,6 +26,9 @@ class LearnedMethod : public KeypointMethod {
   CloudConfig cloud_;
 };
 
+/// The descriptors' keypoints as 3-D keypoints with CV_32F descriptor rows (matched like any other kind).
+Keypoints3d keypoints_of(const CloudDescriptors& d);
+
 /// The model file fdslam uses when none is given: the one shipped in the source tree's models/ folder.
 std::string default_model_path();
 
