@@ -18,6 +18,10 @@ double rotation_angle(const Mat3& R) {
   return std::acos(c);
 }
 
+bool within(const Pose& T, double metres, double degrees) {
+  return T.translation().norm() <= metres && rotation_angle(T.linear()) <= degrees * (M_PI / 180.0);
+}
+
 Mat3 so3_exp(const Vec3& omega) {
   const double theta = omega.norm();
   if (theta < 1e-12) return Mat3::Identity();
@@ -40,6 +44,8 @@ Mat3 orthonormalize(const Mat3& R) {
   return out;
 }
 
-bool is_finite(const Pose& T) { return T.matrix().allFinite(); }
+bool is_finite(const Pose& T) {
+  return T.matrix().allFinite();
+}
 
 }  // namespace fdslam

@@ -8,6 +8,8 @@ namespace fdslam {
 Pose pose_from_tq(const Vec3& t, const Quat& q);
 /// Rotation angle of a rotation matrix in radians, robust near 0 and pi: acos(clamp((trace - 1) / 2)).
 double rotation_angle(const Mat3& R);
+/// True when T moves by at most `metres` and turns by at most `degrees`.
+bool within(const Pose& T, double metres, double degrees);
 /// so(3) exponential (Rodrigues) and logarithm.
 Mat3 so3_exp(const Vec3& omega);
 Vec3 so3_log(const Mat3& R);

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "fdslam/core/error.hpp"
-#include "fdslam/core/se3.hpp"
 
 namespace fdslam::pipeline {
 
@@ -17,11 +16,6 @@ void FeatureGuessConfig::validate() const {
   if (!(unconfirmed_min_fraction >= 0.0) || unconfirmed_min_fraction > 1.0)
     throw InputError("recovery.unconfirmed_min_fraction must be in [0, 1]");
   if (max_hamming < 1 || max_hamming > 256) throw InputError("recovery.max_hamming must be in [1, 256]");
-}
-
-bool within(const Pose& T_a_b, double translation, double rotation_deg) {
-  return T_a_b.translation().norm() < translation &&
-         rotation_angle(T_a_b.linear()) < rotation_deg * M_PI / 180.0;
 }
 
 std::optional<Pose> feature_guess(const place::Keypoints3d& reference, const place::Keypoints3d& current,

@@ -35,9 +35,6 @@ struct FeatureGuessConfig {
   void validate() const;
 };
 
-/// True when the motion T_a_b is below both limits.
-bool within(const Pose& T_a_b, double translation, double rotation_deg);
-
 /// T_reference_current from ORB keypoints (place::OrbMethod) of two views, or nullopt with fewer than
 /// config.min_inliers inliers. `inliers` (optional) receives the inlier count. Deterministic.
 std::optional<Pose> feature_guess(const place::Keypoints3d& reference, const place::Keypoints3d& current,

@@ -8,17 +8,6 @@
 
 namespace fdslam::pipeline {
 
-namespace {
-
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
-
-bool near(const Pose& T_j_k, const LoopAlignmentConfig& config) {
-  return T_j_k.translation().norm() <= config.max_distance &&
-         rotation_angle(T_j_k.linear()) <= config.max_angle_deg * kRadPerDeg;
-}
-
-}  // namespace
-
 void LoopAlignmentConfig::validate() const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(max_distance)) throw InputError("loops.max_distance must be positive");
@@ -41,7 +30,7 @@ std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
   const int end = started_lost ? k : k - 1;
   for (int j = 0; j < end; ++j) {
     const Pose T_j_guess = T_world_keyframe[j].inverse() * T_world_keyframe[k];
-    if (!near(T_j_guess, config)) continue;
+    if (!within(T_j_guess, config.max_distance, config.max_angle_deg)) continue;
     volumes[j]->raycast(model_camera, T_j_guess, model);
     const odometry::TrackingResult r = tracker.track(model, keyframe, Pose::Identity());
     if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;

@@ -80,11 +80,14 @@ void System::remember_previous(const RgbdFrame& frame) {
   previous_keypoints_ = std::move(current_keypoints_);  // this frame's, when the check computed them
 }
 
+place::Keypoints3d System::orb_of(const cv::Mat& colour, const cv::Mat& depth) const {
+  return place::OrbMethod(config_.backend.orb).describe({colour, depth, camera_});
+}
+
 std::optional<Pose> System::feature_pose(const RgbdFrame& frame) {
   if (!have_previous_ || frame.colour.empty() || previous_colour_.empty()) return std::nullopt;
-  const place::OrbMethod orb(config_.backend.orb);
-  if (!previous_keypoints_) previous_keypoints_ = orb.describe({previous_colour_, previous_depth_, camera_});
-  current_keypoints_ = orb.describe({frame.colour, frame.depth, camera_});
+  if (!previous_keypoints_) previous_keypoints_ = orb_of(previous_colour_, previous_depth_);
+  if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
   const std::optional<Pose> T_last_camera =
       feature_guess(*previous_keypoints_, *current_keypoints_, config_.recovery);
   if (!T_last_camera) return std::nullopt;
@@ -198,8 +201,9 @@ void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bo
     before_loss_orb_.reset();
     if (have_previous_ && !frames_[previous_].lost &&
         submaps_[std::size_t(frames_[previous_].submap)].anchored) {
+      // The failed check of the lost frame has described it already.
       before_loss_orb_ =
-          place::OrbMethod(config_.backend.orb).describe({previous_colour_, previous_depth_, camera_});
+          previous_keypoints_ ? *previous_keypoints_ : orb_of(previous_colour_, previous_depth_);
       before_loss_submap_ = std::size_t(frames_[previous_].submap);
       T_submap_before_loss_ = frames_[previous_].T_submap_camera;
     }
@@ -264,7 +268,7 @@ const place::Keypoints3d& System::keyframe_orb(std::size_t submap) {
   std::optional<place::Keypoints3d>& k = keyframe_orb_[submap];
   if (!k) {
     const Keyframe& kf = submaps_[submap].keyframe;
-    k = place::OrbMethod(config_.backend.orb).describe({kf.colour, kf.depth, camera_});
+    k = orb_of(kf.colour, kf.depth);
   }
   return *k;
 }
@@ -279,8 +283,9 @@ void System::try_relocalise(const RgbdFrame& frame) {
     targets.push_back({submaps_[before_loss_submap_].id, &*before_loss_orb_, T_submap_before_loss_,
                        submaps_[before_loss_submap_].volume.get()});
   if (targets.empty()) return;
-  const place::Keypoints3d orb =
-      place::OrbMethod(config_.backend.orb).describe({frame.colour, frame.depth, camera_});
+  // The frame's keypoints, kept for the next frame's check as a checked frame's are.
+  if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
+  const place::Keypoints3d& orb = *current_keypoints_;
   const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
   const auto pyramid = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
                                                cv::Size(model_camera_.width, model_camera_.height));
@@ -434,8 +439,7 @@ Pose System::predict_T_world_camera() const {
 
 bool System::needs_new_submap(const Pose& T_submap_camera) const {
   // The keyframe is the sub-map's origin, so the camera's motion from it is T_submap_camera itself.
-  return T_submap_camera.translation().norm() > config_.submaps.max_translation ||
-         rotation_angle(T_submap_camera.linear()) > config_.submaps.max_rotation_deg * M_PI / 180.0;
+  return !within(T_submap_camera, config_.submaps.max_translation, config_.submaps.max_rotation_deg);
 }
 
 std::size_t System::lost_frames() const {

@@ -149,6 +149,7 @@ class System {
   void check_with_features(const RgbdFrame& frame, const odometry::FramePyramid& pyramid,
                            odometry::TrackingResult& result, Pose& T_world_model, FrameRecord& record);
   void remember_previous(const RgbdFrame& frame);
+  place::Keypoints3d orb_of(const cv::Mat& colour, const cv::Mat& depth) const;
   /// Puts a tracked frame into the active sub-map, or starts a new one (keyframe threshold or loss).
   void place(const RgbdFrame& frame, const Pose& T_world_camera, FrameRecord& record);
   void start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bool lost);
