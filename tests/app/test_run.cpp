@@ -100,6 +100,26 @@ TEST(RunCommand, SelectsFramesAndListsTheLostOnes) {
   EXPECT_NE(err.find("--blackout '5': expected BEGIN:END"), std::string::npos) << err;
 }
 
+// A run that knows too few poses for an ATE still writes its outputs and says why the ATE is missing.
+TEST(RunCommand, ARunWithTooFewKnownPosesStillWritesItsOutputs) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "12", "--width", "320", "--height", "240", "--noise", "off",
+                 "--blackout", "2:12"}),
+            0);
+  std::string text, err;
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh"}, &text, &err), 0) << err;
+  const auto stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["lost_frames"], 10);
+  EXPECT_FALSE(stats.contains("ate_rmse"));
+  ASSERT_TRUE(stats.contains("ate_not_computed"));
+  EXPECT_NE(stats["ate_not_computed"].get<std::string>().find("only 2 timestamp pairs"), std::string::npos)
+      << stats["ate_not_computed"];
+  EXPECT_EQ(stats["false_loops"], 0);  // the ground-truth checks ran
+  EXPECT_NE(text.find("ATE not computed"), std::string::npos) << text;
+  EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 2u);
+}
+
 TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {
   fdslam::testing::TempDir tmp;
   const std::string seq = tmp / "seq", out = tmp / "out";

@@ -141,6 +141,39 @@ TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
   }
 }
 
+// A camera lost in its first frames and never relocalised: frames 0, 2, 4 of the synthetic loop, then a
+// jump to the far side (frames 300-398). The second part is the larger map and is kept: its first keyframe
+// becomes the world frame, the first part's frames have no known pose, and its sub-map stays out of the
+// global map.
+TEST(System, TheLargestMapIsKeptWhenTheFirstPartIsNeverFoundAgain) {
+  const SyntheticSequence seq(/*noise=*/false);
+  std::vector<std::size_t> frames = {0, 2, 4};
+  for (std::size_t i = 300; i < 400; i += 2) frames.push_back(i);
+  PipelineConfig c = small_config();
+  c.relocalisation.enabled = false;  // what is tested is the choice at the end, not whether it relocalises
+  System system(c, seq.camera());
+  for (const std::size_t i : frames) system.process(seq.frame(i));
+  system.finish();
+  EXPECT_TRUE(system.backend_errors().empty());
+  ASSERT_GE(system.lost_frames(), 1u) << "the jump loses the camera";
+  EXPECT_TRUE(system.largest_map_kept());
+  EXPECT_FALSE(system.submaps()[0].anchored);
+  const auto trajectory = system.trajectory();
+  EXPECT_GE(trajectory.size(), 45u);
+  EXPECT_NEAR(system.tracked_fraction(), double(trajectory.size()) / double(frames.size()), 1e-12);
+  for (const auto& p : trajectory) EXPECT_GE(p.timestamp, 1.0 + 300.0 / 30.0 - 1e-9);
+  EXPECT_TRUE(within(trajectory.front().T_world_camera, 1e-6, 1e-4)) << "the kept map's first keyframe is the world";
+  std::vector<io::StampedPose> gt;
+  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  EXPECT_LT(eval::evaluate_ate(gt, trajectory).translation.rmse, 0.02);
+
+  map::TsdfVolume anchored_only(c.tsdf);
+  for (const Submap& s : system.submaps())
+    if (s.anchored) map::fuse_into(anchored_only, *s.volume, s.T_world_submap);
+  EXPECT_EQ(system.fuse_global().num_blocks(), anchored_only.num_blocks());
+  EXPECT_GT(anchored_only.num_blocks(), 0u);
+}
+
 // End to end with the sparse back-end on the synthetic loop start (320x240, sub-maps every 0.5 m): every
 // closed sub-map becomes a keyframe, consecutive keyframes share features, bundle adjustment runs and its
 // poses reach the sub-maps, and the trajectory stays as accurate as without the back-end.

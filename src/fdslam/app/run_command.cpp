@@ -142,6 +142,7 @@ class RunCommand : public Command {
     const Stopwatch wait;
     system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
+    warn_of_unanchored(system);
 
     const auto trajectory = system.trajectory();
     io::write_tum_trajectory(out_dir_ + "/trajectory.txt", trajectory);
@@ -161,6 +162,22 @@ class RunCommand : public Command {
   }
 
  private:
+  static std::size_t unanchored_submaps(const pipeline::System& system) {
+    std::size_t n = 0;
+    for (const auto& s : system.submaps()) n += s.anchored ? 0 : 1;
+    return n;
+  }
+
+  static void warn_of_unanchored(const pipeline::System& system) {
+    if (const std::size_t n = unanchored_submaps(system))
+      spdlog::warn("{} sub-maps were never relocalised into the map: their frames are left out of "
+                   "trajectory.txt and the mesh (lost_frames.txt lists them)",
+                   n);
+    if (system.largest_map_kept())
+      spdlog::warn("the part of the run before a loss was smaller than a part after it that never "
+                   "relocalised into it: the larger part is the map (its first keyframe is the world frame)");
+  }
+
   void track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
                  pipeline::System& system) const {
     ProgressBar bar("tracking", frames.size());
@@ -191,6 +208,8 @@ class RunCommand : public Command {
             {"submaps", system.submaps().size()},
             {"lost_frames", system.lost_frames()},
             {"tracked_fraction", system.tracked_fraction()},
+            {"unanchored_submaps", unanchored_submaps(system)},
+            {"largest_map_kept", system.largest_map_kept()},
             {"relocalisations", relocalisations_json(system)},
             {"loops", loops_json(system)},
             {"fps", 1000.0 / std::max(1e-6, median_total)},
@@ -363,7 +382,16 @@ class RunCommand : public Command {
       if (const auto T = dataset.ground_truth(i)) groundtruth.push_back({dataset.timestamp(i), *T});
     if (groundtruth.size() < 3) return;
     io::write_tum_trajectory(out_dir_ + "/groundtruth.txt", groundtruth);
-    const auto ate = eval::evaluate_ate(groundtruth, trajectory, config.ate);
+    stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"]);
+    stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
+    eval::AteResult ate;
+    try {
+      ate = eval::evaluate_ate(groundtruth, trajectory, config.ate);
+    } catch (const InputError& e) {  // too few known poses: the run's outputs stand, without an ATE
+      spdlog::warn("ATE not computed: {}", e.what());
+      stats["ate_not_computed"] = e.what();
+      return;
+    }
     stats["ate"] = to_json(ate);
     stats["ate_rmse"] = ate.translation.rmse;
     try {
@@ -374,8 +402,6 @@ class RunCommand : public Command {
       spdlog::warn("RPE not computed: {}", e.what());  // sequences shorter than the RPE delta
     }
     add_drift(groundtruth, trajectory, stats);
-    stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"]);
-    stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
     const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
       io::TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
@@ -442,6 +468,8 @@ class RunCommand : public Command {
                   ? ", RPE rmse " + std::to_string(stats["rpe_trans_rmse"].get<double>()) + " m"
                   : std::string())
           << "\n";
+    if (stats.contains("ate_not_computed"))
+      out << "ATE not computed (" << stats["ate_not_computed"].get<std::string>() << ")\n";
     if (stats.contains("drift_per_metre"))
       out << std::setprecision(4) << "drift per metre (RPE over 1 m of path) "
           << stats["drift_per_metre"]["rmse"].get<double>() << " m/m, " << std::setprecision(3)

@@ -371,22 +371,55 @@ void System::apply_backend_poses() {
 
 void System::finish() {
   finished_ = true;
-  if (!backend_ || submaps_.empty()) return;
-  submit_keyframe(submaps_.size() - 1, /*force=*/true);
-  if (config_.backend.final_global_ba) backend_->request_global_ba();
-  backend_->finish();
-  apply_backend_poses();
-  anchor_by_loops();
+  if (submaps_.empty()) return;
+  if (backend_) {
+    submit_keyframe(submaps_.size() - 1, /*force=*/true);
+    if (config_.backend.final_global_ba) backend_->request_global_ba();
+    backend_->finish();
+    apply_backend_poses();
+    anchor_by_loops();
+  }
+  keep_the_largest_map();
+}
+
+std::pair<std::size_t, std::size_t> System::segment_of(std::size_t i) const {
+  std::size_t first = i, end = i + 1;
+  while (first > 0 && !submaps_[first].started_lost) --first;
+  while (end < submaps_.size() && !submaps_[end].started_lost) ++end;
+  return {first, end};
+}
+
+/// The map is the anchored sub-maps; a segment that never joined them but holds more frames with a pose
+/// replaces them (ORB-SLAM3 saves its biggest map for the same reason): a camera lost in its first frames
+/// and never relocalised keeps the rest of the run. The world frame moves to the new map's first keyframe.
+void System::keep_the_largest_map() {
+  std::vector<std::size_t> frames_in(submaps_.size(), 0);  // frames with a pose in their sub-map, per sub-map
+  for (const FrameRecord& f : frames_)
+    if (f.lost_reason != odometry::LostReason::NoDepth) ++frames_in[std::size_t(f.submap)];
+  std::size_t anchored = 0, best = 0, best_first = 0;
+  for (std::size_t i = 0; i < submaps_.size(); ++i)
+    if (submaps_[i].anchored) anchored += frames_in[i];
+  for (std::size_t first = 0; first < submaps_.size();) {
+    const std::size_t end = segment_of(first).second;
+    std::size_t n = 0;
+    for (std::size_t i = first; i < end; ++i) n += submaps_[i].anchored ? 0 : frames_in[i];
+    if (n > best) best = n, best_first = first;
+    first = end;
+  }
+  if (best <= anchored) return;
+  const std::size_t end = segment_of(best_first).second;
+  const Pose T_new_world = submaps_[best_first].T_world_submap.inverse();
+  for (std::size_t i = 0; i < submaps_.size(); ++i) {
+    submaps_[i].anchored = i >= best_first && i < end;
+    Pose T = T_new_world * submaps_[i].T_world_submap;
+    T.linear() = orthonormalize(T.linear());
+    submaps_[i].T_world_submap = T;
+  }
+  largest_map_kept_ = true;
 }
 
 void System::anchor_by_loops() {
   const std::vector<LoopCandidate> loops = loop_candidates();
-  const auto segment = [&](std::size_t i) {  // [first, end) of the sub-maps sharing i's anchoring
-    std::size_t first = i, end = i + 1;
-    while (first > 0 && !submaps_[first].started_lost) --first;
-    while (end < submaps_.size() && !submaps_[end].started_lost) ++end;
-    return std::pair{first, end};
-  };
   for (bool changed = true; changed;) {
     changed = false;
     for (const LoopCandidate& l : loops) {
@@ -394,7 +427,7 @@ void System::anchor_by_loops() {
       const std::size_t a = std::size_t(l.submap), b = std::size_t(l.candidate);
       if (submaps_[a].anchored == submaps_[b].anchored) continue;
       const std::size_t loose = submaps_[a].anchored ? b : a, fixed = loose == a ? b : a;
-      const auto [first, end] = segment(loose);
+      const auto [first, end] = segment_of(loose);
       for (std::size_t i = first; i < end; ++i) submaps_[i].anchored = true;
       relocalisations_.push_back(
           {submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers, l.inlier_fraction,
@@ -474,7 +507,8 @@ std::vector<io::StampedPose> System::trajectory() const {
 map::TsdfVolume System::fuse_global() const {
   assert(!released() && "System::fuse_global after release_into_global");
   map::TsdfVolume global(config_.tsdf);
-  for (const auto& s : submaps_) map::fuse_into(global, *s.volume, s.T_world_submap);
+  for (const auto& s : submaps_)
+    if (s.anchored) map::fuse_into(global, *s.volume, s.T_world_submap);
   return global;
 }
 
@@ -483,7 +517,7 @@ map::TsdfVolume System::release_into_global() {
   assert(!released() && "System::release_into_global called twice");
   map::TsdfVolume global(config_.tsdf);
   for (auto& s : submaps_) {
-    map::fuse_into(global, *s.volume, s.T_world_submap);
+    if (s.anchored) map::fuse_into(global, *s.volume, s.T_world_submap);
     s.volume.reset();
   }
   return global;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "fdslam/backend/sparse_backend.hpp"
@@ -106,7 +107,8 @@ class System {
 
   /// Processes the next frame (images of the camera's size; throws InputError otherwise).
   const FrameRecord& process(const RgbdFrame& frame);
-  /// End of the sequence: hands the last sub-map to the back-end, waits for it and applies its poses.
+  /// End of the sequence: hands the last sub-map to the back-end, waits for it and applies its poses,
+  /// anchors segments that accepted loops tie to the map, and keeps the largest map (largest_map_kept).
   void finish();
   /// The back-end's per-keyframe reports and errors (empty without a back-end).
   std::vector<backend::KeyframeReport> backend_reports() const;
@@ -128,7 +130,11 @@ class System {
   /// T_world_camera of the frames whose pose is known, at their sub-maps' current poses.
   std::vector<io::StampedPose> trajectory() const;
   const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
-  /// All sub-maps resampled into one TSDF in the world frame (global fusion).
+  /// finish() kept a segment that was never anchored, being larger than the map it lost (the world frame
+  /// is then that segment's first keyframe, and the first part's frames have no known pose).
+  bool largest_map_kept() const { return largest_map_kept_; }
+  /// The anchored sub-maps resampled into one TSDF in the world frame (global fusion); an unanchored one's
+  /// pose is a guess, so it stays out.
   map::TsdfVolume fuse_global() const;
   /// fuse_global at the end of a run, freeing each sub-map's volume once it is fused: memory peaks near the
   /// larger of the sub-maps and the fused map instead of their sum. Call after finish() (the back-end reads
@@ -162,6 +168,10 @@ class System {
   /// After the final bundle adjustment: an unanchored segment that an accepted loop ties to an anchored
   /// sub-map takes the back-end's poses as known.
   void anchor_by_loops();
+  /// [first, end) of the sub-maps that share sub-map i's anchoring: from the loss that started them to
+  /// the next loss.
+  std::pair<std::size_t, std::size_t> segment_of(std::size_t i) const;
+  void keep_the_largest_map();
   const place::Keypoints3d& keyframe_orb(std::size_t submap);
   /// The back-end job's loop_constraints for closed sub-map `index` (see LoopAlignmentConfig).
   std::function<std::vector<backend::RelativePoseConstraint>(const std::vector<Pose>&)> loop_constraints_of(
@@ -202,6 +212,7 @@ class System {
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
 
+  bool largest_map_kept_ = false;
   bool finished_ = false;  ///< finish() ran: no back-end job reads the volumes any more
   /// release_into_global() ran: the volumes are gone.
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
