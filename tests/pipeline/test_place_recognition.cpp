@@ -25,10 +25,10 @@ struct Loop {
   RgbdFrame frame(std::size_t i) const {
     return sim::render_frame(scene, config.camera(), poses[i], false, 1, {});
   }
-  /// Frames first..first+9 fused in the frame of `first` (the sub-map's keyframe).
-  std::unique_ptr<map::TsdfVolume> submap(std::size_t first) const {
+  /// Frames first..first+count-1 fused in the frame of `first` (the sub-map's keyframe).
+  std::unique_ptr<map::TsdfVolume> submap(std::size_t first, std::size_t count = 10) const {
     auto v = std::make_unique<map::TsdfVolume>(map::TsdfConfig{});
-    for (std::size_t i = first; i < first + 10; ++i) {
+    for (std::size_t i = first; i < first + count; ++i) {
       const RgbdFrame f = frame(i);
       v->integrate(f.depth, f.colour, config.camera(), poses[first].inverse() * poses[i]);
     }
@@ -54,7 +54,7 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
     const RgbdFrame kf = loop.frame(first[k]);
     const auto pyramid = odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
                                                  cv::Size(camera.width, camera.height));
-    for (const auto& c : db.add_submap(k, volumes, pyramid, {}, tracker, camera, 0.005, 0.002, loop_log))
+    for (const auto& c : db.add_submap(k, volumes, pyramid, {}, {}, tracker, camera, 0.005, 0.002, loop_log))
       found.push_back(c);
   }
   const std::vector<LoopCandidate> log = loop_log.entries();
@@ -79,6 +79,57 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
   EXPECT_EQ(found[0].to, 2);
   EXPECT_EQ(db.timings().size(), 4u);
   EXPECT_GT(db.timings()[0].describe_ms, 0.0);
+}
+
+// The end of the loop: sub-map 2 is frames 540-599, its keyframe (frame 540) still short of the start
+// and seeing little of sub-map 0 (frames 0-9), while sub-map 0's keyframe sees what sub-map 2 holds from
+// its last frames. Verified from sub-map 2's keyframe alone the loop is rejected (small overlap); the other
+// way accepts it, at the ground-truth pose.
+TEST(PlaceRecognition, ALoopIsVerifiedFromTheCandidatesKeyframeToo) {
+  const Loop loop;
+  const PinholeCamera camera = loop.config.camera();
+  const odometry::Tracker tracker;
+  const std::size_t first[] = {0, 300, 540}, count[] = {10, 10, 60};
+  std::vector<std::unique_ptr<map::TsdfVolume>> owned;
+  std::vector<const map::TsdfVolume*> volumes;
+  std::vector<odometry::FramePyramid> pyramids;
+  for (int k = 0; k < 3; ++k) {
+    owned.push_back(loop.submap(first[k], count[k]));
+    volumes.push_back(owned.back().get());
+    const RgbdFrame kf = loop.frame(first[k]);
+    pyramids.push_back(odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+                                               cv::Size(camera.width, camera.height)));
+  }
+  const auto pyramid_of = [&](int j) { return pyramids[std::size_t(j)]; };
+  for (const bool both_ways : {false, true}) {
+    PlaceDatabase db(PlaceRecognitionConfig{});
+    LoopLog loop_log;
+    std::vector<backend::RelativePoseConstraint> found;
+    for (int k = 0; k < 3; ++k)
+      for (const auto& c : db.add_submap(k, volumes, pyramids[std::size_t(k)],
+                                         both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{},
+                                         {}, tracker, camera, 0.005, 0.002, loop_log))
+        found.push_back(c);
+    const std::vector<LoopCandidate> log = loop_log.entries();
+    ASSERT_EQ(log.size(), 1u) << "sub-map 2's only candidate is 0";
+    const LoopCandidate& c = log[0];
+    std::cout << c.submap << " -> " << c.candidate << ": " << c.inliers << " inliers, overlap "
+              << c.inlier_fraction << ", the other way " << c.reverse_inlier_fraction
+              << (c.accepted ? ", accepted" : ", rejected: " + c.reason) << "\n";
+    ASSERT_TRUE(c.tracked) << c.reason << ", " << c.inliers << " RANSAC inliers";
+    EXPECT_LT(c.inlier_fraction, 0.3) << "the keyframe of sub-map 2 sees little of sub-map 0";
+    if (!both_ways) {
+      EXPECT_FALSE(c.accepted);
+      EXPECT_EQ(c.reason, "small overlap");
+      EXPECT_TRUE(found.empty());
+      continue;
+    }
+    EXPECT_GE(c.reverse_inlier_fraction, 0.3);
+    ASSERT_EQ(found.size(), 1u);
+    const Pose error = (loop.poses[0].inverse() * loop.poses[540]).inverse() * found[0].T_from_to;
+    EXPECT_LT(error.translation().norm(), 0.02);
+    EXPECT_LT(rotation_angle(error.linear()), 1.0 * M_PI / 180.0);
+  }
 }
 
 TEST(PlaceRecognition, AMissingModelIsNamed) {

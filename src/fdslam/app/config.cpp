@@ -304,6 +304,8 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("min_inliers", c.place_recognition.min_inliers);
     s.field("inlier_threshold", c.place_recognition.inlier_threshold);
     s.field("min_inlier_fraction", c.place_recognition.min_inlier_fraction);
+    s.field("reverse_agree_translation", c.place_recognition.reverse_agree_translation);
+    s.field("reverse_agree_rotation_deg", c.place_recognition.reverse_agree_rotation_deg);
   });
   io.section("relocalisation", [&](auto& s) {
     s.field("enabled", c.relocalisation.enabled);

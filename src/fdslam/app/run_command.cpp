@@ -249,6 +249,7 @@ class RunCommand : public Command {
            {"ransac_inliers", c.inliers},
            {"tracked", c.tracked},
            {"inlier_fraction", c.inlier_fraction},
+           {"reverse_inlier_fraction", c.reverse_inlier_fraction},
            {"accepted", c.accepted},
            {"reason", c.reason}});
       if (c.inliers > 0 || c.rank < 0) candidates.back()["T_target_submap"] = pose_json(c.T_candidate_submap);

@@ -19,6 +19,9 @@ void PlaceRecognitionConfig::validate() const {
     throw InputError("place_recognition.inlier_threshold must be positive");
   if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
     throw InputError("place_recognition.min_inlier_fraction must be in (0, 1]");
+  if (!(reverse_agree_translation > 0.0) || !(reverse_agree_rotation_deg > 0.0))
+    throw InputError("place_recognition.reverse_agree_translation and reverse_agree_rotation_deg must be "
+                     "positive");
 }
 
 namespace {
@@ -43,8 +46,9 @@ PlaceDatabase::PlaceDatabase(const PlaceRecognitionConfig& config)
 
 std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
     int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
-    const std::vector<int>& linked, const odometry::Tracker& tracker, const PinholeCamera& model_camera,
-    double sigma_translation, double sigma_rotation, LoopLog& loop_log) {
+    const std::function<odometry::FramePyramid(int)>& older_keyframe, const std::vector<int>& linked,
+    const odometry::Tracker& tracker, const PinholeCamera& model_camera, double sigma_translation,
+    double sigma_rotation, LoopLog& loop_log) {
   PlaceTiming timing{k, 0.0, 0.0, 0.0};
   Stopwatch clock;
   const place::CloudExtraction e = place::extract_cloud(*volumes[std::size_t(k)], config_.cloud);
@@ -105,12 +109,27 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
       c.T_candidate_submap = T_j_k;
       if (!t.ok()) {
         c.reason = "not tracked (" + odometry::to_string(t.reason) + ")";
-      } else if (t.inlier_fraction < config_.min_inlier_fraction) {
-        c.reason = "small overlap";
-      } else {
+      } else if (t.inlier_fraction >= config_.min_inlier_fraction) {
         c.accepted = true;
-        out.push_back({j, k, T_j_k, sigma_translation, sigma_rotation});
+      } else if (older_keyframe) {
+        // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
+        volumes[std::size_t(k)]->raycast(model_camera, T_j_k.inverse(), model);
+        const odometry::TrackingResult back = tracker.track(model, older_keyframe(j), Pose::Identity());
+        Pose T_k_j = T_j_k.inverse() * back.T_model_camera;
+        T_k_j.linear() = orthonormalize(T_k_j.linear());
+        if (back.ok() && within(T_j_k * T_k_j, config_.reverse_agree_translation,
+                                config_.reverse_agree_rotation_deg)) {
+          c.reverse_inlier_fraction = back.inlier_fraction;
+          if (back.inlier_fraction >= config_.min_inlier_fraction) {
+            c.accepted = true;
+            c.T_candidate_submap = T_j_k = T_k_j.inverse();  // the alignment that overlaps more
+          }
+        }
       }
+      if (c.accepted)
+        out.push_back({j, k, T_j_k, sigma_translation, sigma_rotation});
+      else if (c.tracked)
+        c.reason = "small overlap";
       log.push_back(c);
     }
     timing.alignment_ms = clock.elapsed_ms();

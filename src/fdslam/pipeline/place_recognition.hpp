@@ -7,6 +7,7 @@
 // pose, with the overlap test of the dense loop constraints). Every candidate is logged with why it was
 // accepted or not.
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -33,6 +34,12 @@ struct PlaceRecognitionConfig {
   std::size_t min_inliers = 12;    ///< RANSAC inliers among the mutual local-descriptor matches
   double inlier_threshold = 0.05;  ///< m, RANSAC
   double min_inlier_fraction = 0.3;  ///< dense verification: keyframe pixels matching the candidate
+  /// A candidate whose keyframe sees little of the closed sub-map from its side is verified the other way
+  /// too: the candidate's keyframe tracked against the closed sub-map's ray-cast. That result counts when
+  /// it agrees with the first within this (m, degrees). At the end of a loop the closed sub-map's keyframe
+  /// (its first frame) is still short of the start, whose keyframe sees what the sub-map holds.
+  double reverse_agree_translation = 0.03;
+  double reverse_agree_rotation_deg = 2.0;
 
   /// Throws InputError naming the field for values that cannot work.
   void validate() const;
@@ -48,6 +55,9 @@ struct LoopCandidate {
   std::size_t inliers = 0;  ///< RANSAC inliers among them
   bool tracked = false;     ///< dense verification converged and passed the tracker's checks
   double inlier_fraction = 0.0;
+  /// The candidate's keyframe against the closed sub-map (tried when inlier_fraction is too small; -1: not
+  /// tried, or it did not track or disagreed).
+  double reverse_inlier_fraction = -1.0;
   bool accepted = false;
   std::string reason;  ///< why not accepted ("few inliers", "not tracked", "small overlap", "linked")
   Pose T_candidate_submap = Pose::Identity();
@@ -81,13 +91,15 @@ class PlaceDatabase {
   explicit PlaceDatabase(const PlaceRecognitionConfig& config);
 
   /// Describes closed sub-map k (volumes[k], in its keyframe frame), finds and verifies its loop candidates
-  /// among the sub-maps described before, then stores it. Candidates in `linked` (already constrained to
-  /// k) are logged but not aligned again. Every candidate goes to `log`. Returns the accepted constraints
-  /// {candidate, k, T_candidate_k}.
+  /// among the sub-maps described before, then stores it. `keyframe` is k's keyframe pyramid and
+  /// `older_keyframe(j)` returns sub-map j's (empty: no reverse verification). Candidates in `linked`
+  /// (already constrained to k) are logged but not aligned again. Every candidate goes to `log`. Returns
+  /// the accepted constraints {candidate, k, T_candidate_k}.
   std::vector<backend::RelativePoseConstraint> add_submap(
       int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
-      const std::vector<int>& linked, const odometry::Tracker& tracker, const PinholeCamera& model_camera,
-      double sigma_translation, double sigma_rotation, LoopLog& log);
+      const std::function<odometry::FramePyramid(int)>& older_keyframe, const std::vector<int>& linked,
+      const odometry::Tracker& tracker, const PinholeCamera& model_camera, double sigma_translation,
+      double sigma_rotation, LoopLog& log);
 
   std::vector<PlaceTiming> timings() const;
 

@@ -145,9 +145,10 @@ void System::check_with_features(const RgbdFrame& frame, const odometry::FramePy
     }
     return;
   }
-  if (result.ok() && (result.inlier_fraction >= c.unconfirmed_min_fraction ||
-                      within(T_world_feature->inverse() * T_world_model * result.T_model_camera,
-                             c.agree_translation, c.agree_rotation_deg)))
+  // A dense result the features contradict is redone even when most pixels are on the model: along a
+  // wall the geometry leaves a direction free, and the tracker slides with a good overlap.
+  if (result.ok() && within(T_world_feature->inverse() * T_world_model * result.T_model_camera,
+                            c.agree_translation, c.agree_rotation_deg))
     return;
   const std::size_t submap = model_submap_;
   const Pose T_modelsubmap_model = T_modelsubmap_model_;
@@ -325,20 +326,27 @@ System::loop_constraints_of(std::size_t index) const {
   const bool dense = config_.loops.enabled && (index >= 2 || (index == 1 && lost));
   if (!dense && !places_) return {};
   std::vector<const map::TsdfVolume*> volumes;
-  for (std::size_t j = 0; j <= index; ++j) volumes.push_back(submaps_[j].volume.get());
-  const Keyframe& kf = submaps_[index].keyframe;
-  return [volumes, k = static_cast<int>(index), lost, dense, places = places_, log = loop_log_,
-          depth = kf.depth, colour = kf.colour, camera = camera_, model_camera = model_camera_,
-          tracker = tracker_, config = config_.loops](const std::vector<Pose>& poses) {
-    const auto pyramid = odometry::build_pyramid(depth, colour, camera, tracker.config().levels,
-                                                 cv::Size(model_camera.width, model_camera.height));
+  std::vector<Keyframe> keyframes;  // the images share their (never modified) pixels with the sub-maps'
+  for (std::size_t j = 0; j <= index; ++j) {
+    volumes.push_back(submaps_[j].volume.get());
+    keyframes.push_back(submaps_[j].keyframe);
+  }
+  return [volumes, keyframes, k = static_cast<int>(index), lost, dense, places = places_, log = loop_log_,
+          camera = camera_, model_camera = model_camera_, tracker = tracker_,
+          config = config_.loops](const std::vector<Pose>& poses) {
+    const auto pyramid_of = [&](int j) {
+      const Keyframe& kf = keyframes[std::size_t(j)];
+      return odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+                                     cv::Size(model_camera.width, model_camera.height));
+    };
+    const auto pyramid = pyramid_of(k);
     std::vector<backend::RelativePoseConstraint> out;
     if (dense) out = align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
     log->add_dense(k, out);
     if (places) {
       std::vector<int> linked;
       for (const auto& c : out) linked.push_back(c.from);
-      for (const auto& c : places->add_submap(k, volumes, pyramid, linked, tracker, model_camera,
+      for (const auto& c : places->add_submap(k, volumes, pyramid, pyramid_of, linked, tracker, model_camera,
                                               config.sigma_translation, config.sigma_rotation, *log))
         out.push_back(c);
     }
