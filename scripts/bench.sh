@@ -9,8 +9,9 @@
 #  3. TSDF integrate + ray-cast side by side with Open3D's VoxelBlockGrid.
 #  4. Describing one RedKitchen sub-map (cloud extraction + descriptor network) for point budgets 1024-8192.
 #  5. Losing and finding the camera (issue 16): RedKitchen as a fast camera (--stride 10, 20, 30) and as a
-#     kidnapped one (--frames 0:400,650:1000), and the synthetic loop with a blackout of frames 200-299:
-#     tracked fraction, ATE over the written trajectory, relocalisations (and false ones), learned loops.
+#     kidnapped one (--frames 0:400,650:1000), the synthetic loop with a blackout of frames 200-299, and a
+#     random synthetic room with loops on and off: tracked fraction, ATE over the written trajectory,
+#     relocalisations (and false ones), loops (and false ones).
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -79,6 +80,16 @@ if [[ ! -d $out/synth_blackout ]]; then
 fi
 "$fdslam" run "$out/synth_blackout" --out "$out/synth_blackout_run" --no-mesh >/dev/null 2>&1
 recovery_line "synth blackout 200:300" "$out/synth_blackout_run/stats.json"
+# A loop with drift: a random room (seed 1, 320x240, noise on), loops on against loops off (dense and
+# learned): the loop at the end lowers the ATE.
+if [[ ! -d $out/synth_room1 ]]; then
+  "$fdslam" synth "$out/synth_room1" --frames 600 --width 320 --height 240 --scene random --seed 1 >/dev/null
+fi
+printf 'pipeline:\n  loops:\n    enabled: false\n  place_recognition:\n    enabled: false\n' > "$out/no_loops.yaml"
+"$fdslam" run "$out/synth_room1" --out "$out/synth_room1_loops" --no-mesh >/dev/null 2>&1
+"$fdslam" -c "$out/no_loops.yaml" run "$out/synth_room1" --out "$out/synth_room1_no_loops" --no-mesh >/dev/null 2>&1
+recovery_line "synth room 1, loops on" "$out/synth_room1_loops/stats.json"
+recovery_line "synth room 1, loops off" "$out/synth_room1_no_loops/stats.json"
 if [[ -d $data/7scenes_redkitchen ]]; then
   for stride in 10 20 30; do
     "$fdslam" run "$data/7scenes_redkitchen" --stride $stride --out "$out/redkitchen_stride$stride" --no-mesh >/dev/null 2>&1
