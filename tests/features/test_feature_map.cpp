@@ -120,6 +120,48 @@ TEST_F(FeatureMapTest, RemovingAnObservationUnlinksIt) {
   EXPECT_EQ(map.keyframes()[1].point_of_keypoint[static_cast<std::size_t>(keypoint)], -1);
 }
 
+// Drift kept two views of the same place apart: the second keyframe sits 0.5 m / 20 deg off, so its
+// association finds nothing and its features become points of their own. The loop's (true) relative pose
+// makes the duplicates one: most merged points are the same surface point, and every point's observations
+// and the keyframes' links agree.
+TEST_F(FeatureMapTest, ALoopFusesThePointsThatDriftKeptApart) {
+  FeatureMap map(camera());
+  map.add_keyframe(views_[0].T_world_camera, views_[0].features);
+  const Pose drifted = views_[1].T_world_camera * make_pose({0.5, 0.0, 0.0}, {0, 1, 0}, 20.0);
+  ASSERT_EQ(map.add_keyframe(drifted, views_[1].features).inliers, 0);
+  const Pose T_0_1 = views_[0].T_world_camera.inverse() * views_[1].T_world_camera;
+  const LoopFusionStats fused = map.fuse_loop(0, 1, T_0_1);
+  std::printf("loop fusion: %d matched, %d merged, %d added\n", fused.matched, fused.merged, fused.added);
+  EXPECT_GE(fused.merged, 80);  // the association test finds ~130 true pairs between these two views
+  EXPECT_EQ(fused.matched, fused.merged + fused.added);
+
+  int shared = 0, correct = 0;
+  for (std::size_t p = 0; p < map.points().size(); ++p) {
+    const MapPoint& point = map.points()[p];
+    std::vector<int> keyframes;
+    for (const Observation& o : point.observations) {
+      EXPECT_EQ(map.keyframes()[std::size_t(o.keyframe)].point_of_keypoint[std::size_t(o.keypoint)], int(p));
+      EXPECT_EQ(std::count(keyframes.begin(), keyframes.end(), o.keyframe), 0) << "one observation a keyframe";
+      keyframes.push_back(o.keyframe);
+    }
+    if (point.observations.size() != 2) continue;
+    ++shared;
+    const Vec3 a = views_[0].T_world_camera * views_[0].features.p_camera[std::size_t(point.observations[0].keypoint)];
+    const Vec3 b = views_[1].T_world_camera * views_[1].features.p_camera[std::size_t(point.observations[1].keypoint)];
+    correct += (a - b).norm() < 0.03;
+  }
+  std::printf("%d points shared by the two keyframes, %d of them the same surface point\n", shared, correct);
+  EXPECT_EQ(shared, fused.merged + fused.added);
+  EXPECT_GE(double(correct) / shared, 0.85) << correct << " of " << shared;
+  for (std::size_t kf = 0; kf < 2; ++kf)
+    for (const int p : map.keyframes()[kf].point_of_keypoint)
+      if (p >= 0) {
+        EXPECT_FALSE(map.points()[std::size_t(p)].culled);
+      }
+  EXPECT_THROW(map.fuse_loop(0, 2, T_0_1), InputError);
+  EXPECT_EQ(map.fuse_loop(0, 1, T_0_1).matched, 0) << "a second fusion finds them tied";
+}
+
 TEST(FeatureMap, RejectsBadInput) {
   FeatureMap map{PinholeCamera{}};
   KeyframeFeatures f;

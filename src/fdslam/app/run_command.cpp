@@ -306,7 +306,7 @@ class RunCommand : public Command {
   static nlohmann::json backend_json(const pipeline::System& system, double wait_s) {
     nlohmann::json per_keyframe = nlohmann::json::array();
     std::vector<double> ba_ms, keypoints, matches, inlier_ratio, total_ms;
-    int loops = 0;
+    int loops = 0, fused = 0;
     nlohmann::json global = nullptr;
     for (const auto& r : system.backend_reports()) {
       if (r.keyframe < 0) {  // the global bundle adjustment at the end
@@ -339,9 +339,11 @@ class RunCommand : public Command {
                               {"features_ms", r.features_ms},
                               {"association_ms", r.association_ms},
                               {"loop_constraints", r.loop_constraints},
+                              {"loop_fused_points", r.loop_fused_points},
                               {"loop_ms", r.loop_ms},
                               {"ba_ms", r.ba_ms}});
       loops += r.loop_constraints;
+      fused += r.loop_fused_points;
       ba_ms.push_back(r.ba_ms);
       keypoints.push_back(r.stats.keypoints);
       if (r.keyframe > 0) {
@@ -358,6 +360,7 @@ class RunCommand : public Command {
             {"median_matches", med(matches)},
             {"median_inlier_ratio", med(inlier_ratio)},
             {"total_loop_constraints", loops},
+            {"total_loop_fused_points", fused},
             {"final_wait_s", wait_s},
             {"global_ba", global},
             {"errors", system.backend_errors()},

@@ -153,7 +153,7 @@ void SparseBackend::process(KeyframeJob& job) {
   int first_variable = n - config_.local_window;
   if (job.loop_constraints) {
     clock.reset();
-    report.loop_constraints = add_loop_constraints(job);
+    add_loop_constraints(job, report);
     if (report.loop_constraints > 0) first_variable = 1;
     report.loop_ms = clock.elapsed_ms();
   }
@@ -167,8 +167,7 @@ std::vector<Pose> SparseBackend::keyframe_poses() const {
   return poses;
 }
 
-int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
-  int added = 0;
+void SparseBackend::add_loop_constraints(const KeyframeJob& job, KeyframeReport& report) {
   for (const RelativePoseConstraint& c : job.loop_constraints(keyframe_poses())) {
     const int newest_from = job.odometry_lost ? job.keyframe - 1 : job.keyframe - 2;
     if (c.to != job.keyframe || c.from < 0 || c.from > newest_from)
@@ -176,9 +175,10 @@ int SparseBackend::add_loop_constraints(const KeyframeJob& job) {
                        " for keyframe " + std::to_string(job.keyframe) +
                        ": must link an older keyframe to it");
     relative_.push_back(c);
-    ++added;
+    ++report.loop_constraints;
+    const features::LoopFusionStats fused = map_.fuse_loop(c.from, c.to, c.T_from_to);
+    report.loop_fused_points += fused.merged + fused.added;
   }
-  return added;
 }
 
 void SparseBackend::global_ba() {

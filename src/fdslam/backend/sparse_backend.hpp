@@ -76,6 +76,9 @@ struct KeyframeReport {
   bool ba_usable = false;
   double ba_rms_pixel = 0.0, ba_rms_depth = 0.0;  ///< BaSummary::rms_pixel_whitened / rms_depth_whitened
   int loop_constraints = 0;  ///< relative poses to older keyframes that loop_constraints returned
+  /// Feature points that those constraints tied across their two keyframes (FeatureMap::fuse_loop: merged
+  /// or added observations).
+  int loop_fused_points = 0;
   double points_ms = 0.0, features_ms = 0.0, association_ms = 0.0, loop_ms = 0.0, ba_ms = 0.0;
 };
 
@@ -106,8 +109,9 @@ class SparseBackend {
   void run();
   void process(KeyframeJob& job);
   /// Runs the job's loop_constraints and keeps what it returns (InputError for one that does not end at the
-  /// job's keyframe or starts at it, or at the one before while the odometry links them); returns how many.
-  int add_loop_constraints(const KeyframeJob& job);
+  /// job's keyframe or starts at it, or at the one before while the odometry links them), fusing the feature
+  /// points of each constraint's two keyframes; fills the report's loop fields.
+  void add_loop_constraints(const KeyframeJob& job, KeyframeReport& report);
   /// T_world_keyframe of every keyframe in the map (worker only).
   std::vector<Pose> keyframe_poses() const;
   void global_ba();

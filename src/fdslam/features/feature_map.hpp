@@ -49,8 +49,18 @@ struct CullingConfig {
   double min_found_ratio = 0.25;  ///< matched / in view; below: culled (ORB-SLAM's found ratio)
 };
 
+/// fuse_loop's search. The loop's pose is a dense alignment (~1 cm), so the 3-D test is tighter than the
+/// association's; the descriptor tests are the fine pass's (stricter ones lose true pairs, not wrong ones;
+/// measured in docs/relocalisation.md).
+struct LoopFusionConfig {
+  SearchPass search{4.0, 100, 0.9};
+  double max_point_distance = 0.03;  ///< m, in the other keyframe's frame
+  int neighbours = 3;  ///< each side is the loop's keyframe and this many of its neighbours (neighbours())
+};
+
 struct FeatureMapConfig {
   AssociationConfig association;
+  LoopFusionConfig loop_fusion;
   RefinementConfig refinement;
   CullingConfig culling;
 };
@@ -87,6 +97,13 @@ struct KeyframeStats {
   double inlier_ratio() const { return matches ? double(inliers) / matches : 0.0; }
 };
 
+/// What one fuse_loop did.
+struct LoopFusionStats {
+  int matched = 0;  ///< points of one keyframe found at a keypoint of the other
+  int merged = 0;   ///< of those, two points made one
+  int added = 0;    ///< of those, a keypoint without a point joined the point's observations
+};
+
 class FeatureMap {
  public:
   explicit FeatureMap(const PinholeCamera& camera, const FeatureMapConfig& config = {});
@@ -99,6 +116,16 @@ class FeatureMap {
   /// Keyframes near `T_world_camera` (centre distance, viewing angle), nearest first, at most max_neighbours,
   /// excluding index `exclude`; the most recent keyframe is always included.
   std::vector<int> neighbours(const Pose& T_world_camera, int exclude = -1) const;
+
+  /// A loop or relocalisation between keyframes a and b at T_a_b (their poses may still disagree with it:
+  /// the drift the loop closes). Each side is the keyframe and its nearest neighbours; the points each side
+  /// sees are projected into the other side's keyframes through T_a_b and searched for with the
+  /// LoopFusionConfig tests in that keyframe's frame. A match to a keypoint with its own point merges the
+  /// two points (the one with more observations stays, keeping its position) unless one keyframe sees both;
+  /// one to a keypoint without a point adds the observation.
+  /// After it the sparse map ties the two sub-maps, as ORB-SLAM fuses map points on a loop. Throws
+  /// InputError for an unknown keyframe or a non-finite pose.
+  LoopFusionStats fuse_loop(int a, int b, const Pose& T_a_b);
 
   /// After optimisation: new poses / positions. Removing an observation unlinks it from its keyframe.
   void set_keyframe_pose(int keyframe, const Pose& T_world_keyframe);
@@ -127,6 +154,15 @@ class FeatureMap {
   void count_visible(const std::vector<int>& in_view, const Pose& T_world_keyframe);
   int add_new_points(int kf_index);
   void update_descriptor(MapPoint& point) const;
+  /// fuse_loop one way: `points` (at their positions as the other side has them, taken into `to`'s frame by
+  /// T_to_world) into keyframe `to`.
+  void fuse_into(const std::vector<int>& points, int to, const Pose& T_to_world, LoopFusionStats& stats);
+  /// The keypoint of `kf` for a point at p_kf (keyframe frame) seen at uv: fine-pass tests, keypoints with
+  /// a point allowed; -1 when none passes.
+  int loop_keypoint(const FeatureKeyframe& kf, const KeypointGrid& grid, const MapPoint& point,
+                    const Vec3& p_kf, const Vec2& uv, std::vector<int>& scratch, int& distance) const;
+  /// Point `from` joins point `into` (observations of a keyframe `into` has already are dropped).
+  void merge_point(int from, int into);
   int cull(const std::vector<int>& candidates);
 
   PinholeCamera camera_;
