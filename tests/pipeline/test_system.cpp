@@ -110,6 +110,7 @@ TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
   for (const bool relocalise : {false, true}) {
     PipelineConfig c = small_config();
     c.relocalisation.enabled = relocalise;
+    c.place_recognition.enabled = relocalise;  // a learned loop would anchor the segment at the end
 
     System system(c, seq.camera());
     for (const std::size_t i : frames) system.process(seq.frame(i));
