@@ -54,7 +54,7 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
     const RgbdFrame kf = loop.frame(first[k]);
     const auto pyramid = odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
                                                  cv::Size(camera.width, camera.height));
-    for (const auto& c : db.add_submap(k, volumes, pyramid, {}, {}, tracker, camera, 0.005, 0.002, loop_log))
+    for (const auto& c : db.add_submap(k, {volumes, pyramid, {}, tracker, camera}, 0.005, 0.002, loop_log))
       found.push_back(c);
   }
   const std::vector<LoopCandidate> log = loop_log.entries();
@@ -106,9 +106,9 @@ TEST(PlaceRecognition, ALoopIsVerifiedFromTheCandidatesKeyframeToo) {
     LoopLog loop_log;
     std::vector<backend::RelativePoseConstraint> found;
     for (int k = 0; k < 3; ++k)
-      for (const auto& c : db.add_submap(k, volumes, pyramids[std::size_t(k)],
-                                         both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{},
-                                         {}, tracker, camera, 0.005, 0.002, loop_log))
+      for (const auto& c : db.add_submap(
+               k, {volumes, pyramids[std::size_t(k)], both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{}, tracker, camera},
+               0.005, 0.002, loop_log))
         found.push_back(c);
     const std::vector<LoopCandidate> log = loop_log.entries();
     ASSERT_EQ(log.size(), 1u) << "sub-map 2's only candidate is 0";

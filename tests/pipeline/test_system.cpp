@@ -142,6 +142,40 @@ TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
   }
 }
 
+// The kidnap above with the ORB relocalisation of frames switched off (no keyframe can reach its inlier
+// count): the segment's first closed sub-map is described on another thread while tracking goes on, matched
+// against the anchored sub-maps' descriptors and verified, and the segment is anchored by it.
+TEST(System, AClosedUnanchoredSubmapIsRelocalisedByItsDescriptors) {
+  const SyntheticSequence seq(/*noise=*/false);
+  std::vector<std::size_t> frames;
+  for (std::size_t i = 0; i < 120; i += 2) frames.push_back(i);
+  for (std::size_t i = 480; i < 600; i += 2) frames.push_back(i);
+  std::vector<io::StampedPose> gt;
+  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  PipelineConfig c = small_config();
+  c.relocalisation.min_inliers = 100000;  // the ORB path never relocalises
+  c.submaps.max_translation = 0.5;        // closed sub-maps every ~15 frames of the segment
+  System system(c, seq.camera());
+  for (const std::size_t i : frames) system.process(seq.frame(i));
+  system.finish();
+  EXPECT_TRUE(system.backend_errors().empty());
+  for (const LoopCandidate& l : system.relocalisation_candidates())
+    std::cout << "sub-map " << l.submap << " -> " << l.candidate << ": " << l.inliers << " RANSAC inliers, overlap "
+              << l.inlier_fraction << " / " << l.reverse_inlier_fraction
+              << (l.accepted ? ", accepted" : ", rejected: " + l.reason) << "\n";
+  ASSERT_GE(system.relocalisations().size(), 1u);
+  const RelocalisationEvent& r = system.relocalisations().front();
+  EXPECT_EQ(r.by, RelocalisationEvent::By::Descriptors);
+  const Submap& relocalised = system.submaps()[std::size_t(r.submap)];
+  const Submap& target = system.submaps()[std::size_t(r.target)];
+  const Pose truth = seq.poses[target.keyframe.frame_index].inverse() * seq.poses[relocalised.keyframe.frame_index];
+  const Pose error = truth.inverse() * r.T_target_submap;
+  EXPECT_LT(error.translation().norm(), 0.05);
+  EXPECT_LT(rotation_angle(error.linear()), 2.0 * M_PI / 180.0);
+  EXPECT_GE(system.tracked_fraction(), 0.9);
+  EXPECT_LT(eval::evaluate_ate(gt, system.trajectory()).translation.rmse, 0.02);
+}
+
 // A camera lost in its first frames and never relocalised: frames 0, 2, 4 of the synthetic loop, then a
 // jump to the far side (frames 300-398). The second part is the larger map and is kept: its first keyframe
 // becomes the world frame, the first part's frames have no known pose, and its sub-map stays out of the

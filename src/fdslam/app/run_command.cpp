@@ -211,6 +211,7 @@ class RunCommand : public Command {
             {"unanchored_submaps", unanchored_submaps(system)},
             {"largest_map_kept", system.largest_map_kept()},
             {"relocalisations", relocalisations_json(system)},
+            {"relocalisation_candidates", relocalisation_candidates_json(system)},
             {"loops", loops_json(system)},
             {"fps", 1000.0 / std::max(1e-6, median_total)},
             {"median_ms",
@@ -272,6 +273,25 @@ class RunCommand : public Command {
             {"per_submap", timing}};
   }
 
+  /// The learned descriptors' relocalisation candidates of closed unanchored sub-maps.
+  static nlohmann::json relocalisation_candidates_json(const pipeline::System& system) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& c : system.relocalisation_candidates()) {
+      out.push_back({{"submap", c.submap},
+                     {"target_submap", c.candidate},
+                     {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
+                     {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
+                     {"rank", c.rank},
+                     {"ransac_inliers", c.inliers},
+                     {"inlier_fraction", c.inlier_fraction},
+                     {"reverse_inlier_fraction", c.reverse_inlier_fraction},
+                     {"accepted", c.accepted},
+                     {"reason", c.reason}});
+      if (c.inliers > 0) out.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
+    }
+    return out;
+  }
+
   static nlohmann::json relocalisations_json(const pipeline::System& system) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& r : system.relocalisations()) {
@@ -283,7 +303,9 @@ class RunCommand : public Command {
                      {"feature_inliers", r.feature_inliers},
                      {"inlier_fraction", r.inlier_fraction},
                      {"T_target_submap", pose_json(r.T_target_submap)},
-                     {"by", r.by_loop ? "loop" : "frame"}});
+                     {"by", r.by == pipeline::RelocalisationEvent::By::Loop          ? "loop"
+                            : r.by == pipeline::RelocalisationEvent::By::Descriptors ? "descriptors"
+                                                                                     : "frame"}});
     }
     return out;
   }
@@ -388,6 +410,8 @@ class RunCommand : public Command {
     io::write_tum_trajectory(out_dir_ + "/groundtruth.txt", groundtruth);
     stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"]);
     stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
+    stats["false_relocalisation_candidates"] =
+        check_against_ground_truth(dataset, stats["relocalisation_candidates"]);
     eval::AteResult ate;
     try {
       ate = eval::evaluate_ate(groundtruth, trajectory, config.ate);

@@ -44,101 +44,135 @@ PlaceDatabase::PlaceDatabase(const PlaceRecognitionConfig& config)
   config_.validate();
 }
 
-std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(
-    int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
-    const std::function<odometry::FramePyramid(int)>& older_keyframe, const std::vector<int>& linked,
-    const odometry::Tracker& tracker, const PinholeCamera& model_camera, double sigma_translation,
-    double sigma_rotation, LoopLog& loop_log) {
-  PlaceTiming timing{k, 0.0, 0.0, 0.0};
-  Stopwatch clock;
-  const place::CloudExtraction e = place::extract_cloud(*volumes[std::size_t(k)], config_.cloud);
-  if (keypoints_.size() <= std::size_t(k)) keypoints_.resize(std::size_t(k) + 1);
-  const bool usable =
-      e.status == place::CloudStatus::Ok && e.cloud.size() >= std::size_t(model_.config().k_local);
-  place::CloudDescriptors query;
-  if (usable) {
-    query = model_.describe(e.cloud);
-    keypoints_[std::size_t(k)] = place::keypoints_of(query);
-  }
-  timing.describe_ms = clock.elapsed_ms();
+std::optional<place::CloudDescriptors> PlaceDatabase::describe(const map::TsdfVolume& volume) const {
+  const place::CloudExtraction e = place::extract_cloud(volume, config_.cloud);
+  if (e.status != place::CloudStatus::Ok || e.cloud.size() < std::size_t(model_.config().k_local))
+    return std::nullopt;
+  std::lock_guard lock(model_mutex_);
+  return model_.describe(e.cloud);
+}
 
-  std::vector<backend::RelativePoseConstraint> out;
-  std::vector<LoopCandidate> log;
-  if (usable) {
-    clock.reset();
-    // The nearest among the older sub-maps, skipping the recent ones (ids >= k - skip_recent).
-    std::vector<place::IndexHit> hits = index_.nearest(query.global, index_.size());
+std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescriptors& query,
+                                                const std::function<bool(int)>& is_candidate,
+                                                const SubmapViews& views, PlaceTiming& timing) const {
+  Stopwatch clock;
+  // The nearest stored sub-maps that may be candidates; their keypoints copied out of the lock.
+  std::vector<place::IndexHit> hits;
+  std::vector<place::Keypoints3d> stored;
+  {
+    std::lock_guard lock(data_mutex_);
+    hits = index_.nearest(query.global, index_.size());
     hits.erase(std::remove_if(hits.begin(), hits.end(),
-                              [&](const place::IndexHit& h) { return h.id >= k - config_.skip_recent; }),
+                              [&](const place::IndexHit& h) { return !is_candidate(int(h.id)); }),
                hits.end());
     if (hits.size() > std::size_t(config_.candidates)) hits.resize(std::size_t(config_.candidates));
-    timing.retrieval_ms = clock.elapsed_ms();
-    clock.reset();
-    place::MatchConfig match;
-    place::RansacConfig ransac;
-    ransac.inlier_threshold = config_.inlier_threshold;
-    ransac.min_inliers = config_.min_inliers;
-    SurfaceImage model;
-    for (std::size_t rank = 0; rank < hits.size(); ++rank) {
-      const int j = static_cast<int>(hits[rank].id);
-      LoopCandidate c;
-      c.submap = k;
-      c.candidate = j;
-      c.rank = static_cast<int>(rank);
-      c.distance = hits[rank].distance;
-      if (std::find(linked.begin(), linked.end(), j) != linked.end()) {
-        c.reason = "linked";
-        log.push_back(c);
-        continue;
-      }
-      const place::Registration r = place::register_keypoints(
-          {{&keypoints_[std::size_t(j)], &keypoints_[std::size_t(k)]}}, match, ransac);
-      c.matches = r.correspondences;
-      c.inliers = r.estimate.inliers.size();
-      if (!r.estimate.found) {
-        c.reason = "few inliers";
-        log.push_back(c);
-        continue;
-      }
-      volumes[std::size_t(j)]->raycast(model_camera, r.estimate.T_a_b, model);
-      const odometry::TrackingResult t = tracker.track(model, keyframe, Pose::Identity());
-      c.tracked = t.ok();
-      c.inlier_fraction = t.inlier_fraction;
-      Pose T_j_k = r.estimate.T_a_b * t.T_model_camera;
-      T_j_k.linear() = orthonormalize(T_j_k.linear());
-      c.T_candidate_submap = T_j_k;
-      if (!t.ok()) {
-        c.reason = "not tracked (" + odometry::to_string(t.reason) + ")";
-      } else if (t.inlier_fraction >= config_.min_inlier_fraction) {
-        c.accepted = true;
-      } else if (older_keyframe) {
-        // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
-        volumes[std::size_t(k)]->raycast(model_camera, T_j_k.inverse(), model);
-        const odometry::TrackingResult back = tracker.track(model, older_keyframe(j), Pose::Identity());
-        Pose T_k_j = T_j_k.inverse() * back.T_model_camera;
-        T_k_j.linear() = orthonormalize(T_k_j.linear());
-        if (back.ok() && within(T_j_k * T_k_j, config_.reverse_agree_translation,
-                                config_.reverse_agree_rotation_deg)) {
-          c.reverse_inlier_fraction = back.inlier_fraction;
-          if (back.inlier_fraction >= config_.min_inlier_fraction) {
-            c.accepted = true;
-            c.T_candidate_submap = T_j_k = T_k_j.inverse();  // the alignment that overlaps more
-          }
-        }
-      }
-      if (c.accepted)
-        out.push_back({j, k, T_j_k, sigma_translation, sigma_rotation});
-      else if (c.tracked)
-        c.reason = "small overlap";
-      log.push_back(c);
-    }
-    timing.alignment_ms = clock.elapsed_ms();
-    index_.add(k, query.global);
+    for (const place::IndexHit& h : hits) stored.push_back(keypoints_[std::size_t(h.id)]);
   }
-  loop_log.add(log);
-  std::lock_guard lock(mutex_);
+  timing.retrieval_ms = clock.elapsed_ms();
+  clock.reset();
+  const place::Keypoints3d keypoints = place::keypoints_of(query);
+  place::MatchConfig match;
+  place::RansacConfig ransac;
+  ransac.inlier_threshold = config_.inlier_threshold;
+  ransac.min_inliers = config_.min_inliers;
+  std::vector<LoopCandidate> out;
+  for (std::size_t rank = 0; rank < hits.size(); ++rank) {
+    LoopCandidate c;
+    c.submap = k;
+    c.candidate = static_cast<int>(hits[rank].id);
+    c.rank = static_cast<int>(rank);
+    c.distance = hits[rank].distance;
+    if (std::find(views.linked.begin(), views.linked.end(), c.candidate) != views.linked.end()) {
+      c.reason = "linked";
+      out.push_back(c);
+      continue;
+    }
+    const place::Registration r = place::register_keypoints({{&stored[rank], &keypoints}}, match, ransac);
+    c.matches = r.correspondences;
+    c.inliers = r.estimate.inliers.size();
+    if (!r.estimate.found) {
+      c.reason = "few inliers";
+    } else {
+      verify(c, r.estimate.T_a_b, views);
+    }
+    out.push_back(c);
+  }
+  timing.alignment_ms = clock.elapsed_ms();
+  return out;
+}
+
+/// Dense verification of candidate c at the RANSAC pose T_j_k: k's keyframe against sub-map j's ray-cast,
+/// then, when that overlaps too little, j's keyframe against sub-map k's.
+void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const {
+  const std::size_t j = std::size_t(c.candidate), k = std::size_t(c.submap);
+  SurfaceImage model;
+  views.volumes[j]->raycast(views.model_camera, T_ransac, model);
+  const odometry::TrackingResult t = views.tracker.track(model, views.keyframe, Pose::Identity());
+  c.tracked = t.ok();
+  c.inlier_fraction = t.inlier_fraction;
+  Pose T_j_k = T_ransac * t.T_model_camera;
+  T_j_k.linear() = orthonormalize(T_j_k.linear());
+  c.T_candidate_submap = T_j_k;
+  if (!t.ok()) {
+    c.reason = "not tracked (" + odometry::to_string(t.reason) + ")";
+    return;
+  }
+  if (t.inlier_fraction >= config_.min_inlier_fraction) {
+    c.accepted = true;
+    return;
+  }
+  c.reason = "small overlap";
+  if (!views.older_keyframe) return;
+  // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
+  views.volumes[k]->raycast(views.model_camera, T_j_k.inverse(), model);
+  const odometry::TrackingResult back =
+      views.tracker.track(model, views.older_keyframe(int(j)), Pose::Identity());
+  Pose T_k_j = T_j_k.inverse() * back.T_model_camera;
+  T_k_j.linear() = orthonormalize(T_k_j.linear());
+  if (!back.ok() ||
+      !within(T_j_k * T_k_j, config_.reverse_agree_translation, config_.reverse_agree_rotation_deg))
+    return;
+  c.reverse_inlier_fraction = back.inlier_fraction;
+  if (back.inlier_fraction < config_.min_inlier_fraction) return;
+  c.accepted = true;
+  c.reason.clear();
+  c.T_candidate_submap = T_k_j.inverse();  // the alignment that overlaps more
+}
+
+std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, const SubmapViews& views,
+                                                                       double sigma_translation,
+                                                                       double sigma_rotation,
+                                                                       LoopLog& loop_log) {
+  PlaceTiming timing{k, 0.0, 0.0, 0.0};
+  Stopwatch clock;
+  const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]);
+  timing.describe_ms = clock.elapsed_ms();
+  std::vector<backend::RelativePoseConstraint> out;
+  if (query) {
+    // Older sub-maps, skipping the recent ones (ids >= k - skip_recent: the odometry links them).
+    const auto older = [&](int j) { return j < k - config_.skip_recent; };
+    const std::vector<LoopCandidate> log = match(k, *query, older, views, timing);
+    for (const LoopCandidate& c : log)
+      if (c.accepted) out.push_back({c.candidate, k, c.T_candidate_submap, sigma_translation, sigma_rotation});
+    loop_log.add(log);
+  }
+  std::lock_guard lock(data_mutex_);
+  if (keypoints_.size() <= std::size_t(k)) keypoints_.resize(std::size_t(k) + 1);
+  if (query) {
+    keypoints_[std::size_t(k)] = place::keypoints_of(*query);
+    index_.add(k, query->global);
+  }
   timings_.push_back(timing);
   return out;
+}
+
+std::vector<LoopCandidate> PlaceDatabase::relocalise_submap(int k, const SubmapViews& views,
+                                                            const std::vector<bool>& anchored) const {
+  PlaceTiming timing{k, 0.0, 0.0, 0.0};
+  const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]);
+  if (!query) return {};
+  const auto is_anchored = [&](int j) { return j < int(anchored.size()) && anchored[std::size_t(j)]; };
+  return match(k, *query, is_anchored, views, timing);
 }
 
 void LoopLog::add(const std::vector<LoopCandidate>& candidates) {
@@ -166,7 +200,7 @@ std::vector<LoopCandidate> LoopLog::entries() const {
 }
 
 std::vector<PlaceTiming> PlaceDatabase::timings() const {
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(data_mutex_);
   return timings_;
 }
 

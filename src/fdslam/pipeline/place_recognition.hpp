@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,32 +84,50 @@ class LoopLog {
   std::vector<LoopCandidate> entries_;
 };
 
-/// The sub-maps' descriptors. add_submap() runs on the back-end's worker only (one call at a time);
-/// timings() may be called from any thread.
+/// What verification sees of the sub-maps (borrowed for one call; the volumes are closed: const ray-casts).
+struct SubmapViews {
+  const std::vector<const map::TsdfVolume*>& volumes;  ///< by sub-map id, the query's included
+  const odometry::FramePyramid& keyframe;              ///< the query sub-map's keyframe
+  /// Sub-map j's keyframe pyramid (empty: no verification the other way).
+  std::function<odometry::FramePyramid(int)> older_keyframe;
+  const odometry::Tracker& tracker;
+  PinholeCamera model_camera;
+  std::vector<int> linked = {};  ///< candidates already constrained to the query: logged, not aligned
+};
+
+/// The sub-maps' descriptors. Thread-safe: add_submap() runs on the back-end's worker (one call at a time),
+/// relocalise_submap() on another thread, timings() anywhere; the model runs one cloud at a time.
 class PlaceDatabase {
  public:
   /// Loads the model (InputError naming the file when it cannot be read).
   explicit PlaceDatabase(const PlaceRecognitionConfig& config);
 
-  /// Describes closed sub-map k (volumes[k], in its keyframe frame), finds and verifies its loop candidates
-  /// among the sub-maps described before, then stores it. `keyframe` is k's keyframe pyramid and
-  /// `older_keyframe(j)` returns sub-map j's (empty: no reverse verification). Candidates in `linked`
-  /// (already constrained to k) are logged but not aligned again. Every candidate goes to `log`. Returns
-  /// the accepted constraints {candidate, k, T_candidate_k}.
-  std::vector<backend::RelativePoseConstraint> add_submap(
-      int k, const std::vector<const map::TsdfVolume*>& volumes, const odometry::FramePyramid& keyframe,
-      const std::function<odometry::FramePyramid(int)>& older_keyframe, const std::vector<int>& linked,
-      const odometry::Tracker& tracker, const PinholeCamera& model_camera, double sigma_translation,
-      double sigma_rotation, LoopLog& log);
+  /// Describes closed sub-map k (views.volumes[k], in its keyframe frame), finds and verifies its loop
+  /// candidates among the sub-maps described before, then stores it. Every candidate goes to `log`.
+  /// Returns the accepted constraints {candidate, k, T_candidate_k}.
+  std::vector<backend::RelativePoseConstraint> add_submap(int k, const SubmapViews& views,
+                                                          double sigma_translation, double sigma_rotation,
+                                                          LoopLog& log);
+  /// An unanchored closed sub-map k (not stored): its candidates among the stored sub-maps j with
+  /// anchored[j], found and verified as add_submap does (accepted ones have T_candidate_submap).
+  std::vector<LoopCandidate> relocalise_submap(int k, const SubmapViews& views,
+                                               const std::vector<bool>& anchored) const;
 
   std::vector<PlaceTiming> timings() const;
 
  private:
+  std::optional<place::CloudDescriptors> describe(const map::TsdfVolume& volume) const;
+  std::vector<LoopCandidate> match(int k, const place::CloudDescriptors& query,
+                                   const std::function<bool(int)>& is_candidate, const SubmapViews& views,
+                                   PlaceTiming& timing) const;
+  void verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const;
+
   PlaceRecognitionConfig config_;
   place::DescriptorModel model_;
+  mutable std::mutex model_mutex_;  // one describe() at a time
+  mutable std::mutex data_mutex_;   // guards index_, keypoints_, timings_
   place::GlobalIndex index_;
   std::vector<place::Keypoints3d> keypoints_;  ///< local descriptors by sub-map id (none for one too small)
-  mutable std::mutex mutex_;                   // guards timings_
   std::vector<PlaceTiming> timings_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 
 #include "fdslam/core/error.hpp"
@@ -50,6 +51,7 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
                      "x" + std::to_string(camera_.height));
   const Stopwatch total;
   apply_backend_poses();
+  collect_descriptor_relocalisation(/*wait=*/false);
   FrameRecord record;
   record.index = frame.index;
   record.timestamp = frame.timestamp;
@@ -210,6 +212,62 @@ void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bo
     }
   }
   submaps_.push_back(std::move(s));
+  const std::size_t closed = submaps_.size() - 2;
+  if (!lost && submaps_.size() > 1 && !submaps_[closed].anchored) start_descriptor_relocalisation(closed);
+}
+
+void System::start_descriptor_relocalisation(std::size_t submap) {
+  if (!places_ || !config_.relocalisation.enabled) return;
+  if (reloc_task_.valid()) {  // one task at a time: the newest closed sub-map goes next
+    reloc_next_ = submap;
+    return;
+  }
+  reloc_next_.reset();
+  std::vector<const map::TsdfVolume*> volumes;
+  std::vector<Keyframe> keyframes;  // shallow copies: the pixels are never modified
+  std::vector<bool> anchored;
+  for (std::size_t j = 0; j <= submap; ++j) {
+    volumes.push_back(submaps_[j].volume.get());
+    keyframes.push_back(submaps_[j].keyframe);
+    anchored.push_back(submaps_[j].anchored);
+  }
+  reloc_submap_ = submap;
+  reloc_task_ = std::async(
+      std::launch::async, [volumes = std::move(volumes), keyframes = std::move(keyframes),
+                           anchored = std::move(anchored), k = static_cast<int>(submap), places = places_,
+                           camera = camera_, model_camera = model_camera_, tracker = tracker_] {
+        const auto pyramid_of = [&](int j) {
+          const Keyframe& kf = keyframes[std::size_t(j)];
+          return odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+                                         cv::Size(model_camera.width, model_camera.height));
+        };
+        const odometry::FramePyramid keyframe = pyramid_of(k);
+        return places->relocalise_submap(k, {volumes, keyframe, pyramid_of, tracker, model_camera}, anchored);
+      });
+}
+
+void System::collect_descriptor_relocalisation(bool wait) {
+  if (!reloc_task_.valid()) return;
+  if (!wait && reloc_task_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  const std::vector<LoopCandidate> candidates = reloc_task_.get();
+  reloc_candidates_.insert(reloc_candidates_.end(), candidates.begin(), candidates.end());
+  const std::size_t active = submaps_.size() - 1;
+  // The segment may have been anchored meanwhile, or given up for another one.
+  const auto unanchored = [&](std::size_t i) { return !submaps_[active].anchored && i >= segment_start_; };
+  const LoopCandidate* best = nullptr;
+  for (const LoopCandidate& c : candidates)
+    if (c.accepted && submaps_[std::size_t(c.candidate)].anchored && (!best || c.inliers > best->inliers))
+      best = &c;
+  if (!unanchored(reloc_submap_) || !best) {
+    if (reloc_next_ && unanchored(*reloc_next_)) start_descriptor_relocalisation(*reloc_next_);
+    return;
+  }
+  reloc_next_.reset();
+  const Relocalisation r{best->candidate, best->T_candidate_submap, best->inliers,
+                         std::max(best->inlier_fraction, best->reverse_inlier_fraction)};
+  const Pose T_active_keyframe = submaps_[active].T_world_submap.inverse() * submaps_[reloc_submap_].T_world_submap;
+  anchor_segment(r, T_active_keyframe, submaps_[reloc_submap_].keyframe.frame_index,
+                 RelocalisationEvent::By::Descriptors);
 }
 
 void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_camera, FrameRecord& record) {
@@ -297,7 +355,8 @@ void System::try_relocalise(const RgbdFrame& frame) {
 
 /// The unanchored segment (sub-maps segment_start_ .. active) moves rigidly so that the relocalised frame
 /// sits where the target sub-map puts it; the back-end gets the segment and the relocalisation constraint.
-void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index) {
+void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index,
+                            RelocalisationEvent::By by) {
   const std::size_t active = submaps_.size() - 1;
   const Pose T_target_active = r.T_submap_camera * T_active_camera.inverse();
   const Pose T_world_active = submaps_[std::size_t(r.submap)].T_world_submap * T_target_active;
@@ -310,7 +369,7 @@ void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera
     submaps_[i].anchored = true;
   }
   relocalisations_.push_back(
-      {frame_index, submaps_[active].id, r.submap, r.feature_inliers, r.inlier_fraction, T_target_active});
+      {frame_index, submaps_[active].id, r.submap, r.feature_inliers, r.inlier_fraction, T_target_active, by});
   pending_reloc_ =
       backend::RelativePoseConstraint{r.submap, static_cast<int>(active), T_target_active,
                                       config_.loops.sigma_translation, config_.loops.sigma_rotation};
@@ -344,10 +403,10 @@ System::loop_constraints_of(std::size_t index) const {
     if (dense) out = align_to_older_submaps(k, lost, pyramid, volumes, poses, tracker, model_camera, config);
     log->add_dense(k, out);
     if (places) {
-      std::vector<int> linked;
-      for (const auto& c : out) linked.push_back(c.from);
-      for (const auto& c : places->add_submap(k, volumes, pyramid, pyramid_of, linked, tracker, model_camera,
-                                              config.sigma_translation, config.sigma_rotation, *log))
+      SubmapViews views{volumes, pyramid, pyramid_of, tracker, model_camera};
+      for (const auto& c : out) views.linked.push_back(c.from);
+      for (const auto& c :
+           places->add_submap(k, views, config.sigma_translation, config.sigma_rotation, *log))
         out.push_back(c);
     }
     return out;
@@ -380,6 +439,7 @@ void System::apply_backend_poses() {
 void System::finish() {
   finished_ = true;
   if (submaps_.empty()) return;
+  while (reloc_task_.valid()) collect_descriptor_relocalisation(/*wait=*/true);  // and the ones queued
   if (backend_) {
     submit_keyframe(submaps_.size() - 1, /*force=*/true);
     if (config_.backend.final_global_ba) backend_->request_global_ba();
@@ -439,7 +499,8 @@ void System::anchor_by_loops() {
       for (std::size_t i = first; i < end; ++i) submaps_[i].anchored = true;
       relocalisations_.push_back(
           {submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers, l.inlier_fraction,
-           submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap, true});
+           submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap,
+           RelocalisationEvent::By::Loop});
       changed = true;
     }
   }

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -84,7 +85,7 @@ struct FrameRecord {
   FrameTiming timing;
 };
 
-/// An unanchored sub-map put into the map frame by relocalising one of its frames.
+/// An unanchored sub-map put into the map frame by relocalising one of its frames (or its keyframe).
 struct RelocalisationEvent {
   std::size_t frame = 0;  ///< data-set index of the relocalised frame
   int submap = 0;         ///< the unanchored (active) sub-map
@@ -92,14 +93,16 @@ struct RelocalisationEvent {
   std::size_t feature_inliers = 0;
   double inlier_fraction = 0.0;
   Pose T_target_submap = Pose::Identity();
-  /// false: a frame relocalised while tracking; true: at the end of the run, a loop the back-end accepted
-  /// between the sub-map and an anchored one (its pose is then the bundle adjustment's).
-  bool by_loop = false;
+  /// Frame: a frame relocalised by ORB while tracking; Descriptors: a closed unanchored sub-map by the learned
+  /// descriptors while tracking goes on; Loop: at the end of the run, a loop the back-end accepted between
+  /// the sub-map and an anchored one (its pose is then the bundle adjustment's).
+  enum class By { Frame, Descriptors, Loop } by = By::Frame;
 };
 
 /// Not thread-safe: one thread calls process() and finish(); the accessors read the state they leave. The
-/// back-end's worker thread reads closed sub-maps only (const ray-casts), and its optimised sub-map poses
-/// are applied by process() and finish() on the caller's thread.
+/// back-end's worker thread and the descriptor relocalisation's task read closed sub-maps only (const
+/// ray-casts, cloud extraction); their results (optimised poses, a relocalisation) are applied by process()
+/// and finish() on the caller's thread.
 class System {
  public:
   /// `camera`: the input frames' camera. Throws InputError for a bad config or camera.
@@ -130,6 +133,9 @@ class System {
   /// T_world_camera of the frames whose pose is known, at their sub-maps' current poses.
   std::vector<io::StampedPose> trajectory() const;
   const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
+  /// Every candidate that the learned descriptors of closed unanchored sub-maps found (submap: the
+  /// unanchored one; candidate: an anchored one), accepted or not.
+  const std::vector<LoopCandidate>& relocalisation_candidates() const { return reloc_candidates_; }
   /// finish() kept a segment that was never anchored, being larger than the map it lost (the world frame
   /// is then that segment's first keyframe, and the first part's frames have no known pose).
   bool largest_map_kept() const { return largest_map_kept_; }
@@ -164,7 +170,14 @@ class System {
   void submit_keyframe(std::size_t submap, bool force = false);
   /// Every few frames while the active sub-map is unanchored: relocalises the frame and anchors it.
   void try_relocalise(const RgbdFrame& frame);
-  void anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index);
+  /// A sub-map of the unanchored segment closed: its learned descriptors are matched against the anchored
+  /// sub-maps on another thread while tracking goes on (one task at a time; the newest sub-map that closes
+  /// meanwhile goes next).
+  void start_descriptor_relocalisation(std::size_t submap);
+  /// Anchors the segment with the task's best accepted candidate once it is done (`wait`: blocks for it).
+  void collect_descriptor_relocalisation(bool wait);
+  void anchor_segment(const Relocalisation& r, const Pose& T_active_camera, std::size_t frame_index,
+                      RelocalisationEvent::By by = RelocalisationEvent::By::Frame);
   /// After the final bundle adjustment: an unanchored segment that an accepted loop ties to an anchored
   /// sub-map takes the back-end's poses as known.
   void anchor_by_loops();
@@ -220,6 +233,12 @@ class System {
   std::uint64_t backend_version_ = 0;
   std::shared_ptr<PlaceDatabase> places_;            ///< used by the back-end's worker only (and its timings)
   std::shared_ptr<LoopLog> loop_log_;                ///< with the back-end: every loop candidate
+  /// The running descriptor relocalisation of closed sub-map reloc_submap_ (reads closed volumes and
+  /// places_; destroyed, i.e. waited for, before them).
+  std::future<std::vector<LoopCandidate>> reloc_task_;
+  std::size_t reloc_submap_ = 0;
+  std::optional<std::size_t> reloc_next_;  ///< closed while the task ran: described next
+  std::vector<LoopCandidate> reloc_candidates_;  ///< every candidate of the descriptor relocalisations
   std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
 };
 
