@@ -141,13 +141,16 @@ TEST_F(FeatureMapTest, ALoopFusesThePointsThatDriftKeptApart) {
     std::vector<int> keyframes;
     for (const Observation& o : point.observations) {
       EXPECT_EQ(map.keyframes()[std::size_t(o.keyframe)].point_of_keypoint[std::size_t(o.keypoint)], int(p));
-      EXPECT_EQ(std::count(keyframes.begin(), keyframes.end(), o.keyframe), 0) << "one observation a keyframe";
+      EXPECT_EQ(std::count(keyframes.begin(), keyframes.end(), o.keyframe), 0)
+          << "one observation a keyframe";
       keyframes.push_back(o.keyframe);
     }
     if (point.observations.size() != 2) continue;
     ++shared;
-    const Vec3 a = views_[0].T_world_camera * views_[0].features.p_camera[std::size_t(point.observations[0].keypoint)];
-    const Vec3 b = views_[1].T_world_camera * views_[1].features.p_camera[std::size_t(point.observations[1].keypoint)];
+    const Vec3 a =
+        views_[0].T_world_camera * views_[0].features.p_camera[std::size_t(point.observations[0].keypoint)];
+    const Vec3 b =
+        views_[1].T_world_camera * views_[1].features.p_camera[std::size_t(point.observations[1].keypoint)];
     correct += (a - b).norm() < 0.03;
   }
   std::printf("%d points shared by the two keyframes, %d of them the same surface point\n", shared, correct);

@@ -107,7 +107,9 @@ TEST(PlaceRecognition, ALoopIsVerifiedFromTheCandidatesKeyframeToo) {
     std::vector<backend::RelativePoseConstraint> found;
     for (int k = 0; k < 3; ++k)
       for (const auto& c : db.add_submap(
-               k, {volumes, pyramids[std::size_t(k)], both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{}, tracker, camera},
+               k,
+               {volumes, pyramids[std::size_t(k)],
+                both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{}, tracker, camera},
                0.005, 0.002, loop_log))
         found.push_back(c);
     const std::vector<LoopCandidate> log = loop_log.entries();

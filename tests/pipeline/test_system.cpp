@@ -160,15 +160,16 @@ TEST(System, AClosedUnanchoredSubmapIsRelocalisedByItsDescriptors) {
   system.finish();
   EXPECT_TRUE(system.backend_errors().empty());
   for (const LoopCandidate& l : system.relocalisation_candidates())
-    std::cout << "sub-map " << l.submap << " -> " << l.candidate << ": " << l.inliers << " RANSAC inliers, overlap "
-              << l.inlier_fraction << " / " << l.reverse_inlier_fraction
+    std::cout << "sub-map " << l.submap << " -> " << l.candidate << ": " << l.inliers
+              << " RANSAC inliers, overlap " << l.inlier_fraction << " / " << l.reverse_inlier_fraction
               << (l.accepted ? ", accepted" : ", rejected: " + l.reason) << "\n";
   ASSERT_GE(system.relocalisations().size(), 1u);
   const RelocalisationEvent& r = system.relocalisations().front();
   EXPECT_EQ(r.by, RelocalisationEvent::By::Descriptors);
   const Submap& relocalised = system.submaps()[std::size_t(r.submap)];
   const Submap& target = system.submaps()[std::size_t(r.target)];
-  const Pose truth = seq.poses[target.keyframe.frame_index].inverse() * seq.poses[relocalised.keyframe.frame_index];
+  const Pose truth =
+      seq.poses[target.keyframe.frame_index].inverse() * seq.poses[relocalised.keyframe.frame_index];
   const Pose error = truth.inverse() * r.T_target_submap;
   EXPECT_LT(error.translation().norm(), 0.05);
   EXPECT_LT(rotation_angle(error.linear()), 2.0 * M_PI / 180.0);
@@ -197,7 +198,8 @@ TEST(System, TheLargestMapIsKeptWhenTheFirstPartIsNeverFoundAgain) {
   EXPECT_GE(trajectory.size(), 45u);
   EXPECT_NEAR(system.tracked_fraction(), double(trajectory.size()) / double(frames.size()), 1e-12);
   for (const auto& p : trajectory) EXPECT_GE(p.timestamp, 1.0 + 300.0 / 30.0 - 1e-9);
-  EXPECT_TRUE(within(trajectory.front().T_world_camera, 1e-6, 1e-4)) << "the kept map's first keyframe is the world";
+  EXPECT_TRUE(within(trajectory.front().T_world_camera, 1e-6, 1e-4))
+      << "the kept map's first keyframe is the world";
   std::vector<io::StampedPose> gt;
   for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
   EXPECT_LT(eval::evaluate_ate(gt, trajectory).translation.rmse, 0.02);

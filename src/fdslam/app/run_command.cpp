@@ -170,12 +170,14 @@ class RunCommand : public Command {
 
   static void warn_of_unanchored(const pipeline::System& system) {
     if (const std::size_t n = unanchored_submaps(system))
-      spdlog::warn("{} sub-maps were never relocalised into the map: their frames are left out of "
-                   "trajectory.txt and the mesh (lost_frames.txt lists them)",
-                   n);
+      spdlog::warn(
+          "{} sub-maps were never relocalised into the map: their frames are left out of "
+          "trajectory.txt and the mesh (lost_frames.txt lists them)",
+          n);
     if (system.largest_map_kept())
-      spdlog::warn("the part of the run before a loss was smaller than a part after it that never "
-                   "relocalised into it: the larger part is the map (its first keyframe is the world frame)");
+      spdlog::warn(
+          "the part of the run before a loss was smaller than a part after it that never "
+          "relocalised into it: the larger part is the map (its first keyframe is the world frame)");
   }
 
   void track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,

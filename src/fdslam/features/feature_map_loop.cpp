@@ -24,16 +24,22 @@ LoopFusionStats FeatureMap::fuse_loop(int a, int b, const Pose& T_a_b) {
     return s;
   };
   const std::vector<int> side_a = side(a, b), side_b = side(b, a);
-  const auto in = [](const std::vector<int>& s, int k) { return std::find(s.begin(), s.end(), k) != s.end(); };
+  const auto in = [](const std::vector<int>& s, int k) {
+    return std::find(s.begin(), s.end(), k) != s.end();
+  };
   const Pose& T_world_a = keyframes_[std::size_t(a)].T_world_keyframe;
   const Pose& T_world_b = keyframes_[std::size_t(b)].T_world_keyframe;
   // World as side `from` sees it -> world as side `to` sees it, through the loop.
   const Pose T_b_world_a = T_world_b * T_a_b.inverse() * T_world_a.inverse();
   LoopFusionStats stats;
   for (const int t : side_a)
-    if (!in(side_b, t)) fuse_into(points_of(side_b), t, keyframes_[std::size_t(t)].T_world_keyframe.inverse() * T_b_world_a.inverse(), stats);
+    if (!in(side_b, t))
+      fuse_into(points_of(side_b), t,
+                keyframes_[std::size_t(t)].T_world_keyframe.inverse() * T_b_world_a.inverse(), stats);
   for (const int t : side_b)
-    if (!in(side_a, t)) fuse_into(points_of(side_a), t, keyframes_[std::size_t(t)].T_world_keyframe.inverse() * T_b_world_a, stats);
+    if (!in(side_a, t))
+      fuse_into(points_of(side_a), t, keyframes_[std::size_t(t)].T_world_keyframe.inverse() * T_b_world_a,
+                stats);
   return stats;
 }
 
@@ -124,7 +130,8 @@ void FeatureMap::merge_point(int from, int into) {
   MapPoint& gone = points_[static_cast<std::size_t>(from)];
   MapPoint& kept = points_[static_cast<std::size_t>(into)];
   for (const Observation& o : gone.observations) {
-    int& link = keyframes_[static_cast<std::size_t>(o.keyframe)].point_of_keypoint[static_cast<std::size_t>(o.keypoint)];
+    int& link = keyframes_[static_cast<std::size_t>(o.keyframe)]
+                    .point_of_keypoint[static_cast<std::size_t>(o.keypoint)];
     bool duplicate = false;
     for (const Observation& k : kept.observations) duplicate |= k.keyframe == o.keyframe;
     if (duplicate) {

@@ -20,8 +20,9 @@ void PlaceRecognitionConfig::validate() const {
   if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
     throw InputError("place_recognition.min_inlier_fraction must be in (0, 1]");
   if (!(reverse_agree_translation > 0.0) || !(reverse_agree_rotation_deg > 0.0))
-    throw InputError("place_recognition.reverse_agree_translation and reverse_agree_rotation_deg must be "
-                     "positive");
+    throw InputError(
+        "place_recognition.reverse_agree_translation and reverse_agree_rotation_deg must be "
+        "positive");
 }
 
 namespace {
@@ -153,7 +154,8 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, co
     const auto older = [&](int j) { return j < k - config_.skip_recent; };
     const std::vector<LoopCandidate> log = match(k, *query, older, views, timing);
     for (const LoopCandidate& c : log)
-      if (c.accepted) out.push_back({c.candidate, k, c.T_candidate_submap, sigma_translation, sigma_rotation});
+      if (c.accepted)
+        out.push_back({c.candidate, k, c.T_candidate_submap, sigma_translation, sigma_rotation});
     loop_log.add(log);
   }
   std::lock_guard lock(data_mutex_);

@@ -265,7 +265,8 @@ void System::collect_descriptor_relocalisation(bool wait) {
   reloc_next_.reset();
   const Relocalisation r{best->candidate, best->T_candidate_submap, best->inliers,
                          std::max(best->inlier_fraction, best->reverse_inlier_fraction)};
-  const Pose T_active_keyframe = submaps_[active].T_world_submap.inverse() * submaps_[reloc_submap_].T_world_submap;
+  const Pose T_active_keyframe =
+      submaps_[active].T_world_submap.inverse() * submaps_[reloc_submap_].T_world_submap;
   anchor_segment(r, T_active_keyframe, submaps_[reloc_submap_].keyframe.frame_index,
                  RelocalisationEvent::By::Descriptors);
 }
@@ -368,8 +369,8 @@ void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera
     submaps_[i].T_world_submap = T;
     submaps_[i].anchored = true;
   }
-  relocalisations_.push_back(
-      {frame_index, submaps_[active].id, r.submap, r.feature_inliers, r.inlier_fraction, T_target_active, by});
+  relocalisations_.push_back({frame_index, submaps_[active].id, r.submap, r.feature_inliers,
+                              r.inlier_fraction, T_target_active, by});
   pending_reloc_ =
       backend::RelativePoseConstraint{r.submap, static_cast<int>(active), T_target_active,
                                       config_.loops.sigma_translation, config_.loops.sigma_rotation};
@@ -497,10 +498,10 @@ void System::anchor_by_loops() {
       const std::size_t loose = submaps_[a].anchored ? b : a, fixed = loose == a ? b : a;
       const auto [first, end] = segment_of(loose);
       for (std::size_t i = first; i < end; ++i) submaps_[i].anchored = true;
-      relocalisations_.push_back(
-          {submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers, l.inlier_fraction,
-           submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap,
-           RelocalisationEvent::By::Loop});
+      relocalisations_.push_back({submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers,
+                                  l.inlier_fraction,
+                                  submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap,
+                                  RelocalisationEvent::By::Loop});
       changed = true;
     }
   }

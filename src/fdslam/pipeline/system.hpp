@@ -93,9 +93,9 @@ struct RelocalisationEvent {
   std::size_t feature_inliers = 0;
   double inlier_fraction = 0.0;
   Pose T_target_submap = Pose::Identity();
-  /// Frame: a frame relocalised by ORB while tracking; Descriptors: a closed unanchored sub-map by the learned
-  /// descriptors while tracking goes on; Loop: at the end of the run, a loop the back-end accepted between
-  /// the sub-map and an anchored one (its pose is then the bundle adjustment's).
+  /// Frame: a frame relocalised by ORB while tracking; Descriptors: a closed unanchored sub-map by the
+  /// learned descriptors while tracking goes on; Loop: at the end of the run, a loop the back-end accepted
+  /// between the sub-map and an anchored one (its pose is then the bundle adjustment's).
   enum class By { Frame, Descriptors, Loop } by = By::Frame;
 };
 
@@ -231,14 +231,14 @@ class System {
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;
   std::uint64_t backend_version_ = 0;
-  std::shared_ptr<PlaceDatabase> places_;            ///< used by the back-end's worker only (and its timings)
-  std::shared_ptr<LoopLog> loop_log_;                ///< with the back-end: every loop candidate
+  std::shared_ptr<PlaceDatabase> places_;  ///< used by the back-end's worker only (and its timings)
+  std::shared_ptr<LoopLog> loop_log_;      ///< with the back-end: every loop candidate
   /// The running descriptor relocalisation of closed sub-map reloc_submap_ (reads closed volumes and
   /// places_; destroyed, i.e. waited for, before them).
   std::future<std::vector<LoopCandidate>> reloc_task_;
   std::size_t reloc_submap_ = 0;
-  std::optional<std::size_t> reloc_next_;  ///< closed while the task ran: described next
-  std::vector<LoopCandidate> reloc_candidates_;  ///< every candidate of the descriptor relocalisations
+  std::optional<std::size_t> reloc_next_;            ///< closed while the task ran: described next
+  std::vector<LoopCandidate> reloc_candidates_;      ///< every candidate of the descriptor relocalisations
   std::unique_ptr<backend::SparseBackend> backend_;  // last: stopped before the sub-maps it reads go
 };
 
