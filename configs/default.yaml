@@ -59,6 +59,12 @@ pipeline:
       fine_radius_px: 4
       max_point_distance: 0.08
       max_neighbours: 8
+    loop_fusion:
+      radius_px: 4
+      max_hamming: 100
+      max_ratio: 0.9
+      max_point_distance: 0.03
+      neighbours: 3
     ba:
       max_iterations: 20
       depth_sigma_factor: 0.0029
@@ -88,6 +94,8 @@ pipeline:
     min_inliers: 12
     inlier_threshold: 0.05
     min_inlier_fraction: 0.3
+    reverse_agree_translation: 0.03
+    reverse_agree_rotation_deg: 2
   relocalisation:
     enabled: true
     every_frames: 5

@@ -175,6 +175,10 @@ TEST(FeatureMap, RejectsBadInput) {
   nan(0, 3) = std::nan("");
   EXPECT_THROW(map.add_keyframe(nan, KeyframeFeatures{}), InputError);
   EXPECT_NO_THROW(map.add_keyframe(Pose::Identity(), KeyframeFeatures{}));  // no features: allowed
+  EXPECT_THROW(map.fuse_loop(0, 0, Pose::Identity()), InputError);
+  FeatureMapConfig bad;
+  bad.loop_fusion.search.max_ratio = 1.5;
+  EXPECT_THROW(FeatureMap(PinholeCamera{}, bad), InputError);
 }
 
 TEST(OrbFeatures, RejectsImagesOfTheWrongTypeOrSize) {

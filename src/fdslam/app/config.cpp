@@ -257,6 +257,13 @@ void visit_backend(Io& io, backend::SparseBackendConfig& c) {
     s.field("max_point_distance", c.map.association.max_point_distance);
     s.field("max_neighbours", c.map.association.max_neighbours);
   });
+  io.section("loop_fusion", [&](auto& s) {
+    s.field("radius_px", c.map.loop_fusion.search.radius_px);
+    s.field("max_hamming", c.map.loop_fusion.search.max_hamming);
+    s.field("max_ratio", c.map.loop_fusion.search.max_ratio);
+    s.field("max_point_distance", c.map.loop_fusion.max_point_distance);
+    s.field("neighbours", c.map.loop_fusion.neighbours);
+  });
   io.section("ba", [&](auto& s) {
     s.field("max_iterations", c.ba.max_iterations);
     s.field("depth_sigma_factor", c.ba.depth_sigma_factor);

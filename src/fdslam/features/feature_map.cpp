@@ -36,6 +36,12 @@ double viewing_angle(const Pose& a, const Pose& b) {
 FeatureMap::FeatureMap(const PinholeCamera& camera, const FeatureMapConfig& config)
     : camera_(camera), config_(config) {
   camera_.validate("FeatureMap camera");
+  const LoopFusionConfig& f = config_.loop_fusion;
+  if (!(f.search.radius_px > 0.0) || !(f.max_point_distance > 0.0) || !(f.search.max_ratio > 0.0) ||
+      f.search.max_ratio > 1.0 || f.neighbours < 0)
+    throw InputError(
+        "backend.loop_fusion: radius_px and max_point_distance must be positive, max_ratio in (0, 1] and "
+        "neighbours >= 0");
 }
 
 std::size_t FeatureMap::live_points() const {
