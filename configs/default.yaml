@@ -81,7 +81,7 @@ pipeline:
     check_rotation_deg: 5
     agree_translation: 0.03
     agree_rotation_deg: 2
-    unconfirmed_min_fraction: 0.3
+    unconfirmed_min_fraction: 0.4
     min_inliers: 20
     inlier_threshold: 0.03
     max_hamming: 64

@@ -25,8 +25,9 @@ struct FeatureGuessConfig {
   double agree_rotation_deg = 2.0;  ///< degrees
   /// A checked frame whose feature pose cannot be found (too few ORB inliers) keeps its dense pose only
   /// when at least this fraction of its valid pixels matched the model; otherwise it is lost
-  /// (LostReason::Unconfirmed). A kidnapped camera can lock onto a wrong wall with 0.1-0.2 of its pixels.
-  double unconfirmed_min_fraction = 0.3;
+  /// (LostReason::Unconfirmed). A kidnapped camera can lock onto a wrong wall with 0.1-0.2 of its pixels,
+  /// a fast one converge 0.33 m off with 0.36 (docs/relocalisation.md: 0.3 against 0.4).
+  double unconfirmed_min_fraction = 0.4;
   std::size_t min_inliers = 20;    ///< RANSAC inliers for a usable pose
   double inlier_threshold = 0.03;  ///< m, RANSAC inlier distance
   int max_hamming = 64;            ///< of 256 bits: ORB matches farther apart are dropped
