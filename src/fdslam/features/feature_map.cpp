@@ -133,7 +133,18 @@ std::vector<FeatureMap::Match> FeatureMap::associate(const FeatureKeyframe& kf, 
                                                      const SearchPass& pass,
                                                      const std::vector<int>& candidates,
                                                      std::vector<int>* in_view) const {
-  const Pose T_keyframe_world = T_world_keyframe.inverse();
+  const double max_distance = config_.association.max_point_distance;
+  const auto usable = [&](std::size_t k, const MapPoint& point, const Vec3&) {
+    return kf.features.has_depth(k) && kf.point_of_keypoint[k] < 0 &&  // test (1)
+           (kf.T_world_keyframe * kf.features.p_camera[k] - point.p_world).norm() <= max_distance;  // (2)
+  };
+  return search(kf, T_world_keyframe.inverse(), pass, candidates, usable, in_view);
+}
+
+std::vector<FeatureMap::Match> FeatureMap::search(const FeatureKeyframe& kf, const Pose& T_keyframe_world,
+                                                  const SearchPass& pass, const std::vector<int>& candidates,
+                                                  const KeypointTest& usable,
+                                                  std::vector<int>* in_view) const {
   const KeypointGrid grid(kf.features.keypoints, camera_.width, camera_.height);
   std::vector<int> owner(kf.features.size(), -1);  // per keypoint: the match that holds it
   std::vector<Match> matches;
@@ -145,45 +156,31 @@ std::vector<FeatureMap::Match> FeatureMap::associate(const FeatureKeyframe& kf, 
     const Vec2 uv = camera_.project(p_kf);
     if (!camera_.contains(uv)) continue;
     if (in_view) in_view->push_back(p);
-    int distance = 0;
-    const int kp = best_keypoint(kf, grid, pass, point, uv, scratch, distance);
-    if (kp < 0) continue;
+    grid.query(uv.x(), uv.y(), pass.radius_px, scratch);
+    int best = INT_MAX, second = INT_MAX, kp = -1;
+    for (const int i : scratch) {
+      if (!usable(static_cast<std::size_t>(i), point, p_kf)) continue;
+      const int d = hamming(point.descriptor, kf.features.descriptors.row(i));
+      if (d < best) {
+        second = best;
+        best = d;
+        kp = i;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (kp < 0 || best > pass.max_hamming) continue;                    // test (3)
+    if (second != INT_MAX && best > pass.max_ratio * second) continue;  // ambiguous
     int& o = owner[static_cast<std::size_t>(kp)];
-    if (o >= 0 && matches[static_cast<std::size_t>(o)].distance <= distance) continue;
+    if (o >= 0 && matches[static_cast<std::size_t>(o)].distance <= best) continue;
     if (o >= 0) {  // a closer descriptor takes the keypoint over
-      matches[static_cast<std::size_t>(o)] = {p, kp, distance};
+      matches[static_cast<std::size_t>(o)] = {p, kp, best};
     } else {
       o = static_cast<int>(matches.size());
-      matches.push_back({p, kp, distance});
+      matches.push_back({p, kp, best});
     }
   }
   return matches;
-}
-
-int FeatureMap::best_keypoint(const FeatureKeyframe& kf, const KeypointGrid& grid, const SearchPass& pass,
-                              const MapPoint& point, const Vec2& uv, std::vector<int>& scratch,
-                              int& distance) const {
-  const AssociationConfig& c = config_.association;
-  grid.query(uv.x(), uv.y(), pass.radius_px, scratch);
-  int best = INT_MAX, second = INT_MAX, best_kp = -1;
-  for (const int i : scratch) {
-    const auto k = static_cast<std::size_t>(i);
-    if (!kf.features.has_depth(k) || kf.point_of_keypoint[k] >= 0) continue;  // test (1)
-    if ((kf.T_world_keyframe * kf.features.p_camera[k] - point.p_world).norm() > c.max_point_distance)
-      continue;  // test (2)
-    const int d = hamming(point.descriptor, kf.features.descriptors.row(i));
-    if (d < best) {
-      second = best;
-      best = d;
-      best_kp = i;
-    } else if (d < second) {
-      second = d;
-    }
-  }
-  if (best_kp < 0 || best > pass.max_hamming) return -1;               // test (3)
-  if (second != INT_MAX && best > pass.max_ratio * second) return -1;  // ambiguous
-  distance = best;
-  return best_kp;
 }
 
 }  // namespace fdslam::features

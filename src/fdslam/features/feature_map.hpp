@@ -8,6 +8,7 @@
 //
 // Not thread-safe: one thread (the back-end's) owns a FeatureMap.
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -142,11 +143,20 @@ class FeatureMap {
     int point = -1, keypoint = -1, distance = 0;
   };
   std::vector<int> points_of(const std::vector<int>& keyframes) const;
+  /// Which keypoints may match a point: (keypoint index, the point, the point in the keyframe's frame).
+  using KeypointTest = std::function<bool(std::size_t, const MapPoint&, const Vec3&)>;
+  /// Projective search: each candidate point, taken into the keyframe by T_keyframe_world, is matched to
+  /// the keypoint within the pass's radius that passes `usable` and has the closest descriptor (pass's
+  /// Hamming and ratio tests); a keypoint goes to the point with the closest descriptor. `in_view` gets
+  /// the candidates that project into the image.
+  std::vector<Match> search(const FeatureKeyframe& kf, const Pose& T_keyframe_world, const SearchPass& pass,
+                            const std::vector<int>& candidates, const KeypointTest& usable,
+                            std::vector<int>* in_view) const;
+  /// search() with the association's tests: keypoints with depth and no point yet, whose 3-D point (at the
+  /// keyframe's pose) lies within max_point_distance of the map point.
   std::vector<Match> associate(const FeatureKeyframe& kf, const Pose& T_world_keyframe,
                                const SearchPass& pass, const std::vector<int>& candidates,
                                std::vector<int>* in_view) const;
-  int best_keypoint(const FeatureKeyframe& kf, const KeypointGrid& grid, const SearchPass& pass,
-                    const MapPoint& point, const Vec2& uv, std::vector<int>& scratch, int& distance) const;
   PoseRefinement refine(const FeatureKeyframe& kf, const std::vector<Match>& matches,
                         const Pose& guess) const;
   void commit(int kf_index, const std::vector<Match>& matches, const PoseRefinement& refinement,
@@ -157,10 +167,6 @@ class FeatureMap {
   /// fuse_loop one way: `points` (at their positions as the other side has them, taken into `to`'s frame by
   /// T_to_world) into keyframe `to`.
   void fuse_into(const std::vector<int>& points, int to, const Pose& T_to_world, LoopFusionStats& stats);
-  /// The keypoint of `kf` for a point at p_kf (keyframe frame) seen at uv: fine-pass tests, keypoints with
-  /// a point allowed; -1 when none passes.
-  int loop_keypoint(const FeatureKeyframe& kf, const KeypointGrid& grid, const MapPoint& point,
-                    const Vec3& p_kf, const Vec2& uv, std::vector<int>& scratch, int& distance) const;
   /// Point `from` joins point `into` (observations of a keyframe `into` has already are dropped).
   void merge_point(int from, int into);
   int cull(const std::vector<int>& candidates);

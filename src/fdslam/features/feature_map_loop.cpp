@@ -1,12 +1,10 @@
 // FeatureMap::fuse_loop: the points of two keyframes that a loop (or relocalisation) ties, made one.
 #include <algorithm>
-#include <climits>
 #include <string>
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/features/feature_map.hpp"
-#include "fdslam/features/keypoint_grid.hpp"
 
 namespace fdslam::features {
 
@@ -46,29 +44,14 @@ LoopFusionStats FeatureMap::fuse_loop(int a, int b, const Pose& T_a_b) {
 void FeatureMap::fuse_into(const std::vector<int>& points, int to, const Pose& T_to_world,
                            LoopFusionStats& stats) {
   const FeatureKeyframe& target = keyframes_[static_cast<std::size_t>(to)];
-  const KeypointGrid grid(target.features.keypoints, camera_.width, camera_.height);
-  // Each keypoint of `to` goes to the point with the closest descriptor (as the association does).
-  std::vector<Match> matches;
-  std::vector<int> owner(target.features.size(), -1), scratch;
-  for (const int p : points) {
-    if (points_[static_cast<std::size_t>(p)].culled) continue;
-    const MapPoint& point = points_[static_cast<std::size_t>(p)];
-    const Vec3 p_to = T_to_world * point.p_world;
-    if (p_to.z() < 0.1) continue;
-    const Vec2 uv = camera_.project(p_to);
-    if (!camera_.contains(uv)) continue;
-    int distance = 0;
-    const int kp = loop_keypoint(target, grid, point, p_to, uv, scratch, distance);
-    if (kp < 0) continue;
-    int& o = owner[static_cast<std::size_t>(kp)];
-    if (o >= 0 && matches[static_cast<std::size_t>(o)].distance <= distance) continue;
-    if (o >= 0) {
-      matches[static_cast<std::size_t>(o)] = {p, kp, distance};
-    } else {
-      o = static_cast<int>(matches.size());
-      matches.push_back({p, kp, distance});
-    }
-  }
+  // The association's search, with keypoints that have a point allowed (they may merge) and the 3-D test
+  // in `to`'s frame through the loop.
+  const double max_distance = config_.loop_fusion.max_point_distance;
+  const auto usable = [&](std::size_t k, const MapPoint&, const Vec3& p_to) {
+    return target.features.has_depth(k) && (target.features.p_camera[k] - p_to).norm() <= max_distance;
+  };
+  const std::vector<Match> matches =
+      search(target, T_to_world, config_.loop_fusion.search, points, usable, nullptr);
   const auto observed_by = [&](int point, int keyframe) {
     for (const Observation& o : points_[static_cast<std::size_t>(point)].observations)
       if (o.keyframe == keyframe) return true;
@@ -99,31 +82,6 @@ void FeatureMap::fuse_into(const std::vector<int>& points, int to, const Pose& T
     update_descriptor(joined);
     ++stats.added;
   }
-}
-
-int FeatureMap::loop_keypoint(const FeatureKeyframe& kf, const KeypointGrid& grid, const MapPoint& point,
-                              const Vec3& p_kf, const Vec2& uv, std::vector<int>& scratch,
-                              int& distance) const {
-  const SearchPass& pass = config_.loop_fusion.search;
-  grid.query(uv.x(), uv.y(), pass.radius_px, scratch);
-  int best = INT_MAX, second = INT_MAX, best_kp = -1;
-  for (const int i : scratch) {
-    const auto k = static_cast<std::size_t>(i);
-    if (!kf.features.has_depth(k)) continue;
-    if ((kf.features.p_camera[k] - p_kf).norm() > config_.loop_fusion.max_point_distance) continue;
-    const int d = hamming(point.descriptor, kf.features.descriptors.row(i));
-    if (d < best) {
-      second = best;
-      best = d;
-      best_kp = i;
-    } else if (d < second) {
-      second = d;
-    }
-  }
-  if (best_kp < 0 || best > pass.max_hamming) return -1;
-  if (second != INT_MAX && best > pass.max_ratio * second) return -1;
-  distance = best;
-  return best_kp;
 }
 
 void FeatureMap::merge_point(int from, int into) {
