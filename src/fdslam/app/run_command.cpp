@@ -241,21 +241,7 @@ class RunCommand : public Command {
       accepted += c.accepted ? 1 : 0;
       learned += c.rank >= 0 ? 1 : 0;
       learned_accepted += c.rank >= 0 && c.accepted ? 1 : 0;
-      candidates.push_back(
-          {{"submap", c.submap},
-           {"target_submap", c.candidate},
-           {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
-           {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
-           {"rank", c.rank},
-           {"distance", c.distance},
-           {"matches", c.matches},
-           {"ransac_inliers", c.inliers},
-           {"tracked", c.tracked},
-           {"inlier_fraction", c.inlier_fraction},
-           {"reverse_inlier_fraction", c.reverse_inlier_fraction},
-           {"accepted", c.accepted},
-           {"reason", c.reason}});
-      if (c.inliers > 0 || c.rank < 0) candidates.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
+      candidates.push_back(candidate_json(system, c));
     }
     nlohmann::json timing = nlohmann::json::array();
     std::vector<double> total;
@@ -275,22 +261,29 @@ class RunCommand : public Command {
             {"per_submap", timing}};
   }
 
-  /// The learned descriptors' relocalisation candidates of closed unanchored sub-maps.
+  /// One loop or relocalisation candidate, with the keyframes the ground-truth check compares.
+  static nlohmann::json candidate_json(const pipeline::System& system, const pipeline::LoopCandidate& c) {
+    nlohmann::json j = {{"submap", c.submap},
+                        {"target_submap", c.candidate},
+                        {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
+                        {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
+                        {"rank", c.rank},
+                        {"distance", c.distance},
+                        {"matches", c.matches},
+                        {"ransac_inliers", c.inliers},
+                        {"tracked", c.tracked},
+                        {"inlier_fraction", c.inlier_fraction},
+                        {"reverse_inlier_fraction", c.reverse_inlier_fraction},
+                        {"accepted", c.accepted},
+                        {"reason", c.reason}};
+    if (c.inliers > 0 || c.rank < 0) j["T_target_submap"] = pose_json(c.T_candidate_submap);
+    return j;
+  }
+
+  /// The learned descriptors' relocalisation candidates of closed unanchored sub-maps (as `loops`).
   static nlohmann::json relocalisation_candidates_json(const pipeline::System& system) {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& c : system.relocalisation_candidates()) {
-      out.push_back({{"submap", c.submap},
-                     {"target_submap", c.candidate},
-                     {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
-                     {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
-                     {"rank", c.rank},
-                     {"ransac_inliers", c.inliers},
-                     {"inlier_fraction", c.inlier_fraction},
-                     {"reverse_inlier_fraction", c.reverse_inlier_fraction},
-                     {"accepted", c.accepted},
-                     {"reason", c.reason}});
-      if (c.inliers > 0) out.back()["T_target_submap"] = pose_json(c.T_candidate_submap);
-    }
+    for (const auto& c : system.relocalisation_candidates()) out.push_back(candidate_json(system, c));
     return out;
   }
 
