@@ -51,6 +51,22 @@ std::vector<io::StampedPose> ground_truth(const SyntheticSequence& seq, std::siz
   return gt;
 }
 
+/// The ground truth of the given frames of the sequence.
+std::vector<io::StampedPose> ground_truth_of(const SyntheticSequence& seq,
+                                             const std::vector<std::size_t>& frames) {
+  std::vector<io::StampedPose> gt;
+  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  return gt;
+}
+
+/// The kidnap: every 2nd frame of 0-119, then of 480-599.
+std::vector<std::size_t> kidnap_frames() {
+  std::vector<std::size_t> frames;
+  for (std::size_t i = 0; i < 120; i += 2) frames.push_back(i);
+  for (std::size_t i = 480; i < 600; i += 2) frames.push_back(i);
+  return frames;
+}
+
 TEST(System, TracksTheSyntheticLoopStartWithoutLosingFrames) {
   const SyntheticSequence seq(/*noise=*/false);
   System system(small_config(), seq.camera());
@@ -102,11 +118,8 @@ TEST(System, AFastCameraIsTrackedFromTheFeaturePose) {
 // onto the wrong wall with 0.15 of its pixels and never reports the jump: ATE 0.59 m.)
 TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
   const SyntheticSequence seq(/*noise=*/false);
-  std::vector<std::size_t> frames;
-  for (std::size_t i = 0; i < 120; i += 2) frames.push_back(i);
-  for (std::size_t i = 480; i < 600; i += 2) frames.push_back(i);
-  std::vector<io::StampedPose> gt;
-  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  const std::vector<std::size_t> frames = kidnap_frames();
+  const std::vector<io::StampedPose> gt = ground_truth_of(seq, frames);
   for (const bool relocalise : {false, true}) {
     PipelineConfig c = small_config();
     c.relocalisation.enabled = relocalise;
@@ -147,11 +160,8 @@ TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
 // against the anchored sub-maps' descriptors and verified, and the segment is anchored by it.
 TEST(System, AClosedUnanchoredSubmapIsRelocalisedByItsDescriptors) {
   const SyntheticSequence seq(/*noise=*/false);
-  std::vector<std::size_t> frames;
-  for (std::size_t i = 0; i < 120; i += 2) frames.push_back(i);
-  for (std::size_t i = 480; i < 600; i += 2) frames.push_back(i);
-  std::vector<io::StampedPose> gt;
-  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  const std::vector<std::size_t> frames = kidnap_frames();
+  const std::vector<io::StampedPose> gt = ground_truth_of(seq, frames);
   PipelineConfig c = small_config();
   c.relocalisation.min_inliers = 100000;  // the ORB path never relocalises
   c.submaps.max_translation = 0.5;        // closed sub-maps every ~15 frames of the segment
@@ -200,9 +210,7 @@ TEST(System, TheLargestMapIsKeptWhenTheFirstPartIsNeverFoundAgain) {
   for (const auto& p : trajectory) EXPECT_GE(p.timestamp, 1.0 + 300.0 / 30.0 - 1e-9);
   EXPECT_TRUE(within(trajectory.front().T_world_camera, 1e-6, 1e-4))
       << "the kept map's first keyframe is the world";
-  std::vector<io::StampedPose> gt;
-  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
-  EXPECT_LT(eval::evaluate_ate(gt, trajectory).translation.rmse, 0.02);
+  EXPECT_LT(eval::evaluate_ate(ground_truth_of(seq, frames), trajectory).translation.rmse, 0.02);
 
   map::TsdfVolume anchored_only(c.tsdf);
   for (const Submap& s : system.submaps())
