@@ -14,6 +14,17 @@
 
 namespace fdslam::pipeline {
 
+namespace {
+
+/// A keyframe's pyramid at the model camera's resolution, for the tracker (loop and relocalisation checks).
+odometry::FramePyramid keyframe_pyramid(const Keyframe& kf, const PinholeCamera& camera,
+                                        const PinholeCamera& model_camera, const odometry::Tracker& tracker) {
+  return odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+                                 cv::Size(model_camera.width, model_camera.height));
+}
+
+}  // namespace
+
 void PipelineConfig::validate() const {
   tracker.validate();
   loops.validate();
@@ -100,8 +111,9 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
   Stopwatch stage;
   // Geometry-only tracking needs no intensity pyramid.
   const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
-  const auto pyramid = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
-                                               cv::Size(model_camera_.width, model_camera_.height));
+  pyramid_ = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
+                                     cv::Size(model_camera_.width, model_camera_.height));
+  const odometry::FramePyramid& pyramid = pyramid_;
   record.timing.pyramid = stage.elapsed_ms();
   const Pose T_world_guess = predict_T_world_camera();
   stage.reset();
@@ -237,9 +249,7 @@ void System::start_descriptor_relocalisation(std::size_t submap) {
                            anchored = std::move(anchored), k = static_cast<int>(submap), places = places_,
                            camera = camera_, model_camera = model_camera_, tracker = tracker_] {
         const auto pyramid_of = [&](int j) {
-          const Keyframe& kf = keyframes[std::size_t(j)];
-          return odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
-                                         cv::Size(model_camera.width, model_camera.height));
+          return keyframe_pyramid(keyframes[std::size_t(j)], camera, model_camera, tracker);
         };
         const odometry::FramePyramid keyframe = pyramid_of(k);
         return places->relocalise_submap(k, {volumes, keyframe, pyramid_of, tracker, model_camera}, anchored);
@@ -346,10 +356,8 @@ void System::try_relocalise(const RgbdFrame& frame) {
   // The frame's keypoints, kept for the next frame's check as a checked frame's are.
   if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
   const place::Keypoints3d& orb = *current_keypoints_;
-  const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
-  const auto pyramid = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
-                                               cv::Size(model_camera_.width, model_camera_.height));
-  const std::optional<Relocalisation> r = relocalise_frame(orb, pyramid, targets, tracker_, model_camera_,
+  // The pyramid track() built for this frame.
+  const std::optional<Relocalisation> r = relocalise_frame(orb, pyramid_, targets, tracker_, model_camera_,
                                                            config_.recovery, config_.relocalisation);
   if (r) anchor_segment(*r, frames_.back().T_submap_camera, frame.index);
 }
@@ -395,9 +403,7 @@ System::loop_constraints_of(std::size_t index) const {
           camera = camera_, model_camera = model_camera_, tracker = tracker_,
           config = config_.loops](const std::vector<Pose>& poses) {
     const auto pyramid_of = [&](int j) {
-      const Keyframe& kf = keyframes[std::size_t(j)];
-      return odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
-                                     cv::Size(model_camera.width, model_camera.height));
+      return keyframe_pyramid(keyframes[std::size_t(j)], camera, model_camera, tracker);
     };
     const auto pyramid = pyramid_of(k);
     std::vector<backend::RelativePoseConstraint> out;

@@ -221,7 +221,8 @@ class System {
   /// The relocalisation constraint for the active sub-map's back-end job (from = target, to = active).
   std::optional<backend::RelativePoseConstraint> pending_reloc_;
 
-  SurfaceImage model_;  ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
+  odometry::FramePyramid pyramid_;  ///< the current frame's, from track() (try_relocalise reuses it)
+  SurfaceImage model_;              ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
 
