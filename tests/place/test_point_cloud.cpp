@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "fdslam/core/error.hpp"
@@ -93,6 +94,28 @@ TEST(PointCloud, SmallCloudsKeepTheMinimumLeaf) {
   const CloudExtraction e = extract_cloud(volume, config);
   EXPECT_EQ(e.leaf, config.min_leaf);
   EXPECT_LT(e.cloud.size(), 5000u);
+}
+
+// A budget of many thousand leaves (the leaf counting grows its table well past its first size): the leaf
+// found keeps within the budget, and a leaf a few per cent smaller would not.
+TEST(PointCloud, LargeBudgetsGetTheSmallestLeafThatFits) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 20.0f);
+  ColouredCloud dense;
+  for (int i = 0; i < 200000; ++i) {
+    dense.points.emplace_back(u(rng), u(rng), 0.0f);  // a 20 m x 20 m floor
+    dense.colours.emplace_back(0.5f, 0.5f, 0.5f);
+    dense.normals.emplace_back(0.0f, 0.0f, 1.0f);
+  }
+  CloudConfig config;
+  config.max_points = 40000;
+  const CloudExtraction e = downsample(dense, config);
+  EXPECT_LE(e.cloud.size(), config.max_points);
+  EXPECT_GT(e.cloud.size(), 38000u);
+  CloudConfig finer;
+  finer.max_points = 1000000;
+  finer.min_leaf = e.leaf / 1.05;
+  EXPECT_GT(downsample(dense, finer).cloud.size(), config.max_points);
 }
 
 TEST(PointCloud, EmptyAndTinyCloudsAreReportedNotPadded) {

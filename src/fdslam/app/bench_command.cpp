@@ -42,8 +42,8 @@ class MethodSet {
   const place::KeypointMethod* learned() {
     if (!learned_) {
       model_ = std::make_unique<place::DescriptorModel>(place::DescriptorModel::load(model_path_));
-      learned_ =
-          std::make_unique<place::LearnedMethod>(*model_, config_.pipeline.tsdf, config_.fragments.cloud);
+      learned_ = std::make_unique<place::LearnedMethod>(
+          *model_, config_.pipeline.tsdf, config_.fragments.cloud, config_.place.match.against_every_point);
     }
     return learned_.get();
   }

@@ -374,7 +374,10 @@ void visit_place(Io& io, place::PlaceConfig& c) {
     s.field("min_inliers", c.ransac.min_inliers);
     s.field("seed", c.ransac.seed);
   });
-  io.section("match", [&](auto& s) { s.field("max_hamming", c.match.max_hamming); });
+  io.section("match", [&](auto& s) {
+    s.field("max_hamming", c.match.max_hamming);
+    s.field("against_every_point", c.match.against_every_point);
+  });
   io.section("orb", [&](auto& s) {
     s.field("num_features", c.orb.num_features);
     s.field("scale_factor", c.orb.scale_factor);

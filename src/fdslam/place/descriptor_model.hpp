@@ -42,6 +42,9 @@ struct CloudDescriptors {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> local;  ///< a unit row per keypoint
   std::vector<float> saliency;  ///< per keypoint, in (0, 1): higher is more distinctive
   Eigen::VectorXf global;       ///< unit length, NetConfig::global_dim entries
+  /// Every point's descriptor (a unit row per cloud point, in the cloud's order); filled only when
+  /// describe() is asked for it, else empty.
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> every_local;
 };
 
 class DescriptorModel {
@@ -62,8 +65,9 @@ class DescriptorModel {
   void save(const std::string& path) const;
 
   /// Describes a cloud (points in any frame; the network sees them relative to their centroid). Throws
-  /// InputError for a cloud with fewer points than k_local.
-  CloudDescriptors describe(const ColouredCloud& cloud) const;
+  /// InputError for a cloud with fewer points than k_local. `every_point` also returns every point's local
+  /// descriptor (CloudDescriptors::every_local).
+  CloudDescriptors describe(const ColouredCloud& cloud, bool every_point = false) const;
 
   const NetConfig& config() const;
   /// Number of weights (parameters, not batch-norm statistics).

@@ -348,7 +348,7 @@ DescriptorModel DescriptorModel::load(const std::string& path) {
   return DescriptorModel(std::move(impl));
 }
 
-CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud) const {
+CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud, bool every_point) const {
   const NetConfig& c = config();
   if (cloud.size() < std::size_t(c.k_local))
     throw InputError("describe: a cloud of " + std::to_string(cloud.size()) +
@@ -362,6 +362,10 @@ CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud) const {
   out.saliency = kp.saliency;
   const torch::Tensor desc = local.descriptors.index_select(0, kp.index).contiguous();
   out.local = Eigen::Map<const decltype(out.local)>(desc.data_ptr<float>(), desc.size(0), desc.size(1));
+  if (every_point) {
+    const torch::Tensor all = local.descriptors.contiguous();
+    out.every_local = Eigen::Map<const decltype(out.local)>(all.data_ptr<float>(), all.size(0), all.size(1));
+  }
   const torch::Tensor g = impl_->net
                               ->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours,
                                        std::vector<std::int64_t>{kp.index.size(0)})

@@ -26,16 +26,26 @@ struct RgbdView {
 struct Keypoints3d {
   std::vector<Vec3> points;
   cv::Mat descriptors;
+  /// Optional: every described point (the keypoints among them) with its descriptor, of the same type as
+  /// `descriptors`. MatchConfig::against_every_point matches keypoints against these. Empty: none.
+  std::vector<Vec3> every_point;
+  cv::Mat every_descriptor;
 
   std::size_t size() const { return points.size(); }
 };
 
 struct MatchConfig {
   int max_hamming = 80;  ///< binary descriptors farther apart than this (of 256 bits) are not matched
+  /// Where both views carry every described point: a keypoint of either view is matched to its nearest
+  /// among every point of the other, kept when that point's nearest among every point of the first view
+  /// is the keypoint (mutual over all points, asked from the keypoints of both views). The keypoint need
+  /// not be a keypoint of the other view as well, which NMS on two different clouds rarely repeats.
+  bool against_every_point = false;
 };
 
-/// Mutual nearest neighbours in descriptor space (each is the other's nearest): p_a from `a`, p_b from `b`.
-/// Throws InputError when the two descriptor types or lengths differ.
+/// Mutual nearest neighbours in descriptor space (each is the other's nearest): p_a from `a`, p_b from `b`;
+/// with MatchConfig::against_every_point and both views' every_point, as that field says. Throws
+/// InputError when the two descriptor types or lengths differ.
 Correspondences match_mutual(const Keypoints3d& a, const Keypoints3d& b, const MatchConfig& config = {});
 
 /// Correspondences of several keypoint kinds of the same two views, pooled (a combined method), and the

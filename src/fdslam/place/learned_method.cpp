@@ -16,7 +16,13 @@ Keypoints3d LearnedMethod::describe(const RgbdView& view) const {
   const CloudExtraction e = extract_cloud(volume, cloud_);
   Keypoints3d k;
   if (e.status != CloudStatus::Ok || e.cloud.size() < std::size_t(model_.config().k_local)) return k;
-  return keypoints_of(model_.describe(e.cloud));
+  const CloudDescriptors d = model_.describe(e.cloud, every_point_);
+  k = keypoints_of(d);
+  if (every_point_) {
+    for (const Vec3f& p : e.cloud.points) k.every_point.push_back(p.cast<double>());
+    cv::eigen2cv(d.every_local, k.every_descriptor);
+  }
+  return k;
 }
 
 Keypoints3d keypoints_of(const CloudDescriptors& d) {

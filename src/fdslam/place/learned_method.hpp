@@ -15,8 +15,11 @@ namespace fdslam::place {
 /// const); the model is not owned and must outlive the method.
 class LearnedMethod : public KeypointMethod {
  public:
-  LearnedMethod(const DescriptorModel& model, const map::TsdfConfig& tsdf, const CloudConfig& cloud)
-      : model_(model), tsdf_(tsdf), cloud_(cloud) {}
+  /// `every_point`: also give every cloud point with its descriptor (Keypoints3d::every_point), for
+  /// MatchConfig::against_every_point.
+  LearnedMethod(const DescriptorModel& model, const map::TsdfConfig& tsdf, const CloudConfig& cloud,
+                bool every_point = false)
+      : model_(model), tsdf_(tsdf), cloud_(cloud), every_point_(every_point) {}
   std::string name() const override { return "learned"; }
   Keypoints3d describe(const RgbdView& view) const override;
 
@@ -24,6 +27,7 @@ class LearnedMethod : public KeypointMethod {
   const DescriptorModel& model_;
   map::TsdfConfig tsdf_;
   CloudConfig cloud_;
+  bool every_point_;
 };
 
 /// The descriptors' keypoints as 3-D keypoints with CV_32F descriptor rows (matched like any other kind).
