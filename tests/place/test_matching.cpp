@@ -52,6 +52,7 @@ TEST(Matching, AgainstEveryPointFindsPointsThatAreNotKeypointsOfTheOtherView) {
   // The two views' keypoints are different points: among keypoints alone no pair is right.
   const Keypoints3d a = view(0, kBasis, {0, 1}), b = view(1, kNearBasis, {2, 3});
   MatchConfig config;
+  config.against_every_point = false;
   for (const auto& [i, j] : pairs_of(match_mutual(a, b, config))) {
     EXPECT_TRUE(i == 0 || i == 1);
     EXPECT_TRUE(j == 2 || j == 3);

@@ -40,7 +40,7 @@ struct MatchConfig {
   /// among every point of the other, kept when that point's nearest among every point of the first view
   /// is the keypoint (mutual over all points, asked from the keypoints of both views). The keypoint need
   /// not be a keypoint of the other view as well, which NMS on two different clouds rarely repeats.
-  bool against_every_point = false;
+  bool against_every_point = true;
 };
 
 /// Mutual nearest neighbours in descriptor space (each is the other's nearest): p_a from `a`, p_b from `b`;

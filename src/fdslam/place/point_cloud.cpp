@@ -28,10 +28,6 @@ std::uint64_t leaf_key(const Vec3f& p, double inv_leaf) {
   return key;
 }
 
-std::size_t slot_of(std::uint64_t key, std::size_t mask) {
-  return (key * 0x9E3779B97F4A7C15ull >> 20) & mask;
-}
-
 /// Open-addressing map from leaf key to a dense leaf number, sized for `capacity` distinct keys.
 class LeafTable {
  public:
@@ -44,7 +40,7 @@ class LeafTable {
   }
   /// The leaf number of `key`, adding it as number size() when new.
   std::uint32_t insert(std::uint64_t key) {
-    std::size_t slot = slot_of(key, mask_);
+    std::size_t slot = (key * 0x9E3779B97F4A7C15ull >> 20) & mask_;
     while (keys_[slot] != kEmpty && keys_[slot] != key) slot = (slot + 1) & mask_;
     if (keys_[slot] == kEmpty) {
       keys_[slot] = key;
@@ -65,30 +61,11 @@ class LeafTable {
   std::uint32_t count_ = 0;
 };
 
-/// Occupied leaves of `points` at `leaf`: a set of keys alone, sized for the leaves (grown when half full)
-/// rather than for the points, so that it stays in cache while every point is looked up.
 std::size_t count_leaves(const std::vector<Vec3f>& points, double leaf) {
-  std::vector<std::uint64_t> keys(std::size_t{1} << 14, kEmpty);
-  std::size_t mask = keys.size() - 1, count = 0;
+  LeafTable table(points.size());
   const double inv = 1.0 / leaf;
-  for (const Vec3f& p : points) {
-    const std::uint64_t key = leaf_key(p, inv);
-    std::size_t slot = slot_of(key, mask);
-    while (keys[slot] != kEmpty && keys[slot] != key) slot = (slot + 1) & mask;
-    if (keys[slot] == key) continue;
-    keys[slot] = key;
-    if (2 * ++count <= keys.size()) continue;
-    std::vector<std::uint64_t> grown(2 * keys.size(), kEmpty);  // rehash into twice the slots
-    mask = grown.size() - 1;
-    for (const std::uint64_t k : keys) {
-      if (k == kEmpty) continue;
-      std::size_t s = slot_of(k, mask);
-      while (grown[s] != kEmpty) s = (s + 1) & mask;
-      grown[s] = k;
-    }
-    keys = std::move(grown);
-  }
-  return count;
+  for (const Vec3f& p : points) table.insert(leaf_key(p, inv));
+  return table.size();
 }
 
 /// The smallest leaf >= min_leaf (to about 1 %) with at most max_points occupied leaves. The count falls
