@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench fuzz format clean
+.PHONY: all deps configure build demo test bench crossval fuzz format clean
 
 all: build
 
@@ -27,6 +27,10 @@ test: build
 bench: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target fdslam bench_tsdf_vs_open3d bench_descriptors
 	@bash scripts/bench.sh $(BUILD)
+
+crossval: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target fdslam
+	@bash scripts/crossval.sh $(BUILD)
 
 fuzz: deps
 	@bash scripts/fuzz.sh

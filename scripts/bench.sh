@@ -26,9 +26,8 @@ report() {  # prints the figures of a stats.json without needing python or jq
 
 for seq in 7scenes_redkitchen tum_fr1_rpy; do
   if [[ ! -d "$data/$seq" ]]; then echo "skipping $seq: $data/$seq not found"; continue; fi
-  # fr1/rpy runs at the TUM default intrinsics (525/525/319.5/239.5): TUM recommends them for its depth
-  # images, which the driver registered to colour with the factory calibration (fr1's calibrated 517.3/516.5
-  # intrinsics describe the raw colour camera): ATE 0.035 m at the defaults against 0.046 m calibrated.
+  # fr1/rpy is read with TUM's fr1 calibration and its lens distortion removed (dataset.camera_preset auto
+  # picks it from the folder name; docs/camera.md has the measurements).
   echo "== fdslam run $seq"
   "$fdslam" run "$data/$seq" --out "$out/$seq"
   report "$out/$seq/stats.json"

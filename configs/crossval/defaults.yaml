@@ -1,0 +1,2 @@
+# The defaults, unchanged: the row every other candidate is compared with.
+{}

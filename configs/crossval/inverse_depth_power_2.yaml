@@ -1,0 +1,3 @@
+pipeline:
+  tracker:
+    inverse_depth_power: 2

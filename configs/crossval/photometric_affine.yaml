@@ -1,0 +1,3 @@
+pipeline:
+  tracker:
+    photometric_affine: true

@@ -1,0 +1,3 @@
+pipeline:
+  tracker:
+    photometric_weight: 4

@@ -1,0 +1,3 @@
+pipeline:
+  tsdf:
+    max_depth: 5.0
