@@ -108,6 +108,25 @@ TEST(InfoCommand, UnknownLayoutAndMissingFolderNameTheFolder) {
   EXPECT_NE(err.find("kinect"), std::string::npos) << err;
 }
 
+// Random room 36 (docs/tracker.md's cross-validation) sees far walls: more than a quarter of its depth lies
+// beyond the TSDF's 4 m, which info says; with the range raised to 8 m it says nothing.
+TEST(InfoCommand, WarnsWhenMuchOfTheDepthLiesBeyondTheMap) {
+  fdslam::testing::TempDir tmp;
+  std::string out, err;
+  ASSERT_EQ(cli({"synth", tmp / "room", "--scene", "random", "--seed", "36", "--texturing", "mixed",
+                 "--frames", "400", "--first", "8", "--width", "160", "--height", "120"},
+                &out, &err),
+            0)
+      << err;
+  ASSERT_EQ(cli({"info", tmp / "room"}, &out, &err), 0) << err;
+  EXPECT_NE(out.find("lies beyond pipeline.tsdf.max_depth = 4.0 m"), std::string::npos) << out;
+  ASSERT_EQ(cli({"info", tmp / "room", "--json"}, &out, &err), 0) << err;
+  EXPECT_GT(nlohmann::json::parse(out)["depth"]["beyond_map_fraction"].get<double>(), 0.25);
+  std::ofstream(tmp / "far.yaml") << "pipeline:\n  tsdf:\n    max_depth: 8.0\n";
+  ASSERT_EQ(cli({"-c", tmp / "far.yaml", "info", tmp / "room"}, &out, &err), 0) << err;
+  EXPECT_EQ(out.find("lies beyond"), std::string::npos) << out;
+}
+
 TEST(InfoCommand, RealRedKitchen) {
   FDSLAM_REQUIRE_DATA(dir, "7scenes_redkitchen");
   std::string out, err;

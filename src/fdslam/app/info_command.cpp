@@ -13,17 +13,21 @@
 namespace fdslam::app {
 namespace {
 
+/// Above this fraction of the valid depth beyond the TSDF's range, info warns.
+constexpr double kBeyondMapWarning = 0.25;
+
 struct DepthSummary {
   std::size_t frames_scanned = 0;
   std::size_t frames_without_depth = 0;
   double min = 0.0, max = 0.0, median_of_medians = 0.0, valid_fraction = 0.0;
+  double beyond_map_fraction = 0.0;  ///< of the valid depth: farther than the TSDF integrates
 };
 
-// Depth statistics over every `stride`-th frame.
-DepthSummary summarise_depth(const io::Dataset& dataset, std::size_t stride) {
+// Depth statistics over every `stride`-th frame; `map_max_depth` (m) is the TSDF's integration range.
+DepthSummary summarise_depth(const io::Dataset& dataset, std::size_t stride, double map_max_depth) {
   DepthSummary s;
   std::vector<double> medians;
-  double lo = INFINITY, hi = 0.0, valid = 0.0, pixels = 0.0;
+  double lo = INFINITY, hi = 0.0, valid = 0.0, pixels = 0.0, beyond = 0.0;
   ProgressBar bar("scanning depth", (dataset.size() + stride - 1) / stride);
   for (std::size_t i = 0; i < dataset.size(); i += stride) {
     const RgbdFrame f = dataset.frame(i);
@@ -34,6 +38,8 @@ DepthSummary summarise_depth(const io::Dataset& dataset, std::size_t stride) {
         if (const float d = f.depth.at<float>(v, u); d > 0.0f) values.push_back(d);
     pixels += static_cast<double>(f.depth.total());
     valid += static_cast<double>(values.size());
+    beyond += static_cast<double>(
+        std::count_if(values.begin(), values.end(), [&](double d) { return d > map_max_depth; }));
     if (values.empty())
       ++s.frames_without_depth;
     else {
@@ -49,6 +55,7 @@ DepthSummary summarise_depth(const io::Dataset& dataset, std::size_t stride) {
   s.max = hi;
   s.median_of_medians = eval::median(medians);
   s.valid_fraction = pixels > 0 ? valid / pixels : 0.0;
+  s.beyond_map_fraction = valid > 0 ? beyond / valid : 0.0;
   return s;
 }
 
@@ -76,7 +83,8 @@ class InfoCommand : public Command {
     std::size_t with_gt = 0;
     if (dataset->has_ground_truth())
       for (std::size_t i = 0; i < n; i += stride) with_gt += dataset->frame(i).T_world_camera ? 1 : 0;
-    const DepthSummary depth = summarise_depth(*dataset, stride);
+    const double map_max_depth = config.pipeline.tsdf.max_depth;
+    const DepthSummary depth = summarise_depth(*dataset, stride, map_max_depth);
     const PinholeCamera cam = dataset->camera();
     nlohmann::json j = {{"folder", folder_},
                         {"layout", io::to_string(dataset->layout())},
@@ -97,6 +105,8 @@ class InfoCommand : public Command {
                           {"max_m", depth.max},
                           {"median_m", depth.median_of_medians},
                           {"valid_fraction", depth.valid_fraction},
+                          {"beyond_map_fraction", depth.beyond_map_fraction},
+                          {"map_max_depth_m", map_max_depth},
                           {"frames_without_depth", depth.frames_without_depth}}}};
     if (json_) {
       out << j.dump(2) << "\n";
@@ -128,6 +138,13 @@ class InfoCommand : public Command {
     if (depth.frames_without_depth > 0)
       out << "warning       " << depth.frames_without_depth
           << " scanned frame(s) have no valid depth at all\n";
+    // docs/tracker.md's cross-validation rooms: 29-56 % of the depth beyond the 4 m default lost 41-78 % of
+    // the frames, 20 % tracked every frame; RedKitchen has 0 %, fr1/rpy 1.5 %, the synthetic loop 13 %.
+    if (depth.beyond_map_fraction > kBeyondMapWarning)
+      out << "warning       " << std::setprecision(0) << 100.0 * depth.beyond_map_fraction
+          << "% of the valid depth lies beyond pipeline.tsdf.max_depth = " << std::setprecision(1)
+          << map_max_depth << " m: the map holds none of it, and views of mostly far surfaces lose "
+          << "tracking (docs/tracker.md); consider raising pipeline.tsdf.max_depth\n";
     return 0;
   }
 
