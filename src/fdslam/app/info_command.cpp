@@ -138,8 +138,7 @@ class InfoCommand : public Command {
     if (depth.frames_without_depth > 0)
       out << "warning       " << depth.frames_without_depth
           << " scanned frame(s) have no valid depth at all\n";
-    // docs/tracker.md's cross-validation rooms: 29-56 % of the depth beyond the 4 m default lost 41-78 % of
-    // the frames, 20 % tracked every frame; RedKitchen has 0 %, fr1/rpy 1.5 %, the synthetic loop 13 %.
+    // The threshold and the fractions measured on every sequence: docs/tracker.md, cross-validation.
     if (depth.beyond_map_fraction > kBeyondMapWarning)
       out << "warning       " << std::setprecision(0) << 100.0 * depth.beyond_map_fraction
           << "% of the valid depth lies beyond pipeline.tsdf.max_depth = " << std::setprecision(1)
