@@ -132,6 +132,48 @@ TEST(DescriptorModel, BadModelFilesAreNamedWithTheirProblem) {
   EXPECT_NE(message(tmp / "text.pt").find("not a readable model file"), std::string::npos);
 }
 
+// The measured alternatives (docs/place/README.md): the seed's 1x1 local branch and a global branch over
+// every point. Each keeps the outputs' shapes, has its own tensors, and survives a save and load.
+TEST(DescriptorModel, TheVariantsBuildDescribeAndRoundTrip) {
+  fdslam::testing::TempDir tmp;
+  const ColouredCloud cloud = scene_cloud();
+  NetConfig pointwise = small_net(), every = small_net();
+  pointwise.neighbourhood_local = false;
+  every.global_on_keypoints = false;
+  for (const NetConfig& c : {pointwise, every}) {
+    const DescriptorModel model(c, 5);
+    const CloudDescriptors d = model.describe(cloud);
+    ASSERT_EQ(d.keypoints.size(), 64u);
+    ASSERT_EQ(d.global.size(), 256);
+    EXPECT_NEAR(d.global.norm(), 1.0f, 1e-5f);
+    for (int i = 0; i < d.local.rows(); ++i) EXPECT_NEAR(d.local.row(i).norm(), 1.0f, 1e-5f);
+    model.save(tmp / "v.pt");
+    const DescriptorModel loaded = DescriptorModel::load(tmp / "v.pt");
+    EXPECT_EQ(loaded.config(), c);
+    EXPECT_EQ(loaded.describe(cloud).global, d.global);
+  }
+  // The 1x1 branch has no flex-convolution; its descriptor of a point ignores the neighbours.
+  EXPECT_LT(DescriptorModel(pointwise).parameter_count(), DescriptorModel(small_net()).parameter_count());
+  // Same weights (seed 5), other points into the global branch: another global descriptor.
+  const CloudDescriptors a = DescriptorModel(small_net(), 5).describe(cloud),
+                         b = DescriptorModel(every, 5).describe(cloud);
+  EXPECT_EQ(a.local, b.local);
+  EXPECT_GT((a.global - b.global).norm(), 1e-3f);
+}
+
+// A file written before the variant switches holds a 10-entry configuration: it reads as the defaults.
+TEST(DescriptorModel, ReadsTheConfigurationOfOlderFiles) {
+  fdslam::testing::TempDir tmp;
+  const internal::DescriptorNet net(small_net());
+  torch::serialize::OutputArchive a;
+  a.write(internal::kVersionKey, torch::tensor({DescriptorModel::kFormatVersion}, torch::kInt64));
+  a.write(internal::kConfigKey, internal::config_tensor(small_net()).narrow(0, 0, 10).clone());
+  for (const auto& p : net->named_parameters()) a.write(internal::archive_key(p.key()), p.value());
+  for (const auto& b : net->named_buffers()) a.write(internal::archive_key(b.key()), b.value(), true);
+  a.save_to(tmp / "old.pt");
+  EXPECT_EQ(DescriptorModel::load(tmp / "old.pt").config(), small_net());
+}
+
 TEST(DescriptorModel, RejectsCloudsSmallerThanTheNeighbourhood) {
   ColouredCloud c;
   for (int i = 0; i < 5; ++i) {

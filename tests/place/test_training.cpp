@@ -174,6 +174,12 @@ TEST_F(Training, AFineTuningRunStartsFromTheGivenModel) {
   ASSERT_EQ(x.local.rows(), y.local.rows());
   EXPECT_LT((x.local - y.local).norm(), 1e-5f);
   EXPECT_GT((x.local - z.local).norm(), 1e-2f);
+  // What the global branch sees is not a layer shape: a run over every point may start from it.
+  TrainConfig every = c;
+  every.net.global_on_keypoints = false;
+  const TrainResult every_started = train(*data_, every, {tmp / "e", "", tmp / "trained.pt"}, false);
+  EXPECT_EQ(every_started.model.config(), every.net);
+  EXPECT_LT((every_started.model.describe(data_->clouds[3].cloud).local - x.local).norm(), 1e-5f);
   TrainConfig other = c;
   other.net.local_dim = c.net.local_dim / 2;
   try {

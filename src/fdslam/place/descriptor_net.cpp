@@ -59,19 +59,23 @@ torch::Tensor NetVladImpl::forward(const torch::Tensor& features) {
 }
 
 LocalBranchImpl::LocalBranchImpl(const NetConfig& c) : config(c) {
-  edge1 = register_module("edge1", torch::nn::Linear(9, 32));
+  edge1 = register_module("edge1", torch::nn::Linear(c.neighbourhood_local ? 9 : 6, 32));
   edge1_bn = register_module("edge1_bn", torch::nn::BatchNorm1d(32));
   edge2 = register_module("edge2", torch::nn::Linear(32, 64));
   edge2_bn = register_module("edge2_bn", torch::nn::BatchNorm1d(64));
-  flex = register_module("flex", FlexConv(64, 128));
+  if (c.neighbourhood_local)
+    flex = register_module("flex", FlexConv(64, 128));
+  else
+    pointwise3 = register_module("pointwise3", torch::nn::Linear(64, 128));
   flex_bn = register_module("flex_bn", torch::nn::BatchNorm1d(128));
   head = register_module("head", torch::nn::Linear(128, c.local_dim));
   sal1 = register_module("sal1", torch::nn::Linear(128, 64));
   sal2 = register_module("sal2", torch::nn::Linear(64, 1));
 }
 
-LocalBranchImpl::Output LocalBranchImpl::forward(const torch::Tensor& points, const torch::Tensor& colours,
-                                                 const torch::Tensor& neighbours) {
+torch::Tensor LocalBranchImpl::neighbourhood_features(const torch::Tensor& points,
+                                                      const torch::Tensor& colours,
+                                                      const torch::Tensor& neighbours) {
   const std::int64_t P = points.size(0), k = neighbours.size(1);
   const torch::Tensor offsets = neighbour_offsets(points, neighbours, config.offset_scale);
   const torch::Tensor cj = colours.index_select(0, neighbours.reshape(-1)).view({P, k, 3});
@@ -80,7 +84,20 @@ LocalBranchImpl::Output LocalBranchImpl::forward(const torch::Tensor& points, co
   h = torch::relu(edge1_bn(edge1(h)));
   h = torch::relu(edge2_bn(edge2(h)));
   h = std::get<0>(h.view({P, k, 64}).max(1));  // max over the neighbours
-  const torch::Tensor g = torch::relu(flex_bn(flex(h, offsets, neighbours)));
+  return torch::relu(flex_bn(flex(h, offsets, neighbours)));
+}
+
+torch::Tensor LocalBranchImpl::pointwise_features(const torch::Tensor& points, const torch::Tensor& colours) {
+  torch::Tensor h = torch::cat({points, colours - 0.5}, 1);  // (P, 6): centred metres, centred colour
+  h = torch::relu(edge1_bn(edge1(h)));
+  h = torch::relu(edge2_bn(edge2(h)));
+  return torch::relu(flex_bn(pointwise3(h)));
+}
+
+LocalBranchImpl::Output LocalBranchImpl::forward(const torch::Tensor& points, const torch::Tensor& colours,
+                                                 const torch::Tensor& neighbours) {
+  const torch::Tensor g = config.neighbourhood_local ? neighbourhood_features(points, colours, neighbours)
+                                                     : pointwise_features(points, colours);
   Output out;
   out.features = head(g);
   out.descriptors =
@@ -209,20 +226,35 @@ KeypointSelection select_keypoints(const NetInput& in, const torch::Tensor& sali
   s.kept = non_maximum_suppression(in.centred, score, c.nms_radius, c.keypoints);
   s.index = torch::tensor(s.kept, torch::kInt64);
   std::vector<Vec3f> kp;
-  for (const std::int64_t i : s.kept) {
-    kp.push_back(in.centred[std::size_t(i)]);
-    s.saliency.push_back(score[std::size_t(i)]);
-  }
-  s.neighbours = knn(kp, std::min<int>(c.k_global, int(kp.size())));
-  s.offsets = neighbour_offsets(in.points.index_select(0, s.index), s.neighbours, c.offset_scale);
+  for (const std::int64_t i : s.kept) s.saliency.push_back(score[std::size_t(i)]);
   return s;
 }
 
+GlobalInput global_input(const NetInput& in, const torch::Tensor& local_features, const KeypointSelection& kp,
+                         const NetConfig& c) {
+  GlobalInput g;
+  if (!c.global_on_keypoints) {
+    g.features = local_features;
+    g.neighbours = c.k_global == in.neighbours.size(1)
+                       ? in.neighbours
+                       : knn(in.centred, std::min<int>(c.k_global, int(in.centred.size())));
+    g.offsets = neighbour_offsets(in.points, g.neighbours, c.offset_scale);
+    return g;
+  }
+  std::vector<Vec3f> kp_points;
+  for (const std::int64_t i : kp.kept) kp_points.push_back(in.centred[std::size_t(i)]);
+  g.features = local_features.index_select(0, kp.index);
+  g.neighbours = knn(kp_points, std::min<int>(c.k_global, int(kp_points.size())));
+  g.offsets = neighbour_offsets(in.points.index_select(0, kp.index), g.neighbours, c.offset_scale);
+  return g;
+}
+
 torch::Tensor config_tensor(const NetConfig& c) {
-  return torch::tensor({double(c.k_local), double(c.local_dim), double(c.keypoints), double(c.nms_radius),
-                        double(c.k_global), double(c.global_hidden), double(c.vlad_dim), double(c.clusters),
-                        double(c.global_dim), double(c.offset_scale)},
-                       torch::kFloat64);
+  return torch::tensor(
+      {double(c.k_local), double(c.local_dim), double(c.keypoints), double(c.nms_radius), double(c.k_global),
+       double(c.global_hidden), double(c.vlad_dim), double(c.clusters), double(c.global_dim),
+       double(c.offset_scale), double(c.neighbourhood_local), double(c.global_on_keypoints)},
+      torch::kFloat64);
 }
 
 std::string archive_key(std::string name) {
@@ -235,7 +267,8 @@ std::string archive_key(std::string name) {
 namespace {
 
 NetConfig config_from(const torch::Tensor& t, const std::string& path) {
-  if (t.dim() != 1 || t.size(0) != 10 || t.scalar_type() != torch::kFloat64)
+  // 10 entries: a file written before the two variant switches, which were then always on.
+  if (t.dim() != 1 || (t.size(0) != 10 && t.size(0) != 12) || t.scalar_type() != torch::kFloat64)
     throw InputError(path + ": the network configuration in the model file is malformed");
   const auto v = t.accessor<double, 1>();
   NetConfig c;
@@ -249,6 +282,10 @@ NetConfig config_from(const torch::Tensor& t, const std::string& path) {
   c.clusters = int(v[7]);
   c.global_dim = int(v[8]);
   c.offset_scale = float(v[9]);
+  if (t.size(0) == 12) {
+    c.neighbourhood_local = v[10] != 0.0;
+    c.global_on_keypoints = v[11] != 0.0;
+  }
   c.validate(path);
   return c;
 }
@@ -366,10 +403,11 @@ CloudDescriptors DescriptorModel::describe(const ColouredCloud& cloud, bool ever
     const torch::Tensor all = local.descriptors.contiguous();
     out.every_local = Eigen::Map<const decltype(out.local)>(all.data_ptr<float>(), all.size(0), all.size(1));
   }
-  const torch::Tensor g = impl_->net
-                              ->global(local.features.index_select(0, kp.index), kp.offsets, kp.neighbours,
-                                       std::vector<std::int64_t>{kp.index.size(0)})
-                              .contiguous();
+  const internal::GlobalInput gi = internal::global_input(in, local.features, kp, c);
+  const torch::Tensor g =
+      impl_->net
+          ->global(gi.features, gi.offsets, gi.neighbours, std::vector<std::int64_t>{gi.features.size(0)})
+          .contiguous();
   out.global = Eigen::Map<const Eigen::VectorXf>(g.data_ptr<float>(), g.numel());
   return out;
 }

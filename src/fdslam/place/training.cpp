@@ -316,6 +316,23 @@ TrainingPlan plan_training(const TrainingSet& data, const TrainConfig& config) {
 
 namespace {
 
+/// True when networks of configurations a and b have the same tensors: they may differ in what they
+/// select (keypoints, radii, neighbour counts, which points the global branch sees), not in layer widths.
+bool same_layers(const NetConfig& a, const NetConfig& b) {
+  return a.local_dim == b.local_dim && a.global_hidden == b.global_hidden && a.vlad_dim == b.vlad_dim &&
+         a.clusters == b.clusters && a.global_dim == b.global_dim &&
+         a.neighbourhood_local == b.neighbourhood_local;
+}
+
+/// Every parameter and buffer of `from` into `to` (same_layers holds).
+void copy_weights(const DescriptorModel& from, DescriptorModel& to) {
+  torch::NoGradGuard no_grad;
+  const auto params = from.impl().net->named_parameters();
+  for (auto& p : to.impl().net->named_parameters()) p.value().copy_(params[p.key()]);
+  const auto buffers = from.impl().net->named_buffers();
+  for (auto& b : to.impl().net->named_buffers()) b.value().copy_(buffers[b.key()]);
+}
+
 /// What both stages share during one run.
 struct Run {
   const TrainingSet& data;
@@ -429,10 +446,11 @@ QuadrupletLoss global_step(Run& run, const Tuple& t, Rng& rng) {
       local = run.net()->local(v.points, v.colours, v.neighbours);
     }
     const internal::KeypointSelection kp = internal::select_keypoints(v, local.saliency, run.config.net);
-    feats.push_back(local.features.index_select(0, kp.index));
-    offs.push_back(kp.offsets);
-    nbrs.push_back(kp.neighbours + stacked);
-    sizes.push_back(kp.index.size(0));
+    const internal::GlobalInput gi = internal::global_input(v, local.features, kp, run.config.net);
+    feats.push_back(gi.features);
+    offs.push_back(gi.offsets);
+    nbrs.push_back(gi.neighbours + stacked);
+    sizes.push_back(gi.features.size(0));
     stacked += sizes.back();
   }
   const torch::Tensor g = run.net()->global(torch::cat(feats), torch::cat(offs), torch::cat(nbrs), sizes);
@@ -523,10 +541,10 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
                      " positives and enough negatives (stage 2 has nothing to learn)");
   Position at;
   if (!resume && !files.init_model.empty()) {
-    DescriptorModel init = DescriptorModel::load(files.init_model);
-    if (!(init.config() == config.net))
+    const DescriptorModel init = DescriptorModel::load(files.init_model);
+    if (!same_layers(init.config(), config.net))
       throw InputError(files.init_model + ": the model's network shape differs from this run's");
-    run.model = std::move(init);
+    copy_weights(init, run.model);
   }
   if (resume) {
     at = read_position(files.checkpoint_dir);

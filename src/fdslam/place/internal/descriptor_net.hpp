@@ -35,7 +35,9 @@ TORCH_MODULE(NetVlad);
 /// Per-point descriptors and saliency. Layer 1 (an edge convolution, as DH3D's first layer over relative
 /// positions): for each neighbour j of i, [(p_j - p_i) / s, c_j - c_i, c_i] through a shared 2-layer MLP,
 /// max over j. Layer 2: a flex-convolution over the same neighbours. Then a 1x1 layer to the descriptor
-/// (L2-normalised) and a 2-layer saliency head (sigmoid).
+/// (L2-normalised) and a 2-layer saliency head (sigmoid). Without NetConfig::neighbourhood_local, the
+/// seed's variant: three 1x1 layers (6 -> 32 -> 64 -> 128, batch norm, ReLU) on (x, y, z, r, g, b) of each
+/// point alone, then the same heads.
 struct LocalBranchImpl : torch::nn::Module {
   explicit LocalBranchImpl(const NetConfig& c);
   struct Output {
@@ -49,6 +51,12 @@ struct LocalBranchImpl : torch::nn::Module {
   torch::nn::Linear edge1{nullptr}, edge2{nullptr}, head{nullptr}, sal1{nullptr}, sal2{nullptr};
   torch::nn::BatchNorm1d edge1_bn{nullptr}, edge2_bn{nullptr}, flex_bn{nullptr};
   FlexConv flex{nullptr};
+  torch::nn::Linear pointwise3{nullptr};  ///< the 1x1 variant's third layer, in place of `flex`
+
+ private:
+  torch::Tensor neighbourhood_features(const torch::Tensor& points, const torch::Tensor& colours,
+                                       const torch::Tensor& neighbours);
+  torch::Tensor pointwise_features(const torch::Tensor& points, const torch::Tensor& colours);
 };
 TORCH_MODULE(LocalBranch);
 
@@ -130,16 +138,24 @@ NetInput centred_input(const ColouredCloud& cloud, torch::Tensor neighbours);
 /// Tensor (P, 3) of the points.
 torch::Tensor to_tensor(const std::vector<Vec3f>& v);
 
-/// The keypoints the global branch sees: NMS on the saliency, their k-NN among themselves and offsets.
+/// The keypoints: NMS on the saliency.
 struct KeypointSelection {
   std::vector<std::int64_t> kept;  ///< indices into the cloud, by descending saliency
   std::vector<float> saliency;     ///< of each kept point
   torch::Tensor index;             ///< `kept` as an int64 tensor
-  torch::Tensor neighbours;        ///< (M, k) into the keypoints
-  torch::Tensor offsets;           ///< (M, k, 3) scaled
 };
 /// `saliency` (P) is the local branch's output for `in`.
 KeypointSelection select_keypoints(const NetInput& in, const torch::Tensor& saliency, const NetConfig& c);
+
+/// What the global branch sees of one cloud: the keypoints' (or, without NetConfig::global_on_keypoints,
+/// every point's) local features, their k_global nearest among themselves and the scaled offsets.
+struct GlobalInput {
+  torch::Tensor features;    ///< (Q, local_dim)
+  torch::Tensor neighbours;  ///< (Q, k) into these Q points
+  torch::Tensor offsets;     ///< (Q, k, 3) scaled
+};
+GlobalInput global_input(const NetInput& in, const torch::Tensor& local_features, const KeypointSelection& kp,
+                         const NetConfig& c);
 
 /// The model file: a format version, the NetConfig as a float64 tensor, and every parameter and buffer
 /// under its module path with '/' for '.' (archive keys cannot hold '.').
