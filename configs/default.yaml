@@ -38,6 +38,10 @@ pipeline:
     coarse_distance_factor: 1.5
     max_normal_angle_deg: 20
     coarse_normal_angle_factor: 1.5
+    widen_normal_gate: true
+    widen_normal_gate_below: 0.2
+    normal_spread_factor: 2
+    max_widened_normal_angle_deg: 60
     convergence_translation: 0.0003
     convergence_rotation: 0.0003
     min_inliers: 100
@@ -189,6 +193,8 @@ train:
     clusters: 64
     global_dim: 256
     offset_scale: 0.1
+    neighbourhood_local: true
+    global_on_keypoints: true
   local:
     epochs: 20
     pairs_per_batch: 6

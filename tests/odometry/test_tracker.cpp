@@ -68,6 +68,42 @@ TEST_F(TrackerTest, RecoversKnownMotion) {
   EXPECT_TRUE(r.information.isApprox(r.information.transpose()));
 }
 
+// Far or noisy depth gives frame normals that the fixed 20 deg gate rejects although the points lie on the
+// model: here every level-0 frame normal is tilted by 30 deg (in a direction that varies from pixel to
+// pixel). The fixed gate leaves too few inliers; the gate widened by the measured spread tracks as before
+// (the point-to-plane residual uses the model's normals only).
+TEST_F(TrackerTest, WidenedNormalGateTracksFramesWithNoisyNormals) {
+  FramePyramid tilted = frame(false);
+  cv::Mat& normals = tilted.levels[0].normals;
+  for (int v = 0; v < normals.rows; ++v)
+    for (int u = 0; u < normals.cols; ++u) {
+      cv::Vec3f& n = normals.at<cv::Vec3f>(v, u);
+      if (std::isnan(n[0])) continue;
+      const Vec3 nn(n[0], n[1], n[2]);
+      const Vec3 t = nn.unitOrthogonal();
+      const double phi = 2.399963 * (v * normals.cols + u);  // golden-angle spiral of directions
+      const Vec3 dir = std::cos(phi) * t + std::sin(phi) * nn.cross(t);
+      const Vec3 tilt = std::cos(30.0 * kDeg) * nn + std::sin(30.0 * kDeg) * dir;
+      n = cv::Vec3f(float(tilt.x()), float(tilt.y()), float(tilt.z()));
+    }
+  TrackerConfig fixed;
+  fixed.widen_normal_gate = false;
+  const TrackingResult lost = Tracker(fixed).track(model(false), tilted, Pose::Identity());
+  EXPECT_FALSE(lost.ok());
+  EXPECT_LT(lost.inlier_fraction, 0.1);
+  EXPECT_FALSE(lost.widened_normal_gate);
+
+  const TrackingResult r = Tracker(TrackerConfig{}).track(model(false), tilted, Pose::Identity());
+  expect_ok(r);
+  EXPECT_TRUE(r.widened_normal_gate);
+  EXPECT_GT(r.inlier_fraction, 0.7);
+  const auto e = pose_error(testing::typical_motion(), r.T_model_camera);
+  EXPECT_LT(e.translation, 1e-3);
+  EXPECT_LT(e.rotation_deg, 0.05);
+  // The untouched frame keeps the fixed gate: its first level-0 pass already has most pixels as inliers.
+  EXPECT_FALSE(track({}, Pose::Identity()).widened_normal_gate);
+}
+
 TEST_F(TrackerTest, ConvergesFromFiveCentimetresThreeDegreesOff) {
   const Pose offset = make_pose({0.03, 0.03, -0.028}, {-0.5, 0.7, 0.4}, 3.0);  // |t| = 5.1 cm
   const TrackingResult r = track({}, testing::typical_motion() * offset);

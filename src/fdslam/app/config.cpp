@@ -259,6 +259,10 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
   io.field("coarse_distance_factor", c.coarse_distance_factor);
   io.field("max_normal_angle_deg", c.max_normal_angle_deg);
   io.field("coarse_normal_angle_factor", c.coarse_normal_angle_factor);
+  io.field("widen_normal_gate", c.widen_normal_gate);
+  io.field("widen_normal_gate_below", c.widen_normal_gate_below);
+  io.field("normal_spread_factor", c.normal_spread_factor);
+  io.field("max_widened_normal_angle_deg", c.max_widened_normal_angle_deg);
   io.field("convergence_translation", c.convergence_translation);
   io.field("convergence_rotation", c.convergence_rotation);
   io.field("min_inliers", c.min_inliers);
@@ -407,6 +411,8 @@ void visit_train(Io& io, place::TrainConfig& c) {
     s.field("clusters", c.net.clusters);
     s.field("global_dim", c.net.global_dim);
     s.field("offset_scale", c.net.offset_scale);
+    s.field("neighbourhood_local", c.net.neighbourhood_local);
+    s.field("global_on_keypoints", c.net.global_on_keypoints);
   });
   io.section("local", [&](auto& s) {
     s.field("epochs", c.local.epochs);

@@ -43,16 +43,16 @@ std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
   std::ostringstream out;
   out << "frame,timestamp,submap,lost,feature_checked,feature_guess,wide_search,inliers,inlier_fraction,"
-         "overlap_agreement,gain,pyramid_ms,tracking_ms,"
+         "overlap_agreement,widened_gate,gain,pyramid_ms,tracking_ms,"
          "integration_ms,raycast_ms,total_ms\n";
   out << std::fixed << std::setprecision(3);
   for (const auto& f : frames)
     out << f.index << "," << std::setprecision(6) << f.timestamp << std::setprecision(3) << "," << f.submap
         << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
         << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
-        << f.overlap_agreement << "," << f.photometric_gain << "," << f.timing.pyramid << ","
-        << f.timing.tracking << "," << f.timing.integration << "," << f.timing.raycast << ","
-        << f.timing.total << "\n";
+        << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
+        << f.timing.pyramid << "," << f.timing.tracking << "," << f.timing.integration << ","
+        << f.timing.raycast << "," << f.timing.total << "\n";
   return out.str();
 }
 

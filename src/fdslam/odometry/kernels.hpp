@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "fdslam/core/kernel_math.hpp"
+#include "fdslam/odometry/normal_gate.hpp"
 
 namespace fdslam::odometry::kernels {
 
@@ -66,10 +67,12 @@ FDSLAM_HD inline Float3 at3(const ImageView& m, int u, int v) {
 }
 
 /// Association gates (Newcombe 2011 Eq. 21-22; Whelan 2015 Sec. 3.1): squared point distance (m^2) and the
-/// cosine of the largest angle between the rotated frame normal and the model normal.
+/// cosine of the largest angle between the rotated frame normal and the model normal, either one for all
+/// pixels or, when min_cos_by_depth is set, one per depth bin of the frame point (normal_gate.hpp).
 struct Gates {
   float max_distance_sq = 0.01f;
   float min_normal_cos = 0.866f;
+  const float* min_cos_by_depth = nullptr;  ///< kGateDepthBins entries, or nullptr
 };
 
 /// A model point and normal matched to a frame point by projective data association.
@@ -79,6 +82,8 @@ struct Match {
   Float3 q_m;             ///< model point at the nearest pixel (m)
   Float3 n_m;             ///< model unit normal there
   bool on_model = false;  ///< the projection found a model surface (whether or not the gates passed)
+  bool close = false;     ///< ... within the distance gate (whether or not the normal gate passed)
+  float normal_cos = 0;   ///< (R n_c) . n_m, set when close
 };
 
 /// Projective data association (Newcombe 2011 Sec. 3.5): transforms the frame point p_c (normal n_c) into
@@ -94,8 +99,12 @@ FDSLAM_HD inline bool associate(const RigidF& T, Float3 p_c, Float3 n_c, const C
   if (m.q_m.x != m.q_m.x) return false;  // NaN: no model surface
   m.on_model = true;
   if (squared_norm(m.p_m - m.q_m) > gates.max_distance_sq) return false;
+  m.close = true;
   m.n_m = at3(model_normals, ui, vi);
-  return dot(T.rotate(n_c), m.n_m) >= gates.min_normal_cos;
+  m.normal_cos = dot(T.rotate(n_c), m.n_m);
+  const float min_cos =
+      gates.min_cos_by_depth ? gates.min_cos_by_depth[gate_depth_bin(p_c.z)] : gates.min_normal_cos;
+  return m.normal_cos >= min_cos;
 }
 
 /// Point-to-plane residual r = n_m . (T p_c - q_m) (m) (Newcombe 2011 KinectFusion Eq. 23 / Whelan 2015

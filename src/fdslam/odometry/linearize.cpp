@@ -58,6 +58,7 @@ void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f
   kernels::Match m;
   const bool inlier = kernels::associate(c.T, p_c, n_c, c.K, c.model_points, c.model_normals, c.gates, m);
   ne.on_model += m.on_model;
+  if (c.p.normal_spread && m.close) ne.spread.add(p_c.z, m.normal_cos);
   if (!inlier) return;
   ++ne.inliers;
   ne.sum_depth += m.p_m.z;
@@ -101,7 +102,7 @@ Context make_context(const ModelLevel& model, const SurfaceImage& frame, const P
   c.frame_points = view(frame.points);
   c.frame_normals = view(frame.normals);
   c.frame_intensity = view(frame.intensity);
-  c.gates = {p.max_distance * p.max_distance, p.min_normal_cos};
+  c.gates = {p.max_distance * p.max_distance, p.min_normal_cos, p.min_normal_cos_by_depth};
   c.p = p;
   c.photometric = p.weight_photometric > 0.0f && !model.intensity.empty() && !frame.intensity.empty();
   c.width = frame.points.cols;
@@ -140,6 +141,7 @@ void NormalEquations::merge(const NormalEquations& o) {
   inliers += o.inliers;
   on_model += o.on_model;
   brightness.merge(o.brightness);
+  spread.merge(o.spread);
   photometric_count += o.photometric_count;
   sum_sq_geometric += o.sum_sq_geometric;
   sum_sq_photometric += o.sum_sq_photometric;

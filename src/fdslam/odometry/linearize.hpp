@@ -9,6 +9,7 @@
 
 #include "fdslam/core/surface_image.hpp"
 #include "fdslam/core/types.hpp"
+#include "fdslam/odometry/normal_gate.hpp"
 
 namespace fdslam::odometry {
 
@@ -34,6 +35,10 @@ struct LinearizeParams {
   /// The frame's intensity enters Eq. (2) as gain * I_f (its exposure against the model's).
   float gain = 1.0f;
   bool gain_sums = false;  ///< accumulate NormalEquations::brightness (for the next gain estimate)
+  /// Per-depth-bin normal gate (kGateDepthBins cosines, normal_gate.hpp) instead of min_normal_cos; the
+  /// array must outlive the call. nullptr: min_normal_cos everywhere.
+  const float* min_normal_cos_by_depth = nullptr;
+  bool normal_spread = false;  ///< accumulate NormalEquations::spread (for a widened gate)
 };
 
 /// Huber-weighted sums of the frame's raw and the model's intensities over the photometric residuals of one
@@ -58,6 +63,7 @@ struct NormalEquations {
   double sum_sq_photometric = 0.0;    ///< unweighted
   double sum_depth = 0.0;             ///< m, of the inliers' model-frame points
   BrightnessSums brightness;          ///< for the next gain estimate (LinearizeParams::gain_sums)
+  NormalSpread spread;                ///< LinearizeParams::normal_spread: angles of the pairs within distance
 
   /// Adds w * J^T J and w * J^T e (J, e already normalised).
   void add(const float J[6], float e, float w);

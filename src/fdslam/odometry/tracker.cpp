@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -62,9 +63,13 @@ bool far_from_guess(const Pose& T, const Pose& guess, const TrackerConfig& c) {
          rotation_angle(d.linear()) > c.max_rotation_from_guess_deg * kDegree;
 }
 
+double inlier_fraction(const NormalEquations& ne) {
+  return ne.valid ? static_cast<double>(ne.inliers) / static_cast<double>(ne.valid) : 0.0;
+}
+
 void fill_statistics(const NormalEquations& ne, double condition, TrackingResult& r) {
   r.inliers = ne.inliers;
-  r.inlier_fraction = ne.valid ? static_cast<double>(ne.inliers) / static_cast<double>(ne.valid) : 0.0;
+  r.inlier_fraction = inlier_fraction(ne);
   r.overlap_agreement =
       ne.on_model ? static_cast<double>(ne.inliers) / static_cast<double>(ne.on_model) : 0.0;
   r.geometric_rmse = ne.inliers ? std::sqrt(ne.sum_sq_geometric / static_cast<double>(ne.inliers)) : 0.0;
@@ -132,6 +137,7 @@ struct Solve {
   TrackingResult result;
   NormalEquations last;  ///< the latest linearisation
   double condition = 0.0;
+  std::array<float, kGateDepthBins> normal_gate{};  ///< level 0's widened gate (cosines), once measured
 
   /// Gauss-Newton on one level with its parameters (or `params`); returns the failure, if any.
   LostReason run_level(const ModelLevel& model, const SurfaceImage& frame, int level) {
@@ -139,10 +145,16 @@ struct Solve {
   }
   LostReason run_level(const ModelLevel& model, const SurfaceImage& frame, int level,
                        LinearizeParams params) {
+    const bool widen = level == 0 && config.widen_normal_gate;
+    params.normal_spread = widen;
     for (int it = 0; it < config.iterations[level]; ++it) {
       params.gain = static_cast<float>(result.photometric_gain);
       last = linearize(model, frame, result.T_model_camera, params);
       if (config.photometric_affine) update_gain(last.brightness);
+      if (params.normal_spread) {  // the level's first linearisation
+        params.normal_spread = false;
+        if (inlier_fraction(last) < config.widen_normal_gate_below) widen_gate(params);
+      }
       ++result.iterations;
       if (last.inliers < min_inliers_at(config, level)) return LostReason::TooFewInliers;
       condition = condition_number(last);
@@ -154,6 +166,17 @@ struct Solve {
       if (converged(xi, config)) break;
     }
     return LostReason::None;
+  }
+
+  /// The per-depth normal gate from the last linearisation's spread, for the level's later iterations.
+  void widen_gate(LinearizeParams& params) {
+    NormalGateConfig g;
+    g.base_angle_deg = config.max_normal_angle_deg;
+    g.max_angle_deg = std::max(config.max_normal_angle_deg, config.max_widened_normal_angle_deg);
+    g.spread_factor = config.normal_spread_factor;
+    normal_gate = widened_normal_gate(last.spread, g);
+    params.min_normal_cos_by_depth = normal_gate.data();
+    result.widened_normal_gate = true;
   }
 
   /// a = mean(I_m) / mean(I_f) over the last linearisation's photometric pairs (Huber-weighted); unchanged
@@ -244,6 +267,12 @@ void TrackerConfig::validate() const {
     fail("max_normal_angle_deg must be in (0, 180]");
   if (!(coarse_normal_angle_factor >= 1.0) || !std::isfinite(coarse_normal_angle_factor))
     fail("coarse_normal_angle_factor must be >= 1");
+  if (!(widen_normal_gate_below >= 0.0 && widen_normal_gate_below <= 1.0))
+    fail("widen_normal_gate_below must be in [0, 1]");
+  if (!(normal_spread_factor > 0.0) || !std::isfinite(normal_spread_factor))
+    fail("normal_spread_factor must be > 0");
+  if (!(max_widened_normal_angle_deg > 0.0 && max_widened_normal_angle_deg <= 180.0))
+    fail("max_widened_normal_angle_deg must be in (0, 180]");
   if (!(inverse_depth_power >= 0.0)) fail("inverse_depth_power must be >= 0");
   if (!(photometric_inverse_depth_power >= 0.0)) fail("photometric_inverse_depth_power must be >= 0");
 }

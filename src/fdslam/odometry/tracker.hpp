@@ -70,6 +70,14 @@ struct TrackerConfig {
   /// Level l gates at max_normal_angle_deg * this^l (at most 89 deg): coarse levels start farther from the
   /// optimum, where the normals of true matches still disagree (cf. coarse_distance_factor).
   double coarse_normal_angle_factor = 1.5;
+  /// When level 0's first linearisation has an inlier fraction below widen_normal_gate_below, its later
+  /// iterations gate normals per depth bin at normal_spread_factor x the median angle between the matched
+  /// normals there, between max_normal_angle_deg and max_widened_normal_angle_deg (normal_gate.hpp): far,
+  /// noisy depth then still counts, while frames with enough inliers keep the tighter gate (docs/tracker.md).
+  bool widen_normal_gate = true;
+  double widen_normal_gate_below = 0.2;
+  double normal_spread_factor = 2.0;
+  double max_widened_normal_angle_deg = 60.0;
 
   /// A level stops when |upsilon| (m) and |omega| (rad) are below these (docs/tracker.md).
   double convergence_translation = 3e-4;
@@ -142,6 +150,8 @@ struct TrackingResult {
   double condition_number = 0.0;  ///< of the depth-scaled normal equations (see max_condition_number)
   double photometric_gain = 1.0;  ///< a of TrackerConfig::photometric_affine (1 without it)
   int iterations = 0;             ///< Gauss-Newton iterations, all levels
+  bool widened_normal_gate =
+      false;  ///< level 0 gated normals per depth bin (TrackerConfig::widen_normal_gate)
   /// J^T W J of the last level-0 linearisation, xi = (upsilon, omega) in the model frame, residuals
   /// normalised by their Huber scales: an approximate information matrix of the pose (left perturbation).
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();

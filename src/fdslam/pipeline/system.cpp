@@ -129,6 +129,7 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
   record.inliers = result.inliers;
   record.inlier_fraction = result.inlier_fraction;
   record.overlap_agreement = result.overlap_agreement;
+  record.widened_normal_gate = result.widened_normal_gate;
   record.photometric_gain = result.photometric_gain;
   if (!result.ok()) {
     record.lost = true;
