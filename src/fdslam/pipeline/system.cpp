@@ -23,6 +23,11 @@ odometry::FramePyramid keyframe_pyramid(const Keyframe& kf, const PinholeCamera&
                                  cv::Size(model_camera.width, model_camera.height));
 }
 
+odometry::TrackerConfig verification_tracker(odometry::TrackerConfig c) {
+  c.widen_normal_gate = false;
+  return c;
+}
+
 }  // namespace
 
 void PipelineConfig::validate() const {
@@ -40,7 +45,10 @@ void PipelineConfig::validate() const {
 }
 
 System::System(const PipelineConfig& config, const PinholeCamera& camera)
-    : config_(config), camera_(camera), tracker_(config.tracker) {
+    : config_(config),
+      camera_(camera),
+      tracker_(config.tracker),
+      verifier_(verification_tracker(config.tracker)) {
   config_.validate();
   camera_.validate("input camera");
   if (camera_.width % config_.model_downscale != 0 || camera_.height % config_.model_downscale != 0)
@@ -276,7 +284,7 @@ void System::start_descriptor_relocalisation(std::size_t submap) {
   reloc_task_ = std::async(
       std::launch::async, [volumes = std::move(volumes), keyframes = std::move(keyframes),
                            anchored = std::move(anchored), k = static_cast<int>(submap), places = places_,
-                           camera = camera_, model_camera = model_camera_, tracker = tracker_] {
+                           camera = camera_, model_camera = model_camera_, tracker = verifier_] {
         const auto pyramid_of = [&](int j) {
           return keyframe_pyramid(keyframes[std::size_t(j)], camera, model_camera, tracker);
         };
@@ -389,7 +397,7 @@ void System::try_relocalise(const RgbdFrame& frame) {
   if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
   const place::Keypoints3d& orb = *current_keypoints_;
   // The pyramid track() built for this frame.
-  const std::optional<Relocalisation> r = relocalise_frame(orb, pyramid_, targets, tracker_, model_camera_,
+  const std::optional<Relocalisation> r = relocalise_frame(orb, pyramid_, targets, verifier_, model_camera_,
                                                            config_.recovery, config_.relocalisation);
   if (r) anchor_segment(*r, frames_.back().T_submap_camera, frame.index);
 }
@@ -432,7 +440,7 @@ System::loop_constraints_of(std::size_t index) const {
     keyframes.push_back(submaps_[j].keyframe);
   }
   return [volumes, keyframes, k = static_cast<int>(index), lost, dense, places = places_, log = loop_log_,
-          camera = camera_, model_camera = model_camera_, tracker = tracker_,
+          camera = camera_, model_camera = model_camera_, tracker = verifier_,
           config = config_.loops](const std::vector<Pose>& poses) {
     const auto pyramid_of = [&](int j) {
       return keyframe_pyramid(keyframes[std::size_t(j)], camera, model_camera, tracker);

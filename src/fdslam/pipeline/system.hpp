@@ -215,6 +215,9 @@ class System {
   PipelineConfig config_;
   PinholeCamera camera_, model_camera_;
   odometry::Tracker tracker_;
+  /// The tracker that checks loop closures and relocalisations: tracker_'s settings with the fixed normal
+  /// gate, since a gate widened to what matches would also let a wrong alignment pass the check.
+  odometry::Tracker verifier_;
   std::vector<Submap> submaps_;
   std::vector<FrameRecord> frames_;
   Pose T_world_model() const;
