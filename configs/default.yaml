@@ -39,7 +39,6 @@ pipeline:
     max_normal_angle_deg: 20
     coarse_normal_angle_factor: 1.5
     widen_normal_gate: true
-    widen_normal_gate_below: 0.2
     normal_spread_factor: 2
     max_widened_normal_angle_deg: 60
     convergence_translation: 0.0003

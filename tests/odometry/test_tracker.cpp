@@ -100,7 +100,7 @@ TEST_F(TrackerTest, WidenedNormalGateTracksFramesWithNoisyNormals) {
   const auto e = pose_error(testing::typical_motion(), r.T_model_camera);
   EXPECT_LT(e.translation, 1e-3);
   EXPECT_LT(e.rotation_deg, 0.05);
-  // The untouched frame keeps the fixed gate: its first level-0 pass already has most pixels as inliers.
+  // The untouched frame keeps the fixed gate: level 0 ends with most pixels as inliers.
   EXPECT_FALSE(track({}, Pose::Identity()).widened_normal_gate);
 }
 

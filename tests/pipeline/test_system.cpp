@@ -156,8 +156,8 @@ TEST(System, AFastCameraWithoutTextureIsNotLostForWantOfFeatures) {
   for (const int mode : {0, 1, 2}) {  // 0: no check, 1: the rule regardless of keypoints, 2: defaults
     PipelineConfig c;  // the default 1 cm voxels: the noisy one-frame sub-maps the cascade needs
     c.use_backend = false;
-    // The widened normal gate lets many frames match such a sub-map (mode 1 then loses 29 against 21):
-    // off, so that the cascade this rule prevents still shows.
+    // The widened normal gate lets many frames match such a sub-map (session 16's first version: mode 1
+    // lost 29 against 21, too few for this test): off, so that the cascade this rule prevents still shows.
     c.tracker.widen_normal_gate = false;
     c.recovery.enabled = mode != 0;
     if (mode == 1) c.recovery.informative_keypoints = 0;

@@ -260,7 +260,6 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
   io.field("max_normal_angle_deg", c.max_normal_angle_deg);
   io.field("coarse_normal_angle_factor", c.coarse_normal_angle_factor);
   io.field("widen_normal_gate", c.widen_normal_gate);
-  io.field("widen_normal_gate_below", c.widen_normal_gate_below);
   io.field("normal_spread_factor", c.normal_spread_factor);
   io.field("max_widened_normal_angle_deg", c.max_widened_normal_angle_deg);
   io.field("convergence_translation", c.convergence_translation);

@@ -145,16 +145,10 @@ struct Solve {
   }
   LostReason run_level(const ModelLevel& model, const SurfaceImage& frame, int level,
                        LinearizeParams params) {
-    const bool widen = level == 0 && config.widen_normal_gate;
-    params.normal_spread = widen;
     for (int it = 0; it < config.iterations[level]; ++it) {
       params.gain = static_cast<float>(result.photometric_gain);
       last = linearize(model, frame, result.T_model_camera, params);
       if (config.photometric_affine) update_gain(last.brightness);
-      if (params.normal_spread) {  // the level's first linearisation
-        params.normal_spread = false;
-        if (inlier_fraction(last) < config.widen_normal_gate_below) widen_gate(params);
-      }
       ++result.iterations;
       if (last.inliers < min_inliers_at(config, level)) return LostReason::TooFewInliers;
       condition = condition_number(last);
@@ -168,15 +162,29 @@ struct Solve {
     return LostReason::None;
   }
 
-  /// The per-depth normal gate from the last linearisation's spread, for the level's later iterations.
-  void widen_gate(LinearizeParams& params) {
+  /// True when level 0 converged but the fixed normal gate leaves too few inliers for the final check:
+  /// the frame would be lost (TrackerConfig::widen_normal_gate).
+  bool would_lose_to_normal_gate(LostReason reason) const {
+    return config.widen_normal_gate && reason == LostReason::None &&
+           inlier_fraction(last) < config.min_inlier_fraction;
+  }
+
+  /// Level 0 again from its converged pose, each depth bin gated by the spread of the matched normals
+  /// measured there (normal_gate.hpp).
+  LostReason rerun_widened(const ModelLevel& model, const SurfaceImage& frame) {
+    LinearizeParams params = level_params(config, 0);
+    params.gain = static_cast<float>(result.photometric_gain);
+    params.normal_spread = true;
+    const NormalEquations probe = linearize(model, frame, result.T_model_camera, params);
+    params.normal_spread = false;
     NormalGateConfig g;
     g.base_angle_deg = config.max_normal_angle_deg;
     g.max_angle_deg = std::max(config.max_normal_angle_deg, config.max_widened_normal_angle_deg);
     g.spread_factor = config.normal_spread_factor;
-    normal_gate = widened_normal_gate(last.spread, g);
+    normal_gate = widened_normal_gate(probe.spread, g);
     params.min_normal_cos_by_depth = normal_gate.data();
     result.widened_normal_gate = true;
+    return run_level(model, frame, 0, params);
   }
 
   /// a = mean(I_m) / mean(I_f) over the last linearisation's photometric pairs (Huber-weighted); unchanged
@@ -192,6 +200,7 @@ struct Solve {
       const LostReason reason = run_level(models[level], frame.levels[level], level);
       if (reason != LostReason::None) return reason;
     }
+    if (would_lose_to_normal_gate(LostReason::None)) return rerun_widened(models[0], frame.levels[0]);
     return LostReason::None;
   }
 
@@ -267,8 +276,6 @@ void TrackerConfig::validate() const {
     fail("max_normal_angle_deg must be in (0, 180]");
   if (!(coarse_normal_angle_factor >= 1.0) || !std::isfinite(coarse_normal_angle_factor))
     fail("coarse_normal_angle_factor must be >= 1");
-  if (!(widen_normal_gate_below >= 0.0 && widen_normal_gate_below <= 1.0))
-    fail("widen_normal_gate_below must be in [0, 1]");
   if (!(normal_spread_factor > 0.0) || !std::isfinite(normal_spread_factor))
     fail("normal_spread_factor must be > 0");
   if (!(max_widened_normal_angle_deg > 0.0 && max_widened_normal_angle_deg <= 180.0))

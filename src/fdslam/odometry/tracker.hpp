@@ -70,12 +70,11 @@ struct TrackerConfig {
   /// Level l gates at max_normal_angle_deg * this^l (at most 89 deg): coarse levels start farther from the
   /// optimum, where the normals of true matches still disagree (cf. coarse_distance_factor).
   double coarse_normal_angle_factor = 1.5;
-  /// When level 0's first linearisation has an inlier fraction below widen_normal_gate_below, its later
-  /// iterations gate normals per depth bin at normal_spread_factor x the median angle between the matched
-  /// normals there, between max_normal_angle_deg and max_widened_normal_angle_deg (normal_gate.hpp): far,
-  /// noisy depth then still counts, while frames with enough inliers keep the tighter gate (docs/tracker.md).
+  /// A frame that level 0 leaves below min_inlier_fraction is solved at level 0 again from there, normals
+  /// gated per depth bin at normal_spread_factor x the median angle between the matched normals there,
+  /// between max_normal_angle_deg and max_widened_normal_angle_deg (normal_gate.hpp): far, noisy depth then
+  /// still counts, while every frame the fixed gate tracks keeps it (docs/tracker.md).
   bool widen_normal_gate = true;
-  double widen_normal_gate_below = 0.2;
   double normal_spread_factor = 2.0;
   double max_widened_normal_angle_deg = 60.0;
 
