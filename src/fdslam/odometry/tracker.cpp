@@ -164,9 +164,8 @@ struct Solve {
 
   /// True when level 0 converged but the fixed normal gate leaves too few inliers for the final check:
   /// the frame would be lost (TrackerConfig::widen_normal_gate).
-  bool would_lose_to_normal_gate(LostReason reason) const {
-    return config.widen_normal_gate && reason == LostReason::None &&
-           inlier_fraction(last) < config.min_inlier_fraction;
+  bool would_lose_to_normal_gate() const {
+    return config.widen_normal_gate && inlier_fraction(last) < config.min_inlier_fraction;
   }
 
   /// Level 0 again from its converged pose, each depth bin gated by the spread of the matched normals
@@ -200,7 +199,7 @@ struct Solve {
       const LostReason reason = run_level(models[level], frame.levels[level], level);
       if (reason != LostReason::None) return reason;
     }
-    if (would_lose_to_normal_gate(LostReason::None)) return rerun_widened(models[0], frame.levels[0]);
+    if (would_lose_to_normal_gate()) return rerun_widened(models[0], frame.levels[0]);
     return LostReason::None;
   }
 
