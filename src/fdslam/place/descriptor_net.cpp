@@ -225,7 +225,6 @@ KeypointSelection select_keypoints(const NetInput& in, const torch::Tensor& sali
   KeypointSelection s;
   s.kept = non_maximum_suppression(in.centred, score, c.nms_radius, c.keypoints);
   s.index = torch::tensor(s.kept, torch::kInt64);
-  std::vector<Vec3f> kp;
   for (const std::int64_t i : s.kept) s.saliency.push_back(score[std::size_t(i)]);
   return s;
 }

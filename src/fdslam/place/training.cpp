@@ -324,13 +324,13 @@ bool same_layers(const NetConfig& a, const NetConfig& b) {
          a.neighbourhood_local == b.neighbourhood_local;
 }
 
-/// Every parameter and buffer of `from` into `to` (same_layers holds).
-void copy_weights(const DescriptorModel& from, DescriptorModel& to) {
+/// Every parameter and buffer of module `from` into the same-named ones of `to` (same shapes).
+void copy_weights(const torch::nn::Module& from, torch::nn::Module& to) {
   torch::NoGradGuard no_grad;
-  const auto params = from.impl().net->named_parameters();
-  for (auto& p : to.impl().net->named_parameters()) p.value().copy_(params[p.key()]);
-  const auto buffers = from.impl().net->named_buffers();
-  for (auto& b : to.impl().net->named_buffers()) b.value().copy_(buffers[b.key()]);
+  const auto params = from.named_parameters();
+  for (auto& p : to.named_parameters()) p.value().copy_(params[p.key()]);
+  const auto buffers = from.named_buffers();
+  for (auto& b : to.named_buffers()) b.value().copy_(buffers[b.key()]);
 }
 
 /// What both stages share during one run.
@@ -481,11 +481,7 @@ bool global_stage(Run& run, int from, bool resume) {
   internal::DescriptorNet& n = run.net();
   if (from == 0) {
     const DescriptorModel initial(run.config.net, run.config.seed);
-    torch::NoGradGuard no_grad;
-    const auto params = initial.impl().net->global->named_parameters();
-    for (auto& p : n->global->named_parameters()) p.value().copy_(params[p.key()]);
-    const auto buffers = initial.impl().net->global->named_buffers();
-    for (auto& b : n->global->named_buffers()) b.value().copy_(buffers[b.key()]);
+    copy_weights(*initial.impl().net->global, *n->global);
   }
   for (auto& p : n->local->parameters()) p.set_requires_grad(false);
   torch::optim::Adam optim =
@@ -544,7 +540,7 @@ TrainResult train(const TrainingSet& data, const TrainConfig& config, const Trai
     const DescriptorModel init = DescriptorModel::load(files.init_model);
     if (!same_layers(init.config(), config.net))
       throw InputError(files.init_model + ": the model's network shape differs from this run's");
-    copy_weights(init, run.model);
+    copy_weights(*init.impl().net, *run.model.impl().net);
   }
   if (resume) {
     at = read_position(files.checkpoint_dir);
