@@ -137,7 +137,6 @@ struct Solve {
   TrackingResult result;
   NormalEquations last;  ///< the latest linearisation
   double condition = 0.0;
-  std::array<float, kGateDepthBins> normal_gate{};  ///< level 0's widened gate (cosines), once measured
 
   /// Gauss-Newton on one level with its parameters (or `params`); returns the failure, if any.
   LostReason run_level(const ModelLevel& model, const SurfaceImage& frame, int level) {
@@ -180,8 +179,8 @@ struct Solve {
     g.base_angle_deg = config.max_normal_angle_deg;
     g.max_angle_deg = std::max(config.max_normal_angle_deg, config.max_widened_normal_angle_deg);
     g.spread_factor = config.normal_spread_factor;
-    normal_gate = widened_normal_gate(probe.spread, g);
-    params.min_normal_cos_by_depth = normal_gate.data();
+    const std::array<float, kGateDepthBins> gate = widened_normal_gate(probe.spread, g);
+    params.min_normal_cos_by_depth = gate.data();  // read by run_level's linearisations only
     result.widened_normal_gate = true;
     return run_level(model, frame, 0, params);
   }

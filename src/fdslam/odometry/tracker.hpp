@@ -144,13 +144,12 @@ struct TrackingResult {
   /// inliers / the valid level-0 frame pixels that project onto a model surface: how well the frame agrees
   /// with the model where the two overlap (a partial overlap keeps it high, a wrong alignment does not)
   double overlap_agreement = 0.0;
-  double geometric_rmse = 0.0;    ///< m, point-to-plane, over the inliers (unweighted)
-  double photometric_rmse = 0.0;  ///< intensity units, over the photometric inliers (unweighted)
-  double condition_number = 0.0;  ///< of the depth-scaled normal equations (see max_condition_number)
-  double photometric_gain = 1.0;  ///< a of TrackerConfig::photometric_affine (1 without it)
-  int iterations = 0;             ///< Gauss-Newton iterations, all levels
-  bool widened_normal_gate =
-      false;  ///< level 0 gated normals per depth bin (TrackerConfig::widen_normal_gate)
+  double geometric_rmse = 0.0;       ///< m, point-to-plane, over the inliers (unweighted)
+  double photometric_rmse = 0.0;     ///< intensity units, over the photometric inliers (unweighted)
+  double condition_number = 0.0;     ///< of the depth-scaled normal equations (see max_condition_number)
+  double photometric_gain = 1.0;     ///< a of TrackerConfig::photometric_affine (1 without it)
+  int iterations = 0;                ///< Gauss-Newton iterations, all levels
+  bool widened_normal_gate = false;  ///< level 0 was solved again with TrackerConfig::widen_normal_gate
   /// J^T W J of the last level-0 linearisation, xi = (upsilon, omega) in the model frame, residuals
   /// normalised by their Huber scales: an approximate information matrix of the pose (left perturbation).
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();

@@ -82,15 +82,14 @@ struct FrameRecord {
   Pose T_submap_camera = Pose::Identity();
   bool lost = false;  ///< tracking failed on this frame (its pose is a constant-velocity guess)
   odometry::LostReason lost_reason = odometry::LostReason::None;
-  std::size_t inliers = 0;         ///< of the kept tracking result (TrackingResult)
-  double inlier_fraction = 0.0;    ///< of the kept tracking result
-  double overlap_agreement = 0.0;  ///< of the kept tracking result
-  bool widened_normal_gate =
-      false;  ///< ... which gated normals per depth bin (TrackerConfig::widen_normal_gate)
-  double photometric_gain = 1.0;  ///< of the kept tracking result (TrackerConfig::photometric_affine)
-  bool feature_checked = false;   ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
-  bool feature_guess = false;     ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
-  bool wide_search = false;       ///< tracked after the wider coarse search (WideSearchConfig)
+  std::size_t inliers = 0;           ///< of the kept tracking result (TrackingResult)
+  double inlier_fraction = 0.0;      ///< of the kept tracking result
+  double overlap_agreement = 0.0;    ///< of the kept tracking result
+  bool widened_normal_gate = false;  ///< of the kept tracking result (TrackingResult)
+  double photometric_gain = 1.0;     ///< of the kept tracking result (TrackerConfig::photometric_affine)
+  bool feature_checked = false;      ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
+  bool feature_guess = false;  ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
+  bool wide_search = false;    ///< tracked after the wider coarse search (WideSearchConfig)
   FrameTiming timing;
 };
 
