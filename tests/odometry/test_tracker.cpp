@@ -139,6 +139,36 @@ TEST_F(TrackerTest, BrightnessGainUndoesAnExposureChange) {
   EXPECT_GT(plain.photometric_rmse, 2.0 * r.photometric_rmse);
 }
 
+// Each term scaled by its own residual spread: from the 5 cm / 3 deg start, noisy frames track as well as
+// with the fixed scales, and halving the image contrast (every photometric residual halved) keeps the terms'
+// balance (the information's trace) where the fixed scales lose most of the photometric term's share.
+TEST_F(TrackerTest, RobustTermScalesFollowTheResidualsNotTheirUnits) {
+  TrackerConfig config;
+  config.robust_term_scales = true;
+  config.photometric_weight = 1.0;
+  const Pose offset = make_pose({0.03, 0.03, -0.028}, {-0.5, 0.7, 0.4}, 3.0);
+  const Pose guess = testing::typical_motion() * offset;
+  const TrackingResult r = Tracker(config).track(model(true), frame(true), guess);
+  expect_ok(r);
+  const auto e = pose_error(testing::typical_motion(), r.T_model_camera);
+  EXPECT_LT(e.translation, 5e-3);
+  EXPECT_LT(e.rotation_deg, 0.3);
+
+  SurfaceImage flat_model = model(true);
+  flat_model.intensity = flat_model.intensity * 0.5;
+  FramePyramid flat_frame = frame(true);
+  for (SurfaceImage& level : flat_frame.levels) level.intensity = level.intensity * 0.5;
+  const TrackingResult half = Tracker(config).track(flat_model, flat_frame, guess);
+  expect_ok(half);
+  EXPECT_LT(pose_error(r.T_model_camera, half.T_model_camera).translation, 5e-4);
+  EXPECT_NEAR(half.information.trace() / r.information.trace(), 1.0, 0.1);  // measured 0.95
+
+  config.robust_term_scales = false;
+  const double fixed_ratio = Tracker(config).track(flat_model, flat_frame, guess).information.trace() /
+                             Tracker(config).track(model(true), frame(true), guess).information.trace();
+  EXPECT_LT(fixed_ratio, 0.6);  // measured 0.41
+}
+
 TEST_F(TrackerTest, GeometricOnlyConverges) {
   TrackerConfig config;
   config.photometric_weight = 0.0;

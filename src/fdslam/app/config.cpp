@@ -255,6 +255,13 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
   io.field("inverse_depth_power", c.inverse_depth_power);
   io.field("photometric_inverse_depth_power", c.photometric_inverse_depth_power);
   io.field("photometric_affine", c.photometric_affine);
+  io.field("robust_term_scales", c.robust_term_scales);
+  io.section("residual_scale", [&](auto& s) {
+    s.field("huber_k", c.residual_scale.huber_k);
+    s.field("min_geometric", c.residual_scale.min_geometric);
+    s.field("min_photometric", c.residual_scale.min_photometric);
+    s.field("min_samples", c.residual_scale.min_samples);
+  });
   io.field("max_correspondence_distance", c.max_correspondence_distance);
   io.field("coarse_distance_factor", c.coarse_distance_factor);
   io.field("max_normal_angle_deg", c.max_normal_angle_deg);

@@ -14,6 +14,7 @@ namespace {
 
 using kernels::Float3;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kPhotometricHistogramRange = 0.25f;  // intensity units; a median beyond is no scale anyway
 
 kernels::ImageView view(const cv::Mat& m) {
   if (m.empty()) return {};
@@ -47,6 +48,7 @@ void add_photometric(const Context& c, const kernels::Match& m, float i_f, float
   const float w = c.p.weight_photometric * w_z;
   const float w_huber = kernels::huber_weight(e);
   ne.add(J, e, w * w_huber);
+  if (c.p.residual_histograms) ne.photometric_residuals.add(std::fabs(r), w_z);
   if (c.p.gain_sums) ne.brightness.add(w_huber, i_f, i_m);
   ne.cost += w * kernels::huber_loss(e);
   ne.sum_sq_photometric += r * r;
@@ -68,8 +70,10 @@ void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f
   if (c.p.weight_geometric > 0.0f) {
     const float s = 1.0f / c.p.huber_geometric, e = r * s;
     for (float& j : J) j *= s;
-    const float w = c.p.weight_geometric * kernels::depth_weight(p_c.z, c.p.inverse_depth_power);
+    const float w_z = kernels::depth_weight(p_c.z, c.p.inverse_depth_power);
+    const float w = c.p.weight_geometric * w_z;
     ne.add(J, e, w * kernels::huber_weight(e));
+    if (c.p.residual_histograms) ne.geometric_residuals.add(std::fabs(r), w_z);
     ne.cost += w * kernels::huber_loss(e);
   }
   if (c.photometric)
@@ -142,6 +146,8 @@ void NormalEquations::merge(const NormalEquations& o) {
   on_model += o.on_model;
   brightness.merge(o.brightness);
   spread.merge(o.spread);
+  geometric_residuals.merge(o.geometric_residuals);
+  photometric_residuals.merge(o.photometric_residuals);
   photometric_count += o.photometric_count;
   sum_sq_geometric += o.sum_sq_geometric;
   sum_sq_photometric += o.sum_sq_photometric;
@@ -176,8 +182,11 @@ ModelLevel prepare_model_level(const SurfaceImage& surface) {
 NormalEquations linearize(const ModelLevel& model, const SurfaceImage& frame, const Pose& T_model_camera,
                           const LinearizeParams& params) {
   const Context c = make_context(model, frame, T_model_camera, params);
+  NormalEquations empty;
+  empty.geometric_residuals.range = params.max_distance;  // |r| <= |T p_c - q_m| <= the gate
+  empty.photometric_residuals.range = kPhotometricHistogramRange;
   return tbb::parallel_reduce(
-      tbb::blocked_range<int>(0, frame.points.rows, 4), NormalEquations{},
+      tbb::blocked_range<int>(0, frame.points.rows, 4), empty,
       [&](const tbb::blocked_range<int>& rows, NormalEquations ne) {
         for (int v = rows.begin(); v < rows.end(); ++v) add_row(c, v, ne);
         return ne;

@@ -10,6 +10,7 @@
 #include "fdslam/core/surface_image.hpp"
 #include "fdslam/core/types.hpp"
 #include "fdslam/odometry/normal_gate.hpp"
+#include "fdslam/odometry/residual_scale.hpp"
 
 namespace fdslam::odometry {
 
@@ -38,7 +39,8 @@ struct LinearizeParams {
   /// Per-depth-bin normal gate (kGateDepthBins cosines, normal_gate.hpp) instead of min_normal_cos; the
   /// array must outlive the call. nullptr: min_normal_cos everywhere.
   const float* min_normal_cos_by_depth = nullptr;
-  bool normal_spread = false;  ///< accumulate NormalEquations::spread (for a widened gate)
+  bool normal_spread = false;        ///< accumulate NormalEquations::spread (for a widened gate)
+  bool residual_histograms = false;  ///< accumulate NormalEquations::*_residuals (robust term scales)
 };
 
 /// Huber-weighted sums of the frame's raw and the model's intensities over the photometric residuals of one
@@ -64,6 +66,8 @@ struct NormalEquations {
   double sum_depth = 0.0;             ///< m, of the inliers' model-frame points
   BrightnessSums brightness;          ///< for the next gain estimate (LinearizeParams::gain_sums)
   NormalSpread spread;                ///< LinearizeParams::normal_spread: angles of the pairs within distance
+  /// |r| of each term's residuals (range: the level's distance gate, 0.25 intensity), residual_scale.hpp
+  ResidualHistogram geometric_residuals, photometric_residuals;
 
   /// Adds w * J^T J and w * J^T e (J, e already normalised).
   void add(const float J[6], float e, float w);

@@ -34,6 +34,7 @@ LinearizeParams level_params(const TrackerConfig& c, int level) {
   p.inverse_depth_power = static_cast<float>(c.inverse_depth_power);
   p.photometric_inverse_depth_power = static_cast<float>(c.photometric_inverse_depth_power);
   p.gain_sums = c.photometric_affine;
+  p.residual_histograms = c.robust_term_scales;
   return p;
 }
 
@@ -137,6 +138,7 @@ struct Solve {
   TrackingResult result;
   NormalEquations last;  ///< the latest linearisation
   double condition = 0.0;
+  std::optional<TermScales> scales = {};  ///< measured (TrackerConfig::robust_term_scales), once measured
 
   /// Gauss-Newton on one level with its parameters (or `params`); returns the failure, if any.
   LostReason run_level(const ModelLevel& model, const SurfaceImage& frame, int level) {
@@ -144,10 +146,13 @@ struct Solve {
   }
   LostReason run_level(const ModelLevel& model, const SurfaceImage& frame, int level,
                        LinearizeParams params) {
+    const LinearizeParams fixed = params;
     for (int it = 0; it < config.iterations[level]; ++it) {
       params.gain = static_cast<float>(result.photometric_gain);
+      if (scales) apply_scales(fixed, *scales, params);
       last = linearize(model, frame, result.T_model_camera, params);
       if (config.photometric_affine) update_gain(last.brightness);
+      if (config.robust_term_scales) update_scales(last);
       ++result.iterations;
       if (last.inliers < min_inliers_at(config, level)) return LostReason::TooFewInliers;
       condition = condition_number(last);
@@ -183,6 +188,24 @@ struct Solve {
     params.min_normal_cos_by_depth = gate.data();  // read by run_level's linearisations only
     result.widened_normal_gate = true;
     return run_level(model, frame, 0, params);
+  }
+
+  /// The term scales for the next linearisation from the last one's residuals (TrackerConfig::
+  /// robust_term_scales); the coarsest level's first linearisation uses the fixed ones.
+  void update_scales(const NormalEquations& ne) {
+    TermScales start;
+    start.huber_geometric = config.huber_geometric;
+    start.huber_photometric = config.huber_photometric;
+    scales = measure_term_scales(ne.geometric_residuals, ne.photometric_residuals, scales.value_or(start),
+                                 config.residual_scale);
+  }
+
+  /// `fixed` (a level's parameters) with the measured scales: Eq. (3) of residual_scale.hpp.
+  static void apply_scales(const LinearizeParams& fixed, const TermScales& s, LinearizeParams& p) {
+    p.huber_geometric = static_cast<float>(s.huber_geometric);
+    p.huber_photometric = static_cast<float>(s.huber_photometric);
+    p.weight_geometric = static_cast<float>(fixed.weight_geometric * s.geometric_factor);
+    p.weight_photometric = static_cast<float>(fixed.weight_photometric * s.photometric_factor);
   }
 
   /// a = mean(I_m) / mean(I_f) over the last linearisation's photometric pairs (Huber-weighted); unchanged
@@ -229,7 +252,7 @@ Pose best_coarse_start(const TrackerConfig& config, const std::vector<ModelLevel
   Pose best = guess;
   std::size_t best_inliers = 0;
   for (const Pose& start : wide_starts(guess, wide)) {
-    Solve coarse{config, guess, {}, {}, 0.0};
+    Solve coarse{config, guess, {}, {}, 0.0, {}};
     coarse.result.T_model_camera = start;
     if (coarse.run_level(models[top], frame.levels[top], top, search) != LostReason::None) continue;
     const std::size_t inliers =
@@ -247,7 +270,7 @@ Pose best_coarse_start(const TrackerConfig& config, const std::vector<ModelLevel
 TrackingResult run_track(const TrackerConfig& config, const SurfaceImage& model, const FramePyramid& frame,
                          const Pose& T_model_camera_guess, const WideSearchConfig* wide) {
   check_inputs(config, model, frame);
-  Solve solve{config, start_pose(T_model_camera_guess), {}, {}, 0.0};
+  Solve solve{config, start_pose(T_model_camera_guess), {}, {}, 0.0, {}};
   solve.result.T_model_camera = solve.guess;
   if (const auto failure = solve.precheck(frame)) return solve.finish(*failure);
   const std::vector<ModelLevel> models = prepare_models(config, model);
@@ -280,6 +303,10 @@ void TrackerConfig::validate() const {
     fail("max_widened_normal_angle_deg must be in (0, 180]");
   if (!(inverse_depth_power >= 0.0)) fail("inverse_depth_power must be >= 0");
   if (!(photometric_inverse_depth_power >= 0.0)) fail("photometric_inverse_depth_power must be >= 0");
+  if (!(residual_scale.huber_k > 0.0) || !std::isfinite(residual_scale.huber_k))
+    fail("residual_scale.huber_k must be > 0");
+  if (!(residual_scale.min_geometric > 0.0) || !(residual_scale.min_photometric > 0.0))
+    fail("residual_scale.min_geometric and min_photometric must be > 0");
 }
 
 void WideSearchConfig::validate() const {

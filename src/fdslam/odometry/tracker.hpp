@@ -27,6 +27,7 @@
 #include "fdslam/core/surface_image.hpp"
 #include "fdslam/core/types.hpp"
 #include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/odometry/residual_scale.hpp"
 
 namespace fdslam::odometry {
 
@@ -60,6 +61,12 @@ struct TrackerConfig {
   /// times the gain, so that the model keeps one exposure. Off by default; the variants tried and what
   /// they measured: docs/camera.md.
   bool photometric_affine = false;
+  /// Normalise each term by its own residual spread, re-measured every linearisation (residual_scale.hpp
+  /// Eq. 3): the Huber thresholds become residual_scale.huber_k sigmas and each term is divided by its mean
+  /// depth weight, so photometric_weight / geometric_weight weighs a residual against a residual; the
+  /// fixed huber_geometric / huber_photometric then only start the coarsest level. Measured: docs/tracker.md.
+  bool robust_term_scales = false;
+  ResidualScaleConfig residual_scale;  ///< used with robust_term_scales
   /// m; association gate on |T p_c - q_m| at level 0; level l allows this * coarse_distance_factor^l
   /// (coarse levels start farther from the optimum).
   double max_correspondence_distance = 0.05;

@@ -1,0 +1,4 @@
+pipeline:
+  tracker:
+    robust_term_scales: true
+    photometric_weight: 1
