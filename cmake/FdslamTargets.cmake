@@ -29,5 +29,6 @@ function(fdslam_module_tests name)
   target_link_libraries(test_${name} PRIVATE ${ARGN} fdslam_testing GTest::gtest_main GTest::gmock)
   fdslam_warnings(test_${name})
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "FDSLAM_DATA_DIR=${FDSLAM_DATA_DIR}")
+                       PROPERTIES ENVIRONMENT "FDSLAM_DATA_DIR=${FDSLAM_DATA_DIR}"
+                                  TIMEOUT 600)  # a hang fails (the slowest test takes ~2 min here)
 endfunction()

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The standard runs that a tracker or map default must not make worse (docs/tracker.md): RedKitchen whole,
 # strided (--stride 10/20/30) and kidnapped (--frames 0:400,650:1000), TUM fr1/rpy, and three 600-frame
-# synthetic sequences (the default loop, the same with a blackout of frames 200-299, the random room of seed
-# 1 at 320x240). For each config (a partial config over the defaults; none: the defaults) it prints one
+# synthetic sequences at 320x240 (the default loop, the same with a blackout of frames 200-299, the random
+# room of seed 1). For each config (a partial config over the defaults; none: the defaults) it prints one
 # markdown row: ATE (m) with the tracked fraction where under 1, the false loop closures + relocalisations
 # of all runs, and the synthetic loop's median fps. Run on an otherwise idle machine; ~6 minutes a config.
 #   scripts/standard_runs.sh [BUILD] [CONFIG.yaml ...]
@@ -16,10 +16,10 @@ configs=("$@")
 [[ ${#configs[@]} -gt 0 ]] || configs=("")
 [[ -x "$fdslam" ]] || { echo "standard_runs: $fdslam not found (make build first)" >&2; exit 1; }
 mkdir -p "$out/data"
-[[ -d $out/data/loop ]] || "$fdslam" synth "$out/data/loop" --frames 600 > /dev/null
-[[ -d $out/data/blackout ]] || "$fdslam" synth "$out/data/blackout" --frames 600 --blackout 200:300 > /dev/null
-[[ -d $out/data/room1 ]] ||
-  "$fdslam" synth "$out/data/room1" --frames 600 --width 320 --height 240 --scene random --seed 1 > /dev/null
+small=(--frames 600 --width 320 --height 240)
+[[ -d $out/data/loop ]] || "$fdslam" synth "$out/data/loop" "${small[@]}" 2> /dev/null
+[[ -d $out/data/blackout ]] || "$fdslam" synth "$out/data/blackout" "${small[@]}" --blackout 200:300 2> /dev/null
+[[ -d $out/data/room1 ]] || "$fdslam" synth "$out/data/room1" "${small[@]}" --scene random --seed 1 2> /dev/null
 
 rk=$data/7scenes_redkitchen
 runs=(  # name|sequence|options

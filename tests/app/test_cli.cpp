@@ -38,6 +38,28 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(cli({"eval", "rpe", "a", "b", "--delta-unit", "lightyears"}).code, 2);
 }
 
+// Issue 18's CLI conventions: an unknown command is named, ranges read as people write them, --version,
+// global options after the command, and `run --help` lists the outputs and exit codes.
+TEST(Cli, ConventionsPeopleExpect) {
+  auto r = cli({"nonsense"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown command 'nonsense'; the commands are: info, synth"), std::string::npos)
+      << r.err;
+  r = cli({"run", "x", "--stride", "0"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--stride: must be a number > 0, got '0'"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;
+  r = cli({"--version"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("fdslam ", 0), 0u) << r.out;
+  r = cli({"config", "--print", "-j", "1", "-v"});  // global options after the command
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = cli({"run", "--help"});
+  EXPECT_EQ(r.code, 0);
+  for (const char* text : {"trajectory.txt", "stats.json", "Exit codes", "3 the run failed", "Examples"})
+    EXPECT_NE(r.out.find(text), std::string::npos) << text;
+}
+
 TEST(Cli, MissingAndMalformedTrajectoriesNameTheFile) {
   fdslam::testing::TempDir tmp;
   const auto missing = cli({"eval", "ate", tmp / "nope.txt", tmp / "nope2.txt"});

@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli_test_util.hpp"
 #include "fdslam/app/command.hpp"
@@ -47,6 +49,39 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   EXPECT_EQ(resolved.pipeline.tracker.photometric_weight,
             pipeline::PipelineConfig{}.tracker.photometric_weight);
   EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 40u);
+  // timing.csv: a header and one row per frame, every row as many fields as the header, frames 0..39 in
+  // order, none lost; submaps.txt: one anchored line per sub-map.
+  std::istringstream timing(read_text(out + "/timing.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(timing, line));
+  const auto fields = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
+  const auto header_fields = fields(line);
+  EXPECT_EQ(line.rfind("frame,timestamp,submap,lost,", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(timing, line)) {
+    EXPECT_EQ(fields(line), header_fields) << line;
+    EXPECT_EQ(line.rfind(std::to_string(rows) + ",", 0), 0u) << line;
+    std::istringstream row(line);
+    std::string field;
+    for (int k = 0; k < 4; ++k) std::getline(row, field, ',');
+    EXPECT_EQ(field, "0") << "lost: " << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 40);
+  std::istringstream submaps(read_text(out + "/submaps.txt"));
+  int submap_lines = 0;
+  while (std::getline(submaps, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream f(line);
+    int id = -1, first = -1, last = -1, started_lost = -1, anchored = -1;
+    double stamp = 0.0;
+    f >> id >> first >> last >> stamp >> started_lost >> anchored;
+    EXPECT_EQ(id, submap_lines);
+    EXPECT_LE(first, last);
+    EXPECT_EQ(started_lost, 0);
+    EXPECT_EQ(anchored, 1);
+    ++submap_lines;
+  }
   EXPECT_GT(io::read_ply(out + "/mesh.ply").triangles.size(), 1000u);
 
   const auto stats = read_json(out + "/stats.json");
@@ -59,6 +94,8 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   EXPECT_LE(stats["peak_rss_mb_before_evaluation"].get<double>(), stats["peak_rss_mb"].get<double>());
   EXPECT_GT(stats["global_map_memory_mb"].get<double>(), 0.0);
   EXPECT_EQ(stats["frames"], 40);
+  EXPECT_EQ(stats["submaps"], submap_lines);
+  EXPECT_EQ(stats["status"], "ok");
   EXPECT_EQ(stats["lost_frames"], 0);
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.01);
   ASSERT_TRUE(stats.contains("reconstruction"));  // synth sequences ship their ground-truth mesh
@@ -103,7 +140,8 @@ TEST(RunCommand, SelectsFramesAndListsTheLostOnes) {
   EXPECT_NE(err.find("--blackout '5': expected BEGIN:END"), std::string::npos) << err;
 }
 
-// A run that knows too few poses for an ATE still writes its outputs and says why the ATE is missing.
+// A run that knows too few poses for an ATE still writes its outputs and says why the ATE is missing; with
+// 2 of 12 frames posed it is a failed run: exit code 3, a RUN FAILED line, stats.json status "failed".
 TEST(RunCommand, ARunWithTooFewKnownPosesStillWritesItsOutputs) {
   fdslam::testing::TempDir tmp;
   const std::string seq = tmp / "seq", out = tmp / "out";
@@ -111,8 +149,11 @@ TEST(RunCommand, ARunWithTooFewKnownPosesStillWritesItsOutputs) {
                  "--blackout", "2:12"}),
             0);
   std::string text, err;
-  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh"}, &text, &err), 0) << err;
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh"}, &text, &err), 3) << err;
+  EXPECT_NE(text.find("RUN FAILED: only 2 of 12 frames (16.7 %) have a pose"), std::string::npos) << text;
   const auto stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["status"], "failed");
+  EXPECT_EQ(stats["frames_without_depth"], 10);
   EXPECT_EQ(stats["lost_frames"], 10);
   EXPECT_FALSE(stats.contains("ate_rmse"));
   ASSERT_TRUE(stats.contains("ate_not_computed"));
@@ -121,6 +162,76 @@ TEST(RunCommand, ARunWithTooFewKnownPosesStillWritesItsOutputs) {
   EXPECT_EQ(stats["false_loops"], 0);  // the ground-truth checks ran
   EXPECT_NE(text.find("ATE not computed"), std::string::npos) << text;
   EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 2u);
+}
+
+// Every frame without depth (all-zero depth images): a failed run that says why.
+TEST(RunCommand, ARunWithoutAnyDepthFails) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "6", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  for (const auto& e : std::filesystem::directory_iterator(seq + "/depth"))
+    ASSERT_TRUE(cv::imwrite(e.path().string(), cv::Mat::zeros(120, 160, CV_16UC1)));
+  std::string text, err;
+  EXPECT_EQ(cli({"run", seq, "--out", out}, &text, &err), 3) << err;
+  EXPECT_NE(text.find("RUN FAILED: none of the 6 frames has valid depth"), std::string::npos) << text;
+  EXPECT_NE(err.find("exit code 3"), std::string::npos) << err;
+  EXPECT_EQ(read_json(out + "/stats.json")["status"], "failed");
+}
+
+// A good run says ok in stats.json; a second run into the same folder replaces the first's files as a whole
+// (no stale mesh.ply from the first) and says so; folders that are not a run's, files and "" are refused
+// before any work.
+TEST(RunCommand, TheOutputFolderHoldsOneRun) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "8", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  std::string text, err;
+  ASSERT_EQ(cli({"run", seq, "--out", out}, &text, &err), 0) << err;
+  EXPECT_EQ(read_json(out + "/stats.json")["status"], "ok");
+  ASSERT_TRUE(std::filesystem::exists(out + "/mesh.ply"));
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh"}, &text, &err), 0) << err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/mesh.ply")) << "a stale mesh of the first run";
+  EXPECT_NE(err.find("replacing the earlier run in " + out), std::string::npos) << err;
+
+  const std::string foreign = tmp / "foreign";
+  std::filesystem::create_directories(foreign);
+  { std::ofstream(foreign + "/notes.txt") << "mine\n"; }
+  EXPECT_EQ(cli({"run", seq, "--out", foreign}, nullptr, &err), 2);
+  EXPECT_NE(err.find("holds files that are not an fdslam run's (notes.txt)"), std::string::npos) << err;
+  EXPECT_TRUE(std::filesystem::exists(foreign + "/notes.txt"));
+  EXPECT_EQ(cli({"run", seq, "--out", foreign + "/notes.txt"}, nullptr, &err), 2);
+  EXPECT_NE(err.find("is a file, not a folder"), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", ""}, nullptr, &err), 2);
+  EXPECT_NE(err.find("--out is empty"), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", "/proc/fdslam_out"}, nullptr, &err), 2);
+  EXPECT_NE(err.find("/proc/fdslam_out: cannot create the folder"), std::string::npos) << err;
+}
+
+// A corrupt image in the middle stops the run there with the outputs of the frames before it (exit 4,
+// status "interrupted", the file named); --skip-bad-frames skips and counts it instead.
+TEST(RunCommand, ABadFrameStopsTheRunWithItsOutputsOrIsSkipped) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "10", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  std::vector<std::filesystem::path> depth;
+  for (const auto& e : std::filesystem::directory_iterator(seq + "/depth")) depth.push_back(e.path());
+  std::sort(depth.begin(), depth.end());
+  ASSERT_EQ(depth.size(), 10u);
+  { std::ofstream(depth[6], std::ios::binary | std::ios::trunc) << "\x89PNG truncated"; }
+  std::string text, err;
+  EXPECT_EQ(cli({"run", seq, "--out", out, "--no-mesh"}, &text, &err), 4);
+  EXPECT_NE(text.find("RUN INTERRUPTED: stopped after 6 of 10 frames"), std::string::npos) << text;
+  EXPECT_NE(text.find(depth[6].filename().string()), std::string::npos) << text;
+  auto stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["status"], "interrupted");
+  EXPECT_EQ(io::read_tum_trajectory(out + "/trajectory.txt").size(), 6u);
+
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh", "--skip-bad-frames"}, &text, &err), 0) << err;
+  stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["status"], "ok");
+  EXPECT_EQ(stats["skipped_frames"], 1);
+  EXPECT_EQ(stats["frames"], 9);
+  EXPECT_NE(err.find("skipping frame 6"), std::string::npos) << err;
 }
 
 TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {

@@ -176,13 +176,17 @@ TEST(SparseBackend, DestructionWithQueuedJobsDoesNotHang) {
   for (int k = 0; k < 20; ++k) {
     KeyframeJob job = blank_job(k);
     job.points = [] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
       return cv::Mat(480, 640, CV_32FC3, cv::Scalar::all(std::nan("")));
     };
     backend->submit(std::move(job));
   }
-  backend.reset();  // returns after the running job
-  SUCCEED();
+  // Destruction returns after the running job, dropping the queued ones: well under the 20 x 100 ms that
+  // running them all would take (a hang fails by ctest's timeout).
+  const auto start = std::chrono::steady_clock::now();
+  backend.reset();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 1.0);
 }
 
 }  // namespace

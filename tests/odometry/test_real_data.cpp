@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,8 +31,9 @@ struct RunStats {
   int frames = 0;
 };
 
+/// The q-quantile; NaN for no values, so that a bound on it fails when nothing was measured.
 double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
@@ -114,6 +116,7 @@ TEST(RealData, RedKitchenFrameToFrameIsAccurate) {
   FDSLAM_REQUIRE_DATA(folder, "7scenes_redkitchen");
   const RunStats s = run_frame_to_frame(*io::open_dataset(folder.string()), 20);
   EXPECT_TRUE(s.lost.empty());
+  EXPECT_EQ(s.translation_mm.size(), 19u);
   EXPECT_LT(percentile(s.translation_mm, 0.5), 10.0);
   EXPECT_LT(percentile(s.rotation_deg, 0.5), 0.5);
 }
@@ -121,6 +124,7 @@ TEST(RealData, RedKitchenFrameToFrameIsAccurate) {
 TEST(RealData, Fr1RpyFrameToFrameIsAccurate) {
   FDSLAM_REQUIRE_DATA(folder, "tum_fr1_rpy");
   const RunStats s = run_frame_to_frame(*open_fr1_rpy(folder.string()), 20);
+  EXPECT_GE(s.translation_mm.size(), 17u) << "at most 2 of the 19 pairs lost";
   EXPECT_LT(percentile(s.translation_mm, 0.5), 15.0);
   EXPECT_LT(percentile(s.rotation_deg, 0.5), 1.0);
 }

@@ -325,14 +325,46 @@ TEST(System, BackEndOptimisesSubmapPosesWithoutLosingAccuracy) {
   EXPECT_LT(ate[1], ate[0] + 0.002);  // not worse beyond 2 mm
 }
 
+// A frame's world pose, composed from its sub-map's pose and its pose in the sub-map, is where the camera
+// truly was (relative to the first frame), across several sub-maps (small keyframe thresholds).
 TEST(System, FramesFollowTheirSubmapPose) {
   const SyntheticSequence seq(false);
+  PipelineConfig config = small_config();
+  config.submaps.max_translation = 0.05;
+  config.use_backend = false;  // poses from odometry alone: nothing moves the sub-maps afterwards
+  System system(config, seq.camera());
+  for (std::size_t i = 0; i < 20; ++i) system.process(seq.frame(i));
+  ASSERT_GE(system.submaps().size(), 3u);  // sub-maps 5 cm apart: a wrong composition is off by as much
+  for (const auto& record : system.frames()) {
+    ASSERT_FALSE(record.lost) << record.index;
+    const Pose truth = seq.poses[0].inverse() * seq.poses[record.index];
+    const Pose error = truth.inverse() * system.T_world_camera(record);
+    EXPECT_LT(error.translation().norm(), 0.01) << "frame " << record.index;
+    EXPECT_LT(rotation_angle(error.linear()), 0.5 * 3.14159265 / 180.0) << "frame " << record.index;
+  }
+}
+
+// Frames without depth before any frame with it start no map: they are lost (no depth, no sub-map, no
+// pose), and the first frame with depth is the world frame.
+TEST(System, TheMapStartsAtTheFirstFrameWithDepth) {
+  const SyntheticSequence seq(false);
   System system(small_config(), seq.camera());
-  for (std::size_t i = 0; i < 5; ++i) system.process(seq.frame(i));
-  const auto& record = system.frames().back();
-  const Pose expected =
-      system.submaps()[static_cast<std::size_t>(record.submap)].T_world_submap * record.T_submap_camera;
-  EXPECT_LT((system.T_world_camera(record).matrix() - expected.matrix()).norm(), 1e-12);
+  for (std::size_t i = 0; i < 2; ++i) {
+    RgbdFrame blank = seq.frame(i);
+    blank.depth.setTo(0.0f);
+    const auto& r = system.process(blank);
+    EXPECT_TRUE(r.lost);
+    EXPECT_EQ(r.lost_reason, odometry::LostReason::NoDepth);
+    EXPECT_EQ(r.submap, -1);
+    EXPECT_FALSE(system.pose_known(r));
+  }
+  EXPECT_TRUE(system.submaps().empty());
+  for (std::size_t i = 2; i < 6; ++i) EXPECT_FALSE(system.process(seq.frame(i)).lost) << i;
+  ASSERT_EQ(system.submaps().size(), 1u);
+  EXPECT_EQ(system.submaps()[0].first_frame, seq.frame(2).index);
+  EXPECT_EQ(system.trajectory().size(), 4u);
+  system.finish();
+  EXPECT_DOUBLE_EQ(system.tracked_fraction(), 4.0 / 6.0);
 }
 
 TEST(System, BlankFramesAreLostButDoNotSpawnSubmaps) {

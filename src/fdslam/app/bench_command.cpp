@@ -71,8 +71,7 @@ class BenchCommand : public Command {
     reloc_->add_option("--model", model_,
                        "Descriptor model for learned and combined (default: the shipped " +
                            place::default_model_path() + ")");
-    pairs_opt_ =
-        reloc_->add_option("--pairs", pairs_, "Pairs drawn (default 500)")->check(CLI::PositiveNumber);
+    pairs_opt_ = reloc_->add_option("--pairs", pairs_, "Pairs drawn (default 500)")->check(positive_number());
     seed_opt_ = reloc_->add_option("--seed", seed_, "Seed of the pair draw and of RANSAC (default 1)");
     reloc_->add_option("--json", json_file_, "Write the results as JSON to this file");
     flags_.add_to(*reloc_);

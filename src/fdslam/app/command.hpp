@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fdslam/app/config.hpp"
+#include "fdslam/app/validators.hpp"
 
 namespace fdslam::app {
 

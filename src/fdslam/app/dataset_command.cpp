@@ -26,9 +26,9 @@ class DatasetCommand : public Command {
                      "Data-set folders with ground truth; the folder name names each")
         ->required();
     fragment_opt_ = sub_->add_option("--fragment", fragment_, "Frames fused per fragment (default 50)")
-                        ->check(CLI::PositiveNumber);
+                        ->check(positive_number());
     points_opt_ = sub_->add_option("--points", points_, "Point budget of each cloud (default 4096)")
-                      ->check(CLI::PositiveNumber);
+                      ->check(positive_number());
     flags_.add_to(*sub_);
   }
   CLI::App* subcommand() const override { return sub_; }

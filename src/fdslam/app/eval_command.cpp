@@ -75,7 +75,7 @@ class EvalCommand : public Command {
         "rpe", "Relative pose error with a fixed delta (TUM evaluate_rpe.py --fixed_delta)");
     rpe_->add_option("GROUNDTRUTH", gt_path_, "Ground-truth trajectory, TUM format")->required();
     rpe_->add_option("ESTIMATE", est_path_, "Estimated trajectory, TUM format")->required();
-    delta_opt_ = rpe_->add_option("--delta", delta_, "Pair spacing (default 1)")->check(CLI::PositiveNumber);
+    delta_opt_ = rpe_->add_option("--delta", delta_, "Pair spacing (default 1)")->check(positive_number());
     unit_opt_ = rpe_->add_option("--delta-unit", unit_,
                                  "Unit of --delta: s (seconds, default), f (frames), m (metres)")
                     ->check(CLI::IsMember({"s", "f", "m"}));
@@ -92,10 +92,10 @@ class EvalCommand : public Command {
     recon_->add_option("GROUNDTRUTH", gt_mesh_path_, "Ground-truth mesh (PLY)")->required();
     samples_opt_ =
         recon_->add_option("--samples", samples_, "Points sampled on each surface (default 200000)")
-            ->check(CLI::PositiveNumber);
+            ->check(positive_number());
     threshold_opt_ =
         recon_->add_option("--threshold", threshold_, "Completeness distance threshold (m, default 0.02)")
-            ->check(CLI::PositiveNumber);
+            ->check(positive_number());
     recon_out_.add_to(*recon_);
   }
 

@@ -69,7 +69,7 @@ class InfoCommand : public Command {
     flags_.add_to(*sub_);
     sub_->add_option("--stride", stride_,
                      "Scan the depth of every N-th frame (default: about 50 frames in all)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_number());
     sub_->add_flag("--json", json_, "Print as JSON");
   }
   CLI::App* subcommand() const override { return sub_; }

@@ -13,6 +13,8 @@ ProgressBar::ProgressBar(std::string label, std::size_t total, std::FILE* out)
       interactive_(isatty(fileno(out)) != 0) {}
 
 void ProgressBar::update(std::size_t done, const std::string& extra) {
+  last_extra_ = extra;
+  last_done_ = done;
   const double now = clock_.elapsed_ms();
   const int decile = static_cast<int>(10 * done / total_);
   if (interactive_ ? (now - last_draw_ms_ < 100.0 && done < total_) : decile == last_decile_) return;
@@ -25,7 +27,7 @@ void ProgressBar::finish(const std::string& extra) {
   if (finished_) return;
   finished_ = true;
   if (!interactive_ && last_decile_ == 10 && extra.empty()) return;  // the 100% line is already printed
-  draw(total_, extra);
+  draw(last_done_, extra.empty() ? last_extra_ : extra);
   if (interactive_) std::fputc('\n', out_);
   std::fflush(out_);
 }

@@ -14,12 +14,15 @@ class ProgressBar {
   ProgressBar(std::string label, std::size_t total, std::FILE* out = stderr);
   /// `done` items of `total`; `extra` is shown after the counts (e.g. "31.2 fps").
   void update(std::size_t done, const std::string& extra = "");
-  /// Completes the bar and ends its line.
+  /// Ends the bar's line at the last update's count (a run cut short shows where it stopped); without
+  /// `extra`, the last update's stays.
   void finish(const std::string& extra = "");
 
  private:
   void draw(std::size_t done, const std::string& extra);
   std::string label_;
+  std::string last_extra_;
+  std::size_t last_done_ = 0;
   std::size_t total_;
   std::FILE* out_;
   bool interactive_;

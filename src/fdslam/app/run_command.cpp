@@ -2,6 +2,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
@@ -13,6 +14,9 @@
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
 #include "fdslam/app/report.hpp"
+#include "fdslam/app/run_outputs.hpp"
+#include "fdslam/app/run_verdict.hpp"
+#include "fdslam/app/signals.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
@@ -40,43 +44,6 @@ std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
   return v;
 }
 
-std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
-  std::ostringstream out;
-  out << "frame,timestamp,submap,lost,feature_checked,feature_guess,wide_search,inliers,inlier_fraction,"
-         "overlap_agreement,widened_gate,gain,pyramid_ms,tracking_ms,"
-         "integration_ms,raycast_ms,total_ms\n";
-  out << std::fixed << std::setprecision(3);
-  for (const auto& f : frames)
-    out << f.index << "," << std::setprecision(6) << f.timestamp << std::setprecision(3) << "," << f.submap
-        << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
-        << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
-        << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
-        << f.timing.pyramid << "," << f.timing.tracking << "," << f.timing.integration << ","
-        << f.timing.raycast << "," << f.timing.total << "\n";
-  return out.str();
-}
-
-std::string submaps_text(const pipeline::System& system) {
-  std::ostringstream out;
-  out << "# id first_frame last_frame keyframe_timestamp started_lost anchored tx ty tz qx qy qz qw  "
-         "(T_world_submap)\n";
-  out << std::setprecision(9);
-  for (const auto& s : system.submaps()) {
-    const Quat q(s.T_world_submap.linear());
-    const Vec3 t = s.T_world_submap.translation();
-    out << s.id << " " << s.first_frame << " " << s.last_frame << " " << std::fixed << std::setprecision(6)
-        << s.keyframe.timestamp << std::defaultfloat << std::setprecision(9) << " "
-        << (s.started_lost ? 1 : 0) << " " << (s.anchored ? 1 : 0) << " " << t.x() << " " << t.y() << " "
-        << t.z() << " " << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
-  }
-  return out.str();
-}
-
-std::string dashed(std::string s) {
-  std::replace(s.begin(), s.end(), ' ', '-');
-  return s;
-}
-
 /// The pipeline config for this data set: the photometric term compares colour at pixels found through
 /// depth, so with colour not registered to depth (7-Scenes, ScanNet) it pulls the pose toward the
 /// misregistration; tracking is geometric only then (RedKitchen, 1000 frames, no back-end, 4 cm truncation,
@@ -96,6 +63,28 @@ pipeline::PipelineConfig for_dataset(pipeline::PipelineConfig c, const io::Datas
   return c;
 }
 
+constexpr const char* kRunHelpFooter =
+    R"(Outputs (in --out, default out/run; an earlier run's files there are replaced as a whole, and a
+folder holding other files is refused):
+  trajectory.txt   T_world_camera of every frame with a pose (TUM format: t tx ty tz qx qy qz qw); frames
+                   lost and never relocalised are left out, lost_frames.txt lists them
+  lost_frames.txt  frames without a pose in the map and why;  submaps.txt  sub-maps and their poses
+  timing.csv       per-frame timings and tracking figures;   mesh.ply  the fused model (not with --no-mesh)
+  stats.json       status (ok / failed / interrupted, with reasons), tracked fraction, loops,
+                   relocalisations, fps, memory; ATE / RPE / drift (on the frames with a pose) where the data
+                   set has ground truth, which is written as groundtruth.txt
+  config.yaml      the configuration the run used
+trajectory.txt, lost_frames.txt and timing.csv are rewritten every 100 frames, so a killed run leaves
+readable files; Ctrl-C or SIGTERM stops after the current frame and writes every output but the mesh.
+
+Exit codes: 0 ok; 1 internal error; 2 bad input or usage; 3 the run failed (under half of the frames have a
+pose, or no frame has depth: the scores are not to be trusted); 4 interrupted (signal, or a bad frame).
+
+Examples:
+  fdslam run data/rgbd_dataset_freiburg1_xyz --out out/xyz
+  fdslam run data/redkitchen --frames 0:400,650:1000 --no-mesh     (a kidnapped camera)
+  fdslam run data/room --stride 3 -c my.yaml -j 2)";
+
 class RunCommand : public Command {
  public:
   explicit RunCommand(CLI::App& app) {
@@ -110,14 +99,17 @@ class RunCommand : public Command {
                      "camera); END may be left out (default all)");
     sub_->add_option("--stride", selection_.stride,
                      "Keep every N-th frame of the selection (a fast camera; default 1)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_number());
     sub_->add_option("--max-frames", selection_.max_frames,
                      "Process at most this many frames of the selection (default all)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_number());
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
+    sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
+                   "Skip (and count) frames whose images cannot be read, instead of stopping there");
     sub_->add_flag("--no-backend", no_backend_,
                    "Dense odometry and sub-maps only: no feature map, no bundle adjustment");
     flags_.add_to(*sub_);
+    sub_->footer(kRunHelpFooter);
   }
   CLI::App* subcommand() const override { return sub_; }
   void apply_flags(AppConfig& c) const override {
@@ -131,8 +123,9 @@ class RunCommand : public Command {
     if (std::filesystem::equivalent(folder_, out_dir_, ec))
       throw InputError("--out " + out_dir_ + " is the data-set folder; the run would overwrite its files (" +
                        "groundtruth.txt among them): choose another output folder");
-    std::filesystem::create_directories(out_dir_);
     const std::vector<std::size_t> frames = io::select_frames(selection_, dataset->size());
+    if (const std::string replaced = prepare_output_folder(out_dir_); !replaced.empty())
+      spdlog::info("{}", replaced);
     spdlog::info("camera: {} ({}), distortion {}, depth x {}", dataset->camera().to_string(),
                  dataset->camera_source(), dataset->distortion().to_string(), dataset->depth_correction());
     AppConfig resolved = config;
@@ -143,27 +136,28 @@ class RunCommand : public Command {
     place::set_inference_threads(1);
     auto owned = std::make_unique<pipeline::System>(resolved.pipeline, dataset->camera());
     pipeline::System& system = *owned;
-    track_all(*dataset, frames, system);
+    const TrackOutcome outcome = track_all(*dataset, frames, system);
     const Stopwatch wait;
     system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
     warn_of_unanchored(system);
 
     const auto trajectory = system.trajectory();
-    io::write_tum_trajectory(out_dir_ + "/trajectory.txt", trajectory);
-    io::write_text_file(out_dir_ + "/lost_frames.txt", lost_frames_text(system));
+    write_progress_files(system);
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
-    io::write_text_file(out_dir_ + "/timing.csv", timing_csv(system.frames()));
     nlohmann::json stats = summary(system);
+    const RunVerdict verdict = judge(system, frames.size(), outcome, trajectory.size(), stats);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
-    const io::TriangleMesh mesh = no_mesh_ ? io::TriangleMesh{} : export_mesh(system, stats);
+    const bool mesh_wanted = !no_mesh_ && verdict.status != RunStatus::Interrupted;
+    const io::TriangleMesh mesh = mesh_wanted ? export_mesh(system, stats) : io::TriangleMesh{};
     stats["peak_rss_mb_before_evaluation"] = peak_rss_mb();
     owned.reset();  // the system's frames and keyframes go back to the heap before the evaluation's trees
     evaluate(*dataset, frames, trajectory, mesh, resolved, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
-    io::write_text_file(out_dir_ + "/stats.json", stats.dump(2) + "\n");
-    print_summary(stats, out);
-    return 0;
+    write_file_atomically(out_dir_ + "/stats.json", stats.dump(2) + "\n");
+    print_summary(stats, mesh_wanted, out);
+    print_verdict(verdict, out);
+    return verdict.exit_code();
   }
 
  private:
@@ -185,12 +179,41 @@ class RunCommand : public Command {
           "relocalised into it: the larger part is the map (its first keyframe is the world frame)");
   }
 
-  void track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
-                 pipeline::System& system) const {
+  /// How the frame loop ended.
+  struct TrackOutcome {
+    std::size_t skipped = 0;  ///< bad frames skipped (--skip-bad-frames)
+    std::string stop;         ///< why it stopped before the end ("" when it did not)
+  };
+
+  /// Every selected frame through the system, with progress, the outputs so far rewritten every
+  /// kWriteEvery frames, and a clean stop on SIGINT / SIGTERM or (without --skip-bad-frames) a bad frame.
+  TrackOutcome track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
+                         pipeline::System& system) const {
+    constexpr std::size_t kWriteEvery = 100;
     ProgressBar bar("tracking", frames.size());
+    const StopRequest stop;
+    TrackOutcome outcome;
     std::vector<double> recent;
     for (std::size_t i = 0; i < frames.size(); ++i) {
-      const auto& record = system.process(dataset.frame(frames[i]));
+      if (stop.requested()) {
+        outcome.stop = "stopped by signal " + std::to_string(stop.signal()) + " (" +
+                       (stop.signal() == SIGINT ? "Ctrl-C" : "SIGTERM") + ")";
+        break;
+      }
+      RgbdFrame frame;
+      try {
+        frame = dataset.frame(frames[i]);
+      } catch (const InputError& e) {
+        if (!skip_bad_frames_) {
+          outcome.stop = "frame " + std::to_string(frames[i]) + " could not be read: " + e.what() +
+                         " (--skip-bad-frames skips such frames)";
+          break;
+        }
+        spdlog::warn("skipping frame {}: {}", frames[i], e.what());
+        ++outcome.skipped;
+        continue;
+      }
+      const auto& record = system.process(frame);
       recent.push_back(record.timing.total);
       if (recent.size() > 30) recent.erase(recent.begin());
       const double fps = 1000.0 / std::max(1e-3, eval::median(recent));
@@ -198,8 +221,47 @@ class RunCommand : public Command {
       std::snprintf(extra, sizeof(extra), "%.1f fps, %zu sub-maps, %zu lost", fps, system.submaps().size(),
                     system.lost_frames());
       bar.update(i + 1, extra);
+      if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
     }
     bar.finish();
+    if (!outcome.stop.empty()) spdlog::warn("{}: writing the outputs of the frames so far", outcome.stop);
+    return outcome;
+  }
+
+  /// trajectory.txt, lost_frames.txt and timing.csv of the frames so far, each replaced whole (a run
+  /// killed at any moment leaves readable files).
+  void write_progress_files(const pipeline::System& system) const {
+    write_tum_trajectory_atomically(out_dir_ + "/trajectory.txt", system.trajectory());
+    write_file_atomically(out_dir_ + "/lost_frames.txt", lost_frames_text(system));
+    write_file_atomically(out_dir_ + "/timing.csv", timing_csv(system.frames()));
+  }
+
+  /// The verdict, recorded in stats.json (`status`, `status_reasons`).
+  static RunVerdict judge(const pipeline::System& system, std::size_t selected, const TrackOutcome& outcome,
+                          std::size_t with_pose, nlohmann::json& stats) {
+    RunFacts facts;
+    facts.frames_selected = selected;
+    facts.frames_processed = system.frames().size();
+    facts.frames_with_pose = with_pose;
+    for (const auto& f : system.frames())
+      facts.frames_without_depth += f.lost_reason == odometry::LostReason::NoDepth ? 1 : 0;
+    facts.interrupted = !outcome.stop.empty();
+    RunVerdict verdict = judge_run(facts);
+    if (facts.interrupted) verdict.reasons.insert(verdict.reasons.begin() + 1, outcome.stop);
+    stats["status"] = to_string(verdict.status);
+    stats["status_reasons"] = verdict.reasons;
+    stats["frames_selected"] = selected;
+    stats["frames_without_depth"] = facts.frames_without_depth;
+    stats["skipped_frames"] = outcome.skipped;
+    return verdict;
+  }
+
+  static void print_verdict(const RunVerdict& verdict, std::ostream& out) {
+    if (verdict.status == RunStatus::Ok) return;
+    std::string line = verdict.status == RunStatus::Failed ? "RUN FAILED" : "RUN INTERRUPTED";
+    for (std::size_t i = 0; i < verdict.reasons.size(); ++i) line += (i ? "; " : ": ") + verdict.reasons[i];
+    out << line << "\n";
+    spdlog::error("{} (exit code {})", line, verdict.exit_code());
   }
 
   nlohmann::json summary(const pipeline::System& system) const {
@@ -317,20 +379,6 @@ class RunCommand : public Command {
                                                                                      : "frame"}});
     }
     return out;
-  }
-
-  /// Frames the tracker lost and frames of sub-maps never anchored, with whether trajectory.txt has them
-  /// (a lost frame that started a sub-map has its pose once the sub-map is anchored).
-  static std::string lost_frames_text(const pipeline::System& system) {
-    std::ostringstream out;
-    out << "# frame timestamp submap reason in_trajectory\n" << std::fixed;
-    for (const auto& f : system.frames()) {
-      if (system.pose_known(f) && !f.lost) continue;
-      out << f.index << " " << std::setprecision(6) << f.timestamp << " " << f.submap << " "
-          << (f.lost ? dashed(odometry::to_string(f.lost_reason)) : std::string("unanchored-submap")) << " "
-          << (system.pose_known(f) ? 1 : 0) << "\n";
-    }
-    return out.str();
   }
 
   /// The back-end's figures: per keyframe and medians (BA time, features, matches, inlier ratio).
@@ -488,7 +536,7 @@ class RunCommand : public Command {
     }
   }
 
-  void print_summary(const nlohmann::json& stats, std::ostream& out) const {
+  void print_summary(const nlohmann::json& stats, bool with_mesh, std::ostream& out) const {
     out << "frames " << stats["frames"] << ", sub-maps " << stats["submaps"] << ", lost "
         << stats["lost_frames"] << ", tracked fraction " << std::fixed << std::setprecision(3)
         << stats["tracked_fraction"].get<double>() << ", relocalisations " << stats["relocalisations"].size()
@@ -514,7 +562,7 @@ class RunCommand : public Command {
     if (stats.contains("reconstruction"))
       out << "reconstruction mean distance " << stats["reconstruction"]["mean"].get<double>()
           << " m, completeness " << stats["reconstruction"]["completeness"].get<double>() << "\n";
-    out << "outputs in " << out_dir_ << ": trajectory.txt lost_frames.txt " << (no_mesh_ ? "" : "mesh.ply ")
+    out << "outputs in " << out_dir_ << ": trajectory.txt lost_frames.txt " << (with_mesh ? "mesh.ply " : "")
         << "submaps.txt timing.csv stats.json config.yaml\n";
   }
 
@@ -522,6 +570,7 @@ class RunCommand : public Command {
   std::string folder_, out_dir_ = "out/run";
   io::FrameSelection selection_;
   bool no_mesh_ = false;
+  bool skip_bad_frames_ = false;
   bool no_backend_ = false;
   DatasetFlags flags_;
 };

@@ -19,20 +19,20 @@ class SynthCommand : public Command {
     sub_->add_option("OUT_DIR", out_dir_, "Output folder (TUM RGB-D layout, plus scene_mesh.ply)")
         ->required();
     frames_opt_ = sub_->add_option("--frames", frames_, "Number of frames over the closed loop (default 600)")
-                      ->check(CLI::PositiveNumber);
+                      ->check(positive_number());
     first_opt_ =
         sub_->add_option("--first", first_, "Write only the first N frames of the loop (default all)")
-            ->check(CLI::PositiveNumber);
+            ->check(positive_number());
     blackout_opt_ = sub_->add_option("--blackout", blackout_,
                                      "Frames BEGIN:END (half-open) written black with no depth while the "
                                      "camera moves on: a kidnapped camera");
     noise_opt_ = sub_->add_option("--noise", noise_, "Sensor noise model: on or off (default on)")
                      ->check(CLI::IsMember({"on", "off"}));
     seed_opt_ = sub_->add_option("--seed", seed_, "Texture and noise seed (default 1)");
-    width_opt_ = sub_->add_option("--width", width_, "Image width in pixels (default 640)")
-                     ->check(CLI::PositiveNumber);
+    width_opt_ =
+        sub_->add_option("--width", width_, "Image width in pixels (default 640)")->check(positive_number());
     height_opt_ = sub_->add_option("--height", height_, "Image height in pixels (default 480)")
-                      ->check(CLI::PositiveNumber);
+                      ->check(positive_number());
     scene_opt_ =
         sub_->add_option("--scene", scene_,
                          "default (the fixed room) or random (a room drawn from --seed; default default)")

@@ -51,9 +51,9 @@ class TrainCommand : public Command {
         ->excludes("--resume");
     seed_opt_ = sub_->add_option("--seed", seed_, "Seed of weights, draws and augmentation (default 1)");
     local_opt_ = sub_->add_option("--local-epochs", local_epochs_, "Stage 1 epochs (default 20)")
-                     ->check(CLI::NonNegativeNumber);
+                     ->check(non_negative_number());
     global_opt_ = sub_->add_option("--global-epochs", global_epochs_, "Stage 2 epochs (default 20)")
-                      ->check(CLI::NonNegativeNumber);
+                      ->check(non_negative_number());
   }
   CLI::App* subcommand() const override { return sub_; }
 

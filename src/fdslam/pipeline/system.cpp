@@ -62,6 +62,22 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
   if (config_.use_backend) backend_ = std::make_unique<backend::SparseBackend>(camera_, config_.backend);
 }
 
+namespace {
+
+/// True when some pixel's depth lies in the range the map integrates (a first frame without any cannot
+/// start the map: its sub-map would stay empty and every later frame would be lost against it).
+bool has_mappable_depth(const cv::Mat& depth, const map::TsdfConfig& tsdf) {
+  const float lo = static_cast<float>(tsdf.min_depth), hi = static_cast<float>(tsdf.max_depth);
+  for (int v = 0; v < depth.rows; ++v) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = 0; u < depth.cols; ++u)
+      if (row[u] >= lo && row[u] <= hi) return true;  // false for NaN
+  }
+  return false;
+}
+
+}  // namespace
+
 const FrameRecord& System::process(const RgbdFrame& frame) {
   assert(!released() && "System::process after release_into_global");
   finished_ = false;  // a frame after finish() may hand the back-end another keyframe
@@ -77,14 +93,20 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   record.timestamp = frame.timestamp;
 
   if (submaps_.empty()) {
-    start_submap(frame, Pose::Identity(), false);
-    integrate_and_raycast(frame, Pose::Identity(), record);
+    if (has_mappable_depth(frame.depth, config_.tsdf)) {
+      start_submap(frame, Pose::Identity(), false);  // the first frame with depth is the world frame
+      integrate_and_raycast(frame, Pose::Identity(), record);
+    } else {  // nothing to start the map from: no sub-map, no pose
+      record.submap = -1;
+      record.lost = true;
+      record.lost_reason = odometry::LostReason::NoDepth;
+    }
   } else {
     place(frame, track(frame, record), record);
   }
   record.timing.total = total.elapsed_ms();
   frames_.push_back(record);
-  if (!submaps_.back().anchored && !record.lost && config_.relocalisation.enabled &&
+  if (!record.lost && !submaps_.back().anchored && config_.relocalisation.enabled &&
       (++frames_unanchored_ <= config_.relocalisation.every_frames ||
        frames_unanchored_ % config_.relocalisation.every_frames == 0))
     try_relocalise(frame);
@@ -510,7 +532,7 @@ std::pair<std::size_t, std::size_t> System::segment_of(std::size_t i) const {
 void System::keep_the_largest_map() {
   std::vector<std::size_t> frames_in(submaps_.size(), 0);  // frames with a pose in their sub-map, per sub-map
   for (const FrameRecord& f : frames_)
-    if (f.lost_reason != odometry::LostReason::NoDepth) ++frames_in[std::size_t(f.submap)];
+    if (f.submap >= 0 && f.lost_reason != odometry::LostReason::NoDepth) ++frames_in[std::size_t(f.submap)];
   std::size_t anchored = 0, best = 0, best_first = 0;
   for (std::size_t i = 0; i < submaps_.size(); ++i)
     if (submaps_[i].anchored) anchored += frames_in[i];
@@ -598,11 +620,12 @@ std::size_t System::lost_frames() const {
 }
 
 Pose System::T_world_camera(const FrameRecord& record) const {
+  if (record.submap < 0) return Pose::Identity();  // before the map started
   return submaps_[static_cast<std::size_t>(record.submap)].T_world_submap * record.T_submap_camera;
 }
 
 bool System::pose_known(const FrameRecord& record) const {
-  return submaps_[static_cast<std::size_t>(record.submap)].anchored &&
+  return record.submap >= 0 && submaps_[static_cast<std::size_t>(record.submap)].anchored &&
          record.lost_reason != odometry::LostReason::NoDepth;
 }
 

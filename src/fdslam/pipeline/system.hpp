@@ -78,7 +78,7 @@ struct FrameTiming {
 struct FrameRecord {
   std::size_t index = 0;
   double timestamp = 0.0;
-  int submap = 0;  ///< id of the sub-map the frame belongs to
+  int submap = 0;  ///< id of the sub-map the frame belongs to; -1 before the first frame with depth
   Pose T_submap_camera = Pose::Identity();
   bool lost = false;  ///< tracking failed on this frame (its pose is a constant-velocity guess)
   odometry::LostReason lost_reason = odometry::LostReason::None;

@@ -1,0 +1,144 @@
+#include "fdslam/app/run_outputs.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/io/trajectory_io.hpp"
+
+namespace fdslam::app {
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& run_output_files() {
+  static const std::vector<std::string> files{"config.yaml", "trajectory.txt", "lost_frames.txt",
+                                              "submaps.txt", "timing.csv",     "stats.json",
+                                              "mesh.ply",    "groundtruth.txt"};
+  return files;
+}
+
+namespace {
+
+bool is_run_output(const fs::path& p) {
+  const auto& files = run_output_files();
+  const std::string name = p.filename().string();
+  return std::find(files.begin(), files.end(), name) != files.end() ||
+         (name.size() > 4 && name.rfind(".tmp") == name.size() - 4);  // a killed run's half-written file
+}
+
+}  // namespace
+
+std::string prepare_output_folder(const std::string& folder) {
+  if (folder.empty()) throw InputError("--out is empty: give an output folder");
+  std::error_code ec;
+  const fs::path dir(folder);
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError("--out " + folder + " is a file, not a folder");
+  std::string said;
+  if (fs::is_directory(dir, ec)) {
+    std::vector<fs::path> old, foreign;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      (is_run_output(entry.path()) ? old : foreign).push_back(entry.path());
+    if (ec) throw InputError("--out " + folder + ": cannot be read (" + ec.message() + ")");
+    if (!foreign.empty())
+      throw InputError("--out " + folder + " holds files that are not an fdslam run's (" +
+                       foreign.front().filename().string() +
+                       (foreign.size() > 1 ? " and " + std::to_string(foreign.size() - 1) + " more" : "") +
+                       "): choose a new or empty folder");
+    for (const fs::path& p : old) {
+      fs::remove(p, ec);
+      if (ec) throw InputError(p.string() + ": cannot remove the earlier run's file (" + ec.message() + ")");
+    }
+    if (!old.empty())
+      said = "replacing the earlier run in " + folder + " (its " + std::to_string(old.size()) +
+             " files are removed)";
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+      throw InputError("--out " + folder + ": cannot create the folder (" +
+                       (ec ? ec.message() : std::string("not a folder")) + ")");
+  }
+  if (access(folder.c_str(), W_OK) != 0) throw InputError("--out " + folder + ": the folder is not writable");
+  return said;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(tmp + ": cannot be opened for writing");
+    out << text;
+    out.flush();
+    if (!out) throw InputError(tmp + ": write error (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path + ": cannot be written (" + ec.message() + ")");
+}
+
+void write_tum_trajectory_atomically(const std::string& path, const std::vector<io::StampedPose>& poses) {
+  const std::string tmp = path + ".tmp";
+  io::write_tum_trajectory(tmp, poses);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path + ": cannot be written (" + ec.message() + ")");
+}
+
+std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
+  std::ostringstream out;
+  out << "frame,timestamp,submap,lost,feature_checked,feature_guess,wide_search,inliers,inlier_fraction,"
+         "overlap_agreement,widened_gate,gain,pyramid_ms,tracking_ms,"
+         "integration_ms,raycast_ms,total_ms\n";
+  out << std::fixed << std::setprecision(3);
+  for (const auto& f : frames)
+    out << f.index << "," << std::setprecision(6) << f.timestamp << std::setprecision(3) << "," << f.submap
+        << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
+        << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
+        << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
+        << f.timing.pyramid << "," << f.timing.tracking << "," << f.timing.integration << ","
+        << f.timing.raycast << "," << f.timing.total << "\n";
+  return out.str();
+}
+
+std::string submaps_text(const pipeline::System& system) {
+  std::ostringstream out;
+  out << "# id first_frame last_frame keyframe_timestamp started_lost anchored tx ty tz qx qy qz qw  "
+         "(T_world_submap)\n";
+  out << std::setprecision(9);
+  for (const auto& s : system.submaps()) {
+    const Quat q(s.T_world_submap.linear());
+    const Vec3 t = s.T_world_submap.translation();
+    out << s.id << " " << s.first_frame << " " << s.last_frame << " " << std::fixed << std::setprecision(6)
+        << s.keyframe.timestamp << std::defaultfloat << std::setprecision(9) << " "
+        << (s.started_lost ? 1 : 0) << " " << (s.anchored ? 1 : 0) << " " << t.x() << " " << t.y() << " "
+        << t.z() << " " << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+std::string dashed(std::string s) {
+  std::replace(s.begin(), s.end(), ' ', '-');
+  return s;
+}
+
+}  // namespace
+
+std::string lost_frames_text(const pipeline::System& system) {
+  std::ostringstream out;
+  out << "# frame timestamp submap reason in_trajectory\n" << std::fixed;
+  for (const auto& f : system.frames()) {
+    if (system.pose_known(f) && !f.lost) continue;
+    out << f.index << " " << std::setprecision(6) << f.timestamp << " " << f.submap << " "
+        << (f.lost ? dashed(odometry::to_string(f.lost_reason)) : std::string("unanchored-submap")) << " "
+        << (system.pose_known(f) ? 1 : 0) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace fdslam::app

@@ -1,0 +1,33 @@
+#pragma once
+// The files of a run's output folder (issue 18: a run never leaves a stale mix of two runs, and a run
+// that is killed keeps what it had).
+#include <string>
+#include <vector>
+
+#include "fdslam/pipeline/system.hpp"
+
+namespace fdslam::app {
+
+/// The files a run writes; prepare_output_folder removes exactly these.
+const std::vector<std::string>& run_output_files();
+
+/// Makes `folder` ready for a run before any work: creates it, or, when it holds an earlier run's outputs,
+/// removes them all (returns a sentence saying so, else ""). Throws InputError naming the folder when it is
+/// empty, a file, not writable, or holds files that are not a run's (which it will not delete).
+std::string prepare_output_folder(const std::string& folder);
+
+/// Writes `text` to `path` through a temporary file and a rename, so that a reader (or a run killed
+/// mid-write) never sees half a file. Throws InputError naming the path.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+/// A TUM trajectory file (io::write_tum_trajectory) written the same way.
+void write_tum_trajectory_atomically(const std::string& path, const std::vector<io::StampedPose>& poses);
+
+/// timing.csv: one line per processed frame.
+std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames);
+/// submaps.txt: one line per sub-map with T_world_submap.
+std::string submaps_text(const pipeline::System& system);
+/// lost_frames.txt: frames the tracker lost and frames of sub-maps never anchored.
+std::string lost_frames_text(const pipeline::System& system);
+
+}  // namespace fdslam::app

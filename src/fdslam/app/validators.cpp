@@ -1,0 +1,46 @@
+#include "fdslam/app/validators.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace fdslam::app {
+namespace {
+
+/// "" when `text` is a finite number that `accept` takes, else the message.
+template <class Accept>
+std::string check_number(const std::string& text, Accept accept, const char* what) {
+  double v = 0.0;
+  std::size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v) || !accept(v))
+    return std::string("must be a number ") + what + ", got '" + text + "'";
+  return {};
+}
+
+}  // namespace
+
+const CLI::Validator& positive_number() {
+  static const CLI::Validator v(
+      [](std::string& s) {
+        return check_number(
+            s, [](double x) { return x > 0.0; }, "> 0");
+      },
+      "NUMBER > 0");
+  return v;
+}
+
+const CLI::Validator& non_negative_number() {
+  static const CLI::Validator v(
+      [](std::string& s) {
+        return check_number(
+            s, [](double x) { return x >= 0.0; }, ">= 0");
+      },
+      "NUMBER >= 0");
+  return v;
+}
+
+}  // namespace fdslam::app
