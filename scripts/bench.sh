@@ -16,6 +16,13 @@ set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
+# `fdslam run` exits 3 when the run failed (under half the frames posed): its stats.json is still a result.
+run_fdslam() {
+  local rc=0
+  "$fdslam" "$@" || rc=$?
+  [[ $rc == 3 ]] && echo "note: fdslam $* reported a failed run (exit 3)" >&2 && rc=0
+  return $rc
+}
 out=out/bench
 mkdir -p "$out"
 
@@ -29,7 +36,7 @@ for seq in 7scenes_redkitchen tum_fr1_rpy; do
   # fr1/rpy is read with TUM's fr1 calibration and its lens distortion removed (dataset.camera_preset auto
   # picks it from the folder name; docs/camera.md has the measurements).
   echo "== fdslam run $seq"
-  "$fdslam" run "$data/$seq" --out "$out/$seq"
+  run_fdslam run "$data/$seq" --out "$out/$seq"
   report "$out/$seq/stats.json"
 done
 
@@ -49,15 +56,15 @@ for seed in 2 3; do
 done
 # The synthetic loop with its mesh: reconstruction error against the scene's ground-truth mesh.
 echo "== fdslam run synth (600 frames, noise seed 1)"
-"$fdslam" run "$out/synth" --out "$out/synth_run"
+run_fdslam run "$out/synth" --out "$out/synth_run"
 report "$out/synth_run/stats.json"
 # Both runs of a pair go to their own folders (never into the data set's), one after the other.
 for seq in "$data/7scenes_redkitchen" "$data/tum_fr1_rpy" "$out/synth" "$out/synth_seed2" "$out/synth_seed3"; do
   [[ -d $seq ]] || continue
   name=$(basename "$seq")
   echo "== back-end on vs off: $name"
-  "$fdslam" run "$seq" --out "$out/${name}_backend" --no-mesh 2>/dev/null >/dev/null
-  "$fdslam" run "$seq" --out "$out/${name}_no_backend" --no-mesh --no-backend 2>/dev/null >/dev/null
+  run_fdslam run "$seq" --out "$out/${name}_backend" --no-mesh 2>/dev/null >/dev/null
+  run_fdslam run "$seq" --out "$out/${name}_no_backend" --no-mesh --no-backend 2>/dev/null >/dev/null
   backend_line "back-end on" "$out/${name}_backend/stats.json"
   backend_line "back-end off" "$out/${name}_no_backend/stats.json"
   grep -E '"(keyframes|total_loop_constraints|median_ba_ms|median_keyframe_ms|median_keypoints|median_matches|median_inlier_ratio)"' \
@@ -77,7 +84,7 @@ echo "== losing and finding the camera"
 if [[ ! -d $out/synth_blackout ]]; then
   "$fdslam" synth "$out/synth_blackout" --frames 600 --blackout 200:300 >/dev/null
 fi
-"$fdslam" run "$out/synth_blackout" --out "$out/synth_blackout_run" --no-mesh >/dev/null 2>&1
+run_fdslam run "$out/synth_blackout" --out "$out/synth_blackout_run" --no-mesh >/dev/null 2>&1
 recovery_line "synth blackout 200:300" "$out/synth_blackout_run/stats.json"
 # A loop with drift: a random room (seed 1, 320x240, noise on), loops on against loops off (dense and
 # learned): the loop at the end lowers the ATE.
@@ -85,16 +92,16 @@ if [[ ! -d $out/synth_room1 ]]; then
   "$fdslam" synth "$out/synth_room1" --frames 600 --width 320 --height 240 --scene random --seed 1 >/dev/null
 fi
 printf 'pipeline:\n  loops:\n    enabled: false\n  place_recognition:\n    enabled: false\n' > "$out/no_loops.yaml"
-"$fdslam" run "$out/synth_room1" --out "$out/synth_room1_loops" --no-mesh >/dev/null 2>&1
-"$fdslam" -c "$out/no_loops.yaml" run "$out/synth_room1" --out "$out/synth_room1_no_loops" --no-mesh >/dev/null 2>&1
+run_fdslam run "$out/synth_room1" --out "$out/synth_room1_loops" --no-mesh >/dev/null 2>&1
+run_fdslam -c "$out/no_loops.yaml" run "$out/synth_room1" --out "$out/synth_room1_no_loops" --no-mesh >/dev/null 2>&1
 recovery_line "synth room 1, loops on" "$out/synth_room1_loops/stats.json"
 recovery_line "synth room 1, loops off" "$out/synth_room1_no_loops/stats.json"
 if [[ -d $data/7scenes_redkitchen ]]; then
   for stride in 10 20 30; do
-    "$fdslam" run "$data/7scenes_redkitchen" --stride $stride --out "$out/redkitchen_stride$stride" --no-mesh >/dev/null 2>&1
+    run_fdslam run "$data/7scenes_redkitchen" --stride $stride --out "$out/redkitchen_stride$stride" --no-mesh >/dev/null 2>&1
     recovery_line "RedKitchen --stride $stride" "$out/redkitchen_stride$stride/stats.json"
   done
-  "$fdslam" run "$data/7scenes_redkitchen" --frames 0:400,650:1000 --out "$out/redkitchen_kidnap" --no-mesh >/dev/null 2>&1
+  run_fdslam run "$data/7scenes_redkitchen" --frames 0:400,650:1000 --out "$out/redkitchen_kidnap" --no-mesh >/dev/null 2>&1
   recovery_line "RedKitchen kidnap" "$out/redkitchen_kidnap/stats.json"
 fi
 

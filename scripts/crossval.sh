@@ -12,6 +12,13 @@ build=${1:-build}
 shift || true
 data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
+# `fdslam run` exits 3 when the run failed (under half the frames posed): its stats.json is still a result.
+run_fdslam() {
+  local rc=0
+  "$fdslam" "$@" || rc=$?
+  [[ $rc == 3 ]] && echo "note: fdslam $* reported a failed run (exit 3)" >&2 && rc=0
+  return $rc
+}
 out=out/crossval
 candidates=("$@")
 [[ ${#candidates[@]} -gt 0 ]] || candidates=(configs/crossval/*.yaml)
@@ -67,7 +74,7 @@ for cand in "${candidates[@]}"; do
       echo "crossval: $c on ${names[$i]}: reusing $run" >&2
     else
       echo "crossval: $c on ${names[$i]}" >&2
-      if ! "$fdslam" -c "$cand" run "${paths[$i]}" --no-mesh --out "$run" > "$run.log" 2>&1; then
+      if ! run_fdslam -c "$cand" run "${paths[$i]}" --no-mesh --out "$run" > "$run.log" 2>&1; then
         echo "crossval: $c on ${names[$i]} failed (see $run.log)" >&2
         ate[$c,$i]=nan tracked[$c,$i]=nan
         continue

@@ -11,6 +11,13 @@ build=${1:-build}
 shift || true
 data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
+# `fdslam run` exits 3 when the run failed (under half the frames posed): its stats.json is still a result.
+run_fdslam() {
+  local rc=0
+  "$fdslam" "$@" || rc=$?
+  [[ $rc == 3 ]] && echo "note: fdslam $* reported a failed run (exit 3)" >&2 && rc=0
+  return $rc
+}
 out=out/standard
 configs=("$@")
 [[ ${#configs[@]} -gt 0 ]] || configs=("")
@@ -50,7 +57,7 @@ for cfg in "${configs[@]}"; do
     dir=$out/$tag/$name
     mkdir -p "$out/$tag"
     # shellcheck disable=SC2086  # $opts holds several options
-    if ! "$fdslam" ${cfg:+-c "$cfg"} run "$seq" $opts --no-mesh --out "$dir" > "$dir.log" 2>&1; then
+    if ! run_fdslam ${cfg:+-c "$cfg"} run "$seq" $opts --no-mesh --out "$dir" > "$dir.log" 2>&1; then
       printf ' failed |'
       continue
     fi
