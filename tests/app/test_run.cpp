@@ -157,7 +157,7 @@ TEST(RunCommand, ARunWithTooFewKnownPosesStillWritesItsOutputs) {
   EXPECT_EQ(stats["lost_frames"], 10);
   EXPECT_FALSE(stats.contains("ate_rmse"));
   ASSERT_TRUE(stats.contains("ate_not_computed"));
-  EXPECT_NE(stats["ate_not_computed"].get<std::string>().find("only 2 timestamp pairs"), std::string::npos)
+  EXPECT_NE(stats["ate_not_computed"].get<std::string>().find("only 2 frames have a pose"), std::string::npos)
       << stats["ate_not_computed"];
   EXPECT_EQ(stats["false_loops"], 0);  // the ground-truth checks ran
   EXPECT_NE(text.find("ATE not computed"), std::string::npos) << text;

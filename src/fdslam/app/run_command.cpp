@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "fdslam/app/command.hpp"
+#include "fdslam/app/plausibility.hpp"
 #include "fdslam/app/progress.hpp"
 #include "fdslam/app/report.hpp"
 #include "fdslam/app/run_outputs.hpp"
@@ -130,6 +131,7 @@ class RunCommand : public Command {
                  dataset->camera_source(), dataset->distortion().to_string(), dataset->depth_correction());
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
+    check_plausibility(*dataset, frames, resolved.pipeline.tsdf);
     io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
     // The back-end describes each closed sub-map with libtorch while tracking runs: one intra-op thread
     // leaves the other core to the front-end (RedKitchen: 32.6 fps with 2, 40 fps without descriptors).
@@ -177,6 +179,18 @@ class RunCommand : public Command {
       spdlog::warn(
           "the part of the run before a loss was smaller than a part after it that never "
           "relocalised into it: the larger part is the map (its first keyframe is the world frame)");
+  }
+
+  /// Warnings for a camera or depth no RGB-D camera gives, and a refusal (InputError) of settings whose map
+  /// would not fit in memory, from the first selected frame.
+  static void check_plausibility(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
+                                 const map::TsdfConfig& tsdf) {
+    if (frames.empty()) return;
+    const RgbdFrame first = dataset.frame(frames.front());
+    for (const std::string& w :
+         plausibility_warnings({dataset.camera(), dataset.depth_scale(), median_valid_depth(first.depth)}))
+      spdlog::warn("{}", w);
+    refuse_exploding_map(first.depth, dataset.camera(), tsdf, default_map_memory_limit(), first.depth_path);
   }
 
   /// How the frame loop ended.
@@ -469,6 +483,12 @@ class RunCommand : public Command {
     stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
     stats["false_relocalisation_candidates"] =
         check_against_ground_truth(dataset, stats["relocalisation_candidates"]);
+    if (trajectory.size() < 3) {  // the evaluation's own message would blame the files
+      const std::string why = "only " + std::to_string(trajectory.size()) + " frames have a pose (need 3)";
+      spdlog::warn("ATE not computed: {}", why);
+      stats["ate_not_computed"] = why;
+      return;
+    }
     eval::AteResult ate;
     try {
       ate = eval::evaluate_ate(groundtruth, trajectory, config.ate);
@@ -529,6 +549,15 @@ class RunCommand : public Command {
     eval::RpeConfig per_metre;
     per_metre.delta = 1.0;
     per_metre.unit = eval::DeltaUnit::Metres;
+    double path =
+        0.0;  // m along the estimate: evaluate_rpe.py's pairing would pair anything on a shorter one
+    for (std::size_t i = 1; i < trajectory.size(); ++i)
+      path += (trajectory[i].T_world_camera.translation() - trajectory[i - 1].T_world_camera.translation())
+                  .norm();
+    if (path < per_metre.delta) {
+      spdlog::info("drift per metre not computed: the estimated path is {:.2f} m, under 1 m", path);
+      return;
+    }
     try {
       stats["drift_per_metre"] = to_json(eval::evaluate_rpe(groundtruth, trajectory, per_metre));
     } catch (const InputError&) {
