@@ -159,6 +159,14 @@ TEST(Ply, MissingFile) {
   expect_input_error(dir / "none.ply", "not found");
 }
 
+TEST(Ply, NonFiniteVertexIsAnErrorNamingItsIndex) {
+  TempDir dir;
+  write_text(dir / "nan.ply",
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "end_header\n0 0 0\n1 1 1\n1 nan 2\n");
+  expect_input_error(dir / "nan.ply", "vertex 2 is not finite");
+}
+
 TEST(Ply, BadHeaders) {
   TempDir dir;
   write_text(dir / "a.ply", "plx\nformat ascii 1.0\nend_header\n");

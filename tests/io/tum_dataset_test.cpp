@@ -4,10 +4,13 @@
 
 #include <filesystem>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "fdslam/core/rgbd_frame.hpp"
 #include "fdslam/io/camera_presets.hpp"
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/io/image_io.hpp"
+#include "fdslam/io/text_parse.hpp"
 #include "io_test_util.hpp"
 #include "test_data.hpp"
 
@@ -292,6 +295,27 @@ TEST(TumDataset, CorruptImageNamesFile) {
   write_text(folder / "depth/1.002000.png", "\x89PNG truncated");
   // The first depth image is read when opened (it fixes the image size).
   EXPECT_INPUT_ERROR(open_dataset(folder.path()), "depth/1.002000.png");
+}
+
+// A list file saved with a UTF-8 byte-order mark (Windows editors) reads as without one.
+TEST(TumDataset, ByteOrderMarkInListFilesIsIgnored) {
+  TumFolder folder;
+  for (const char* list : {"rgb.txt", "depth.txt", "groundtruth.txt"})
+    write_text(folder / list, "\xEF\xBB\xBF" + read_text_file(folder / list));
+  const auto ds = open_dataset(folder.path());
+  EXPECT_EQ(ds->size(), 3u);
+  EXPECT_TRUE(ds->ground_truth(0).has_value());
+}
+
+// A JPEG cut short decodes partially in libjpeg, which names no file: the reader refuses it, naming it.
+TEST(TumDataset, TruncatedJpegNamesFile) {
+  TempDir dir;
+  const std::string path = dir / "cut.jpg";
+  ASSERT_TRUE(cv::imwrite(path, cv::Mat(120, 160, CV_8UC3, cv::Scalar(10, 200, 30))));
+  EXPECT_NO_THROW(read_colour(path));
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size / 2);
+  EXPECT_INPUT_ERROR(read_colour(path), "cut.jpg: truncated JPEG");
 }
 
 TEST(TumDataset, ColourDepthSizeMismatchNamesFile) {

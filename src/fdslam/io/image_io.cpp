@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -16,11 +19,29 @@ void require_file(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": image file not found");
 }
 
+/// A JPEG (starts with the SOI marker FF D8) whose data ends without the EOI marker FF D9: libjpeg decodes
+/// it partially (grey below the cut) and only prints "Premature end of JPEG file", without the name.
+bool truncated_jpeg(const std::vector<unsigned char>& bytes) {
+  if (bytes.size() < 4 || bytes[0] != 0xFF || bytes[1] != 0xD8) return false;
+  std::size_t end = bytes.size();
+  while (end > 2 && bytes[end - 1] == 0x00) --end;  // some writers pad
+  return !(bytes[end - 2] == 0xFF && bytes[end - 1] == 0xD9);
+}
+
+std::vector<unsigned char> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": read error");
+  return bytes;
+}
+
 cv::Mat imread_or_throw(const std::string& path, int flags) {
   require_file(path);
+  const std::vector<unsigned char> bytes = read_bytes(path);
+  if (truncated_jpeg(bytes)) throw InputError(path + ": truncated JPEG (no end-of-image marker)");
   cv::Mat image;
   try {
-    image = cv::imread(path, flags);
+    image = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, flags);
   } catch (const cv::Exception& e) {
     throw InputError(path + ": cannot decode image (" + e.what() + ")");
   }
@@ -51,8 +72,9 @@ cv::Mat read_colour(const std::string& path) {
 cv::Mat read_depth(const std::string& path, double depth_scale) {
   const cv::Mat raw = imread_or_throw(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
   if (raw.type() != CV_16UC1)
-    throw InputError(path + ": depth image must be single-channel 16-bit (found " + std::to_string(raw.channels()) +
-                     " channel(s) of " + std::to_string(8 * raw.elemSize1()) + " bits)");
+    throw InputError(path + ": depth image must be single-channel 16-bit (found " +
+                     std::to_string(raw.channels()) + " channel(s) of " +
+                     std::to_string(8 * raw.elemSize1()) + " bits)");
   cv::Mat depth(raw.size(), CV_32FC1);
   const float inv_scale = static_cast<float>(1.0 / depth_scale);
   for (int v = 0; v < raw.rows; ++v) {
@@ -66,8 +88,9 @@ cv::Mat read_depth(const std::string& path, double depth_scale) {
 void write_colour(const std::string& path, const cv::Mat& rgb) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  imwrite_or_throw(path, bgr, {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY,
-                               cv::IMWRITE_JPEG_QUALITY, 95});
+  imwrite_or_throw(path, bgr,
+                   {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                    cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY, cv::IMWRITE_JPEG_QUALITY, 95});
 }
 
 void write_depth(const std::string& path, const cv::Mat& depth_m, double depth_scale) {

@@ -347,6 +347,9 @@ class BodyParser {
       else if (r <= Nz)
         n[r - Nx] = static_cast<float>(value);
     }
+    if (!v.allFinite())
+      throw InputError(path_ + ": vertex " + std::to_string(mesh_.vertices.size()) +
+                       " is not finite (NaN or infinite coordinates)");
     mesh_.vertices.push_back(v);
     if (colours) mesh_.colours.push_back(c);
     if (normals) mesh_.normals.push_back(n);

@@ -42,6 +42,11 @@ bool parse_double(std::string_view field, double& out) {
   return ec == std::errc() && ptr == last;
 }
 
+std::string strip_utf8_bom(std::string text) {
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return text;
+}
+
 void for_each_data_line(const std::string& text,
                         const std::function<void(const std::string& line, std::size_t line_number)>& visit) {
   std::istringstream lines(text);
@@ -63,7 +68,7 @@ std::string read_text_file(const std::string& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw InputError(path + ": read error");
-  return buffer.str();
+  return strip_utf8_bom(buffer.str());
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

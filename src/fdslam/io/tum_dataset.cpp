@@ -44,6 +44,7 @@ std::string first_data_line(const fs::path& path) {
   std::string line;
   std::size_t read = 0;
   while (read < 65536 && std::getline(in, line)) {
+    if (read == 0) line = strip_utf8_bom(line);
     read += line.size() + 1;
     if (!is_comment_or_blank(line)) return line;
   }
