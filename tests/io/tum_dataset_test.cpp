@@ -308,6 +308,19 @@ TEST(TumDataset, ByteOrderMarkInListFilesIsIgnored) {
 }
 
 // A JPEG cut short decodes partially in libjpeg, which names no file: the reader refuses it, naming it.
+// A ground-truth file whose stamps match no frame (here 1000 s later) gives no poses, and says so.
+TEST(TumDataset, GroundTruthMatchingNoFrameIsAWarning) {
+  TumFolder folder;
+  EXPECT_TRUE(open_dataset(folder.path())->warnings().empty());
+  write_text(folder / "groundtruth.txt", "1000.0 1 2 3 0 0 0 1\n1000.1 1 2 3 0 0 0 1\n");
+  const auto ds = open_dataset(folder.path());
+  EXPECT_FALSE(ds->has_ground_truth());
+  ASSERT_EQ(ds->warnings().size(), 1u);
+  EXPECT_NE(ds->warnings()[0].find("groundtruth.txt: none of its 2 poses (1000.000 .. 1000.100 s)"),
+            std::string::npos)
+      << ds->warnings()[0];
+}
+
 TEST(TumDataset, TruncatedJpegNamesFile) {
   TempDir dir;
   const std::string path = dir / "cut.jpg";

@@ -138,6 +138,7 @@ class InfoCommand : public Command {
                       " scanned frames have a pose)"
                 : std::string("no"))
         << "\n";
+    for (const std::string& w : dataset->warnings()) out << "warning       " << w << "\n";
     for (const std::string& w : plausibility_warnings({cam, dataset->depth_scale(), depth.median_of_medians}))
       out << "warning       " << w << "\n";
     if (depth.frames_without_depth > 0)

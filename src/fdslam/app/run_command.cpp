@@ -186,6 +186,7 @@ class RunCommand : public Command {
   static void check_plausibility(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
                                  const map::TsdfConfig& tsdf) {
     if (frames.empty()) return;
+    for (const std::string& w : dataset.warnings()) spdlog::warn("{}", w);
     const RgbdFrame first = dataset.frame(frames.front());
     for (const std::string& w :
          plausibility_warnings({dataset.camera(), dataset.depth_scale(), median_valid_depth(first.depth)}))

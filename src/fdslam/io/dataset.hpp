@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/rgbd_frame.hpp"
@@ -74,6 +75,9 @@ class Dataset {
   virtual std::optional<Pose> ground_truth(std::size_t i) const { return frame(i).T_world_camera; }
   /// The folder it was opened from.
   virtual std::string root() const = 0;
+  /// What the reader found odd but not fatal, one sentence each naming the file (e.g. a ground-truth file
+  /// that matches no frame); the CLI prints them.
+  virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 /// Detects the layout of `folder` (unless config.layout says it) and opens it.

@@ -37,6 +37,7 @@ class IndexedDataset final : public Dataset {
   double depth_correction() const override { return spec_.depth_correction; }
   std::string camera_source() const override { return spec_.camera_source; }
   std::string root() const override { return spec_.root; }
+  std::vector<std::string> warnings() const override { return spec_.warnings; }
   RgbdFrame frame(std::size_t i) const override;
   double timestamp(std::size_t i) const override {
     assert(i < spec_.frames.size());

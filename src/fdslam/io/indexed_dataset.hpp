@@ -37,6 +37,7 @@ struct IndexedDatasetSpec {
   bool resize_colour_to_depth = false;
   /// See Dataset::colour_registered.
   bool colour_registered = true;
+  std::vector<std::string> warnings;  ///< see Dataset::warnings
 };
 
 /// Applies the user's overrides (DatasetConfig::intrinsics, depth_scale, colour_registered, distortion,

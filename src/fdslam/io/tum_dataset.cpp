@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "fdslam/core/error.hpp"
@@ -127,13 +128,22 @@ std::string ground_truth_file(const std::string& folder, Layout layout) {
   return icl;
 }
 
-void attach_ground_truth(std::vector<FrameRecord>& frames, const std::string& file, double max_difference) {
+/// Attaches the poses of `file` to the frames within `max_difference` s; returns a warning when the file
+/// has poses but none matches a frame (another sequence's file, or timestamps in other units), else "".
+std::string attach_ground_truth(std::vector<FrameRecord>& frames, const std::string& file,
+                                double max_difference) {
   const auto poses = read_tum_trajectory(file);
   std::vector<double> frame_t, pose_t;
   for (const auto& f : frames) frame_t.push_back(f.timestamp);
   for (const auto& p : poses) pose_t.push_back(p.timestamp);
-  for (const auto& [i, j] : associate_timestamps(frame_t, pose_t, max_difference))
-    frames[i].T_world_camera = poses[j].T_world_camera;
+  const auto matches = associate_timestamps(frame_t, pose_t, max_difference);
+  for (const auto& [i, j] : matches) frames[i].T_world_camera = poses[j].T_world_camera;
+  if (!matches.empty() || poses.empty() || frames.empty()) return {};
+  std::ostringstream w;
+  w << std::fixed << std::setprecision(3) << file << ": none of its " << poses.size() << " poses ("
+    << pose_t.front() << " .. " << pose_t.back() << " s) is within " << max_difference << " s of a frame ("
+    << frame_t.front() << " .. " << frame_t.back() << " s): no ground truth (another sequence's file?)";
+  return w.str();
 }
 
 void apply_camera(IndexedDatasetSpec& spec, CameraPreset preset, const std::string& why) {
@@ -268,7 +278,9 @@ std::unique_ptr<Dataset> open_tum_dataset(const std::string& folder, const Datas
   spec.frames = associations.empty() ? frames_from_lists(folder, config.max_time_difference)
                                      : frames_from_associations(folder, associations);
   const std::string gt = ground_truth_file(folder, layout);
-  if (!gt.empty()) attach_ground_truth(spec.frames, gt, config.max_time_difference);
+  if (!gt.empty())
+    if (std::string w = attach_ground_truth(spec.frames, gt, config.max_time_difference); !w.empty())
+      spec.warnings.push_back(std::move(w));
   choose_camera(spec, folder, config);
   return make_indexed_dataset(std::move(spec), config);
 }
