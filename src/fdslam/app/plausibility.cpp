@@ -102,7 +102,8 @@ void refuse_exploding_map(const cv::Mat& depth, const PinholeCamera& camera, con
 
 double default_map_memory_limit() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? 0.5 * double(pages) * double(page) : 8e9;
+  // One frame's map is a few MB at the defaults; an eighth of the memory leaves room for the sequence.
+  return pages > 0 && page > 0 ? 0.125 * double(pages) * double(page) : 2e9;
 }
 
 }  // namespace fdslam::app

@@ -39,7 +39,7 @@ double estimated_frame_map_bytes(const cv::Mat& depth, const PinholeCamera& came
 void refuse_exploding_map(const cv::Mat& depth, const PinholeCamera& camera, const map::TsdfConfig& tsdf,
                           double limit_bytes, const std::string& what);
 
-/// Half of the machine's physical memory (the default limit of refuse_exploding_map).
+/// An eighth of the machine's physical memory (the default limit of refuse_exploding_map).
 double default_map_memory_limit();
 
 }  // namespace fdslam::app

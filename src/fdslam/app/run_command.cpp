@@ -9,6 +9,7 @@
 #include <ostream>
 #include <sstream>
 
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include "fdslam/app/command.hpp"
@@ -79,7 +80,8 @@ trajectory.txt, lost_frames.txt and timing.csv are rewritten every 100 frames, s
 readable files; Ctrl-C or SIGTERM stops after the current frame and writes every output but the mesh.
 
 Exit codes: 0 ok; 1 internal error; 2 bad input or usage; 3 the run failed (under half of the frames have a
-pose, or no frame has depth: the scores are not to be trusted); 4 interrupted (signal, or a bad frame).
+pose, or no frame has depth: the scores are not to be trusted); 4 interrupted (signal, a bad frame, or a
+map grown past a quarter of the memory).
 
 Examples:
   fdslam run data/rgbd_dataset_freiburg1_xyz --out out/xyz
@@ -201,10 +203,13 @@ class RunCommand : public Command {
   };
 
   /// Every selected frame through the system, with progress, the outputs so far rewritten every
-  /// kWriteEvery frames, and a clean stop on SIGINT / SIGTERM or (without --skip-bad-frames) a bad frame.
+  /// kWriteEvery frames, and a clean stop on SIGINT / SIGTERM, (without --skip-bad-frames) a bad frame, or a
+  /// map grown past a quarter of the memory.
   TrackOutcome track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
                          pipeline::System& system) const {
-    constexpr std::size_t kWriteEvery = 100;
+    constexpr std::size_t kWriteEvery = 100, kMemoryCheckEvery = 10;
+    // A quarter of the physical memory: the process peaks at ~2.5x its map (0.5 mm voxels, fr1/rpy).
+    const double memory_limit = 2.0 * default_map_memory_limit();
     ProgressBar bar("tracking", frames.size());
     const StopRequest stop;
     TrackOutcome outcome;
@@ -237,6 +242,13 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
+      if ((i + 1) % kMemoryCheckEvery == 0 && system.map_memory_bytes() > memory_limit) {
+        outcome.stop = fmt::format(
+            "the map takes {:.1f} GB after {} frames, over a quarter of the machine's memory (a coarser "
+            "pipeline.tsdf.voxel_size or a smaller truncation takes less)",
+            double(system.map_memory_bytes()) / 1e9, i + 1);
+        break;
+      }
     }
     bar.finish();
     if (!outcome.stop.empty()) spdlog::warn("{}: writing the outputs of the frames so far", outcome.stop);
