@@ -112,7 +112,16 @@ TEST(SevenScenesDataset, DetectionWinsOverDerivedTumFiles) {
   write_text(folder / "groundtruth_tum.txt", "0.0 0 0 0 0 0 0 1\n");
   write_text(folder / "rgb.txt", "0.0 frame-000000.color.png\n");
   EXPECT_EQ(detect_layout(folder.path()), Layout::SevenScenes);
-  EXPECT_EQ(open_dataset(folder.path())->size(), 3u);
+  const auto ds = open_dataset(folder.path());
+  EXPECT_EQ(ds->size(), 3u);
+  // It says that TUM's rgb.txt is ignored; without rgb.txt / depth.txt (only the *_tum copies) it says
+  // nothing.
+  ASSERT_EQ(ds->warnings().size(), 1u);
+  EXPECT_NE(ds->warnings()[0].find("its TUM lists (rgb.txt, depth.txt) and any groundtruth.txt are ignored"),
+            std::string::npos)
+      << ds->warnings()[0];
+  std::filesystem::remove(folder / "rgb.txt");
+  EXPECT_TRUE(open_dataset(folder.path())->warnings().empty());
 }
 
 TEST(SevenScenesDataset, JpegColourAndNoPoses) {

@@ -64,8 +64,16 @@ std::unique_ptr<Dataset> open_dataset(const std::string& folder, const DatasetCo
     case Layout::Tum:
     case Layout::IclNuim:
       return open_tum_dataset(folder, config, layout);
-    case Layout::SevenScenes:
-      return open_seven_scenes_dataset(folder, config);
+    case Layout::SevenScenes: {
+      std::vector<std::string> warnings;
+      // TUM's own lists (not the *_tum.txt copies of the 7-Scenes data that some releases ship).
+      if (config.layout == Layout::Auto &&
+          (is_file(fs::path(folder) / "rgb.txt") || is_file(fs::path(folder) / "depth.txt")))
+        warnings.push_back(folder +
+                           ": read as 7-Scenes (frame-*.color files); its TUM lists (rgb.txt, depth.txt) and "
+                           "any groundtruth.txt are ignored (--layout tum reads them)");
+      return open_seven_scenes_dataset(folder, config, std::move(warnings));
+    }
     case Layout::ScanNet:
       return open_scannet_dataset(folder, config);
     case Layout::Auto:

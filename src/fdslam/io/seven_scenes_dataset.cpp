@@ -88,7 +88,8 @@ bool looks_like_seven_scenes(const std::string& folder) {
   return false;
 }
 
-std::unique_ptr<Dataset> open_seven_scenes_dataset(const std::string& folder, const DatasetConfig& config) {
+std::unique_ptr<Dataset> open_seven_scenes_dataset(const std::string& folder, const DatasetConfig& config,
+                                                   std::vector<std::string> warnings) {
   const auto colour = list_colour_files(folder);
   if (colour.empty()) throw InputError(folder + ": no 7-Scenes frame-XXXXXX.color.png/jpg file found");
   IndexedDatasetSpec spec;
@@ -106,6 +107,7 @@ std::unique_ptr<Dataset> open_seven_scenes_dataset(const std::string& folder, co
     spec.frames.push_back(std::move(r));
   }
   choose_camera(spec, folder, config);
+  spec.warnings = std::move(warnings);
   return make_indexed_dataset(std::move(spec), config);
 }
 

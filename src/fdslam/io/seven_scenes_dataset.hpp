@@ -3,6 +3,7 @@
 // invalid), frame-XXXXXX.pose.txt (4x4 camera-to-world, row-major), optional camera-intrinsics.txt (3x3 K).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "fdslam/core/types.hpp"
 #include "fdslam/io/dataset.hpp"
@@ -23,6 +24,8 @@ bool looks_like_seven_scenes(const std::string& folder);
 /// when any frame-*.pose.txt exists every frame needs one, otherwise the sequence has no ground truth.
 /// Intrinsics: config.intrinsics, else camera-intrinsics.txt, else 585/585/320/240. Depth scale 1000.
 /// Throws InputError naming the file for anything missing or malformed.
-std::unique_ptr<Dataset> open_seven_scenes_dataset(const std::string& folder, const DatasetConfig& config);
+/// `warnings` are handed on to Dataset::warnings (e.g. what the layout detection ignored).
+std::unique_ptr<Dataset> open_seven_scenes_dataset(const std::string& folder, const DatasetConfig& config,
+                                                   std::vector<std::string> warnings = {});
 
 }  // namespace fdslam::io
