@@ -20,6 +20,7 @@
 #include "fdslam/io/matrix_text.hpp"
 #include "fdslam/io/scannet_dataset.hpp"
 #include "fdslam/io/seven_scenes_dataset.hpp"
+#include "fdslam/io/text_parse.hpp"
 #include "fdslam/io/trajectory_io.hpp"
 #include "fdslam/io/tum_dataset.hpp"
 
@@ -137,6 +138,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto trajectory = trajectory_stamps(text);
   check_association(list, trajectory);
   check_association(list, list);
+  // A UTF-8 byte-order mark in front changes nothing once read_text_file strips it.
+  const std::string with_bom = "\xEF\xBB\xBF" + text;
+  check(fdslam::io::strip_utf8_bom(with_bom) == text);
+  check(tum_list_stamps(fdslam::io::strip_utf8_bom(with_bom)) == list);
   fuzz_other_parsers(text);
   return 0;
 }
