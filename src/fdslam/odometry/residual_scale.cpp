@@ -10,8 +10,10 @@ constexpr double kMadToSigma = 1.4826;  // 1 / Phi^-1(3/4): median |r| of a unit
 }  // namespace
 
 void ResidualHistogram::merge(const ResidualHistogram& other) {
-  for (int b = 0; b < kBins; ++b)
-    counts[static_cast<std::size_t>(b)] += other.counts[static_cast<std::size_t>(b)];
+  if (counts.empty())
+    counts = other.counts;
+  else if (!other.counts.empty())
+    for (std::size_t b = 0; b < counts.size(); ++b) counts[b] += other.counts[b];
   total += other.total;
   sum_depth_weight += other.sum_depth_weight;
 }

@@ -8,22 +8,24 @@
 // (the MAD about zero: a Gaussian's standard deviation, unmoved by up to half outliers), its Huber threshold
 // is huber_k * sigma, and the term is weighted by 1 / mean(w_i), so that with both terms scaled this way
 // each residual enters with weight ~ 1 / sigma^2 and w_geo / w_rgb compares residuals, not depth powers.
-#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace fdslam::odometry {
 
 /// Histogram of |r| of one term over [0, range) (larger values fall in the last bin), mergeable across
-/// threads. The median is exact to one bin (range / kBins), interpolated within it.
+/// threads. The median is exact to one bin (range / kBins), interpolated within it. The bins are allocated
+/// on the first add (as NormalSpread's), so that a linearisation that keeps no histogram copies none.
 struct ResidualHistogram {
   static constexpr int kBins = 128;
-  float range = 1.0f;  ///< set before the first add; merged histograms must share it
-  std::array<std::uint32_t, kBins> counts{};
+  float range = 1.0f;                 ///< set before the first add; merged histograms must share it
+  std::vector<std::uint32_t> counts;  ///< kBins, empty until the first add
   std::size_t total = 0;
   double sum_depth_weight = 0.0;  ///< sum of the w_i of the residuals added
 
   void add(float abs_r, float depth_weight) {
+    if (counts.empty()) counts.assign(kBins, 0);
     const int b = static_cast<int>(abs_r * (kBins / range));
     ++counts[static_cast<std::size_t>(b < 0 ? 0 : (b >= kBins ? kBins - 1 : b))];
     ++total;
