@@ -138,6 +138,28 @@ TEST(Rpe, ConstantRelativeErrorIsMeasured) {
   EXPECT_NEAR(r.rotation.std, 0.0, 1e-9);
 }
 
+// An estimate that never moves spans 0 m: no pair is 1 m of path apart, which is an error, not the
+// bisection's pairing of every pose with the first one. Seconds give the same error when too short.
+TEST(Rpe, NoPairSpansTheDeltaIsAnError) {
+  const auto gt = random_walk(50, 0.1, 7);
+  std::vector<io::StampedPose> still = gt;
+  for (auto& p : still) p.T_world_camera = Pose::Identity();
+  RpeConfig per_metre;
+  per_metre.delta = 1.0;
+  per_metre.unit = DeltaUnit::Metres;
+  try {
+    evaluate_rpe(gt, still, per_metre);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("RPE: the estimate spans 0 m, less than the delta of 1 m"),
+              std::string::npos)
+        << e.what();
+  }
+  RpeConfig long_delta;
+  long_delta.delta = 10.0;  // s; the walk lasts 4.9 s
+  EXPECT_THROW(evaluate_rpe(gt, gt, long_delta), InputError);
+}
+
 TEST(Rpe, DeltaUnitParsing) {
   EXPECT_EQ(parse_delta_unit("s"), DeltaUnit::Seconds);
   EXPECT_EQ(parse_delta_unit("f"), DeltaUnit::Frames);

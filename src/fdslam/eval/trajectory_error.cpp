@@ -1,6 +1,7 @@
 #include "fdslam/eval/trajectory_error.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
@@ -81,6 +82,16 @@ RpeResult evaluate_rpe(const std::vector<io::StampedPose>& groundtruth,
   const std::vector<double> stamps_gt = stamps_of(groundtruth);
   const std::vector<double> stamps_est = stamps_of(estimate);
   const std::vector<double> index_est = delta_index(estimate, config.unit);
+  // No pair can span the delta. In seconds or frames evaluate_rpe.py then pairs every pose with the last one
+  // and drops them all; along a path that does not move (metres, all indices 0) its bisection pairs
+  // everything with the first pose instead, and reports an error of nothing.
+  if (index_est.back() - index_est.front() < config.delta) {
+    std::ostringstream what;
+    what << "RPE: the estimate spans " << index_est.back() - index_est.front() << " "
+         << to_string(config.unit) << ", less than the delta of " << config.delta << " "
+         << to_string(config.unit);
+    throw InputError(what.str());
+  }
 
   std::vector<double> gt_steps;
   for (std::size_t i = 1; i < stamps_gt.size(); ++i) gt_steps.push_back(stamps_gt[i] - stamps_gt[i - 1]);
