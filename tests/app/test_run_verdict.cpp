@@ -41,7 +41,7 @@ TEST(RunVerdict, FailsUnderHalfThePosesOrWithoutDepthAndInterruptedTakesPreceden
   f.frames_processed = 40;
   f.frames_without_depth = 0;
   f.frames_with_pose = 40;
-  f.interrupted = true;
+  f.stop_reason = "stopped by signal 2 (Ctrl-C)";
   v = judge_run(f);
   EXPECT_EQ(v.status, RunStatus::Interrupted);
   EXPECT_EQ(v.exit_code(), 4);

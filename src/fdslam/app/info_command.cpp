@@ -87,30 +87,32 @@ class InfoCommand : public Command {
     const double map_max_depth = config.pipeline.tsdf.max_depth;
     const DepthSummary depth = summarise_depth(*dataset, stride, map_max_depth);
     const PinholeCamera cam = dataset->camera();
-    nlohmann::json j = {
-        {"folder", folder_},
-        {"layout", io::to_string(dataset->layout())},
-        {"frames", n},
-        {"duration_s", last.timestamp - first.timestamp},
-        {"width", cam.width},
-        {"height", cam.height},
-        {"intrinsics", {{"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy}}},
-        {"camera_source", dataset->camera_source()},
-        {"distortion", dataset->distortion().coefficients()},
-        {"depth_correction", dataset->depth_correction()},
-        {"depth_scale", dataset->depth_scale()},
-        {"ground_truth", dataset->has_ground_truth()},
-        {"colour_registered", dataset->colour_registered()},
-        {"depth",
-         {{"frames_scanned", depth.frames_scanned},
-          {"min_m", depth.min},
-          {"max_m", depth.max},
-          {"median_m", depth.median_of_medians},
-          {"valid_fraction", depth.valid_fraction},
-          {"beyond_map_fraction", depth.beyond_map_fraction},
-          {"map_max_depth_m", map_max_depth},
-          {"frames_without_depth", depth.frames_without_depth}}},
-        {"warnings", plausibility_warnings({cam, dataset->depth_scale(), depth.median_of_medians})}};
+    std::vector<std::string> warnings = dataset->warnings();
+    for (std::string& w : plausibility_warnings({cam, dataset->depth_scale(), depth.median_of_medians}))
+      warnings.push_back(std::move(w));
+    nlohmann::json j = {{"folder", folder_},
+                        {"layout", io::to_string(dataset->layout())},
+                        {"frames", n},
+                        {"duration_s", last.timestamp - first.timestamp},
+                        {"width", cam.width},
+                        {"height", cam.height},
+                        {"intrinsics", {{"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy}}},
+                        {"camera_source", dataset->camera_source()},
+                        {"distortion", dataset->distortion().coefficients()},
+                        {"depth_correction", dataset->depth_correction()},
+                        {"depth_scale", dataset->depth_scale()},
+                        {"ground_truth", dataset->has_ground_truth()},
+                        {"colour_registered", dataset->colour_registered()},
+                        {"depth",
+                         {{"frames_scanned", depth.frames_scanned},
+                          {"min_m", depth.min},
+                          {"max_m", depth.max},
+                          {"median_m", depth.median_of_medians},
+                          {"valid_fraction", depth.valid_fraction},
+                          {"beyond_map_fraction", depth.beyond_map_fraction},
+                          {"map_max_depth_m", map_max_depth},
+                          {"frames_without_depth", depth.frames_without_depth}}},
+                        {"warnings", warnings}};
     if (json_) {
       out << j.dump(2) << "\n";
       return 0;
@@ -138,9 +140,7 @@ class InfoCommand : public Command {
                       " scanned frames have a pose)"
                 : std::string("no"))
         << "\n";
-    for (const std::string& w : dataset->warnings()) out << "warning       " << w << "\n";
-    for (const std::string& w : plausibility_warnings({cam, dataset->depth_scale(), depth.median_of_medians}))
-      out << "warning       " << w << "\n";
+    for (const std::string& w : warnings) out << "warning       " << w << "\n";
     if (depth.frames_without_depth > 0)
       out << "warning       " << depth.frames_without_depth
           << " scanned frame(s) have no valid depth at all\n";

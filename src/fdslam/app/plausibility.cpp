@@ -8,6 +8,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/rgbd_frame.hpp"
 #include "fdslam/eval/stats.hpp"
 #include "fdslam/map/voxel.hpp"
 
@@ -70,7 +71,7 @@ double median_valid_depth(const cv::Mat& depth) {
   for (int r = 0; r < depth.rows; ++r) {
     const float* row = depth.ptr<float>(r);
     for (int u = 0; u < depth.cols; ++u)
-      if (row[u] > 0.0f && std::isfinite(row[u])) v.push_back(row[u]);
+      if (is_valid_depth(row[u])) v.push_back(row[u]);
   }
   return eval::median(std::move(v));
 }

@@ -26,6 +26,7 @@
 #include "fdslam/io/frame_selection.hpp"
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
+#include "fdslam/io/trajectory_io.hpp"
 #include "fdslam/pipeline/system.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 
@@ -158,7 +159,7 @@ class RunCommand : public Command {
     owned.reset();  // the system's frames and keyframes go back to the heap before the evaluation's trees
     evaluate(*dataset, frames, trajectory, mesh, resolved, stats);
     stats["peak_rss_mb"] = peak_rss_mb();
-    write_file_atomically(out_dir_ + "/stats.json", stats.dump(2) + "\n");
+    io::write_text_file_atomically(out_dir_ + "/stats.json", stats.dump(2) + "\n");
     print_summary(stats, mesh_wanted, out);
     print_verdict(verdict, out);
     return verdict.exit_code();
@@ -242,11 +243,12 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
-      if ((i + 1) % kMemoryCheckEvery == 0 && system.map_memory_bytes() > memory_limit) {
+      if ((i + 1) % kMemoryCheckEvery != 0) continue;
+      if (const double bytes = double(system.map_memory_bytes()); bytes > memory_limit) {
         outcome.stop = fmt::format(
             "the map takes {:.1f} GB after {} frames, over a quarter of the machine's memory (a coarser "
             "pipeline.tsdf.voxel_size or a smaller truncation takes less)",
-            double(system.map_memory_bytes()) / 1e9, i + 1);
+            bytes / 1e9, i + 1);
         break;
       }
     }
@@ -258,9 +260,10 @@ class RunCommand : public Command {
   /// trajectory.txt, lost_frames.txt and timing.csv of the frames so far, each replaced whole (a run
   /// killed at any moment leaves readable files).
   void write_progress_files(const pipeline::System& system) const {
-    write_tum_trajectory_atomically(out_dir_ + "/trajectory.txt", system.trajectory());
-    write_file_atomically(out_dir_ + "/lost_frames.txt", lost_frames_text(system));
-    write_file_atomically(out_dir_ + "/timing.csv", timing_csv(system.frames()));
+    io::write_text_file_atomically(out_dir_ + "/trajectory.txt",
+                                   io::format_tum_trajectory(system.trajectory()));
+    io::write_text_file_atomically(out_dir_ + "/lost_frames.txt", lost_frames_text(system));
+    io::write_text_file_atomically(out_dir_ + "/timing.csv", timing_csv(system.frames()));
   }
 
   /// The verdict, recorded in stats.json (`status`, `status_reasons`).
@@ -272,9 +275,8 @@ class RunCommand : public Command {
     facts.frames_with_pose = with_pose;
     for (const auto& f : system.frames())
       facts.frames_without_depth += f.lost_reason == odometry::LostReason::NoDepth ? 1 : 0;
-    facts.interrupted = !outcome.stop.empty();
-    RunVerdict verdict = judge_run(facts);
-    if (facts.interrupted) verdict.reasons.insert(verdict.reasons.begin() + 1, outcome.stop);
+    facts.stop_reason = outcome.stop;
+    const RunVerdict verdict = judge_run(facts);
     stats["status"] = to_string(verdict.status);
     stats["status_reasons"] = verdict.reasons;
     stats["frames_selected"] = selected;
@@ -562,15 +564,6 @@ class RunCommand : public Command {
     eval::RpeConfig per_metre;
     per_metre.delta = 1.0;
     per_metre.unit = eval::DeltaUnit::Metres;
-    double path =
-        0.0;  // m along the estimate: evaluate_rpe.py's pairing would pair anything on a shorter one
-    for (std::size_t i = 1; i < trajectory.size(); ++i)
-      path += (trajectory[i].T_world_camera.translation() - trajectory[i - 1].T_world_camera.translation())
-                  .norm();
-    if (path < per_metre.delta) {
-      spdlog::info("drift per metre not computed: the estimated path is {:.2f} m, under 1 m", path);
-      return;
-    }
     try {
       stats["drift_per_metre"] = to_json(eval::evaluate_rpe(groundtruth, trajectory, per_metre));
     } catch (const InputError&) {

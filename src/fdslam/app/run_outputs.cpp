@@ -4,12 +4,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include "fdslam/core/error.hpp"
-#include "fdslam/io/trajectory_io.hpp"
 
 namespace fdslam::app {
 namespace fs = std::filesystem;
@@ -64,28 +62,6 @@ std::string prepare_output_folder(const std::string& folder) {
   }
   if (access(folder.c_str(), W_OK) != 0) throw InputError("--out " + folder + ": the folder is not writable");
   return said;
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(tmp + ": cannot be opened for writing");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(tmp + ": write error (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path + ": cannot be written (" + ec.message() + ")");
-}
-
-void write_tum_trajectory_atomically(const std::string& path, const std::vector<io::StampedPose>& poses) {
-  const std::string tmp = path + ".tmp";
-  io::write_tum_trajectory(tmp, poses);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path + ": cannot be written (" + ec.message() + ")");
 }
 
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {

@@ -16,13 +16,6 @@ const std::vector<std::string>& run_output_files();
 /// empty, a file, not writable, or holds files that are not a run's (which it will not delete).
 std::string prepare_output_folder(const std::string& folder);
 
-/// Writes `text` to `path` through a temporary file and a rename, so that a reader (or a run killed
-/// mid-write) never sees half a file. Throws InputError naming the path.
-void write_file_atomically(const std::string& path, const std::string& text);
-
-/// A TUM trajectory file (io::write_tum_trajectory) written the same way.
-void write_tum_trajectory_atomically(const std::string& path, const std::vector<io::StampedPose>& poses);
-
 /// timing.csv: one line per processed frame.
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames);
 /// submaps.txt: one line per sub-map with T_world_submap.

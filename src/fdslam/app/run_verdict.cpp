@@ -50,10 +50,11 @@ RunVerdict judge_run(const RunFacts& f, const VerdictConfig& c) {
                       f.frames_with_pose, f.frames_processed, 100.0 * fraction, 100.0 * c.min_pose_fraction));
     }
   }
-  if (f.interrupted) {
+  if (!f.stop_reason.empty()) {
     v.status = RunStatus::Interrupted;
-    v.reasons.insert(v.reasons.begin(),
-                     fmt::format("stopped after {} of {} frames", f.frames_processed, f.frames_selected));
+    v.reasons.insert(
+        v.reasons.begin(),
+        {fmt::format("stopped after {} of {} frames", f.frames_processed, f.frames_selected), f.stop_reason});
   }
   return v;
 }

@@ -13,7 +13,8 @@ struct RunFacts {
   std::size_t frames_processed = 0;
   std::size_t frames_with_pose = 0;  ///< in trajectory.txt (tracked or relocalised, in an anchored sub-map)
   std::size_t frames_without_depth = 0;
-  bool interrupted = false;  ///< stopped by a signal or a bad frame before the end
+  std::string
+      stop_reason;  ///< why the run stopped before the end (a signal, a bad frame); "" when it did not
 };
 
 /// Thresholds of the verdict.
@@ -33,7 +34,8 @@ struct RunVerdict {
 std::string to_string(RunStatus status);  ///< "ok", "failed", "interrupted" (stats.json `status`)
 
 /// Failed when fewer than min_pose_fraction of the processed frames have a pose, or none has depth;
-/// Interrupted (taking precedence) when the run stopped early; reasons name the numbers.
+/// Interrupted (taking precedence) when the run stopped early, with the frame count and the stop reason
+/// first; reasons name the numbers.
 RunVerdict judge_run(const RunFacts& facts, const VerdictConfig& config = {});
 
 }  // namespace fdslam::app

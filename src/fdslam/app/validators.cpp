@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "fdslam/io/text_parse.hpp"
+
 namespace fdslam::app {
 namespace {
 
@@ -10,13 +12,7 @@ namespace {
 template <class Accept>
 std::string check_number(const std::string& text, Accept accept, const char* what) {
   double v = 0.0;
-  std::size_t used = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(v) || !accept(v))
+  if (!io::parse_double(text, v) || !std::isfinite(v) || !accept(v))
     return std::string("must be a number ") + what + ", got '" + text + "'";
   return {};
 }

@@ -78,6 +78,14 @@ void write_text_file(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path + ": write error");
 }
 
+void write_text_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  write_text_file(tmp, text);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path + ": cannot be written (" + ec.message() + ")");
+}
+
 void make_folder(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);

@@ -18,10 +18,13 @@ void for_each_data_line(const std::string& text,
                         const std::function<void(const std::string& line, std::size_t line_number)>& visit);
 /// Reads a whole text file; throws InputError naming the file when it is missing or unreadable.
 std::string read_text_file(const std::string& path);
-/// Writes `text` to a file, replacing it; throws InputError naming the file when it cannot be written.
 /// `text` without a leading UTF-8 byte-order mark (editors on Windows write one); read_text_file strips it.
 std::string strip_utf8_bom(std::string text);
+/// Writes `text` to a file, replacing it; throws InputError naming the file when it cannot be written.
 void write_text_file(const std::string& path, const std::string& text);
+/// The same through `path`.tmp and a rename, so that a reader, or a process killed mid-write, never sees
+/// half a file.
+void write_text_file_atomically(const std::string& path, const std::string& text);
 /// Creates a folder and its parents where missing; throws InputError naming it when that fails.
 void make_folder(const std::string& path);
 /// "path:line" for messages.

@@ -43,19 +43,21 @@ std::vector<StampedPose> read_tum_trajectory(const std::string& path) {
   return parse_tum_trajectory(read_text_file(path), path);
 }
 
-void write_tum_trajectory(const std::string& path, const std::vector<StampedPose>& poses) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot be opened for writing");
-  out << "# timestamp tx ty tz qx qy qz qw\n";
+std::string format_tum_trajectory(const std::vector<StampedPose>& poses) {
+  std::string text = "# timestamp tx ty tz qx qy qz qw\n";
   char buffer[256];
   for (const auto& p : poses) {
     const Quat q(p.T_world_camera.linear());
     const Vec3 t = p.T_world_camera.translation();
     std::snprintf(buffer, sizeof(buffer), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.timestamp, t.x(),
                   t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-    out << buffer;
+    text += buffer;
   }
-  if (!out) throw InputError(path + ": write error");
+  return text;
+}
+
+void write_tum_trajectory(const std::string& path, const std::vector<StampedPose>& poses) {
+  write_text_file(path, format_tum_trajectory(poses));
 }
 
 }  // namespace fdslam::io

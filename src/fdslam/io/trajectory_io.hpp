@@ -20,8 +20,10 @@ std::vector<StampedPose> read_tum_trajectory(const std::string& path);
 /// Parses TUM-format text; `source` names it in messages.
 std::vector<StampedPose> parse_tum_trajectory(const std::string& text, const std::string& source);
 
-/// Writes a TUM-format trajectory (timestamps with 6 decimals, translations and quaternions with 9
-/// significant decimals). Throws InputError when the file cannot be written.
+/// A TUM-format trajectory as text: a header comment, then timestamps with 6 decimals, translations and
+/// quaternions with 9.
+std::string format_tum_trajectory(const std::vector<StampedPose>& poses);
+/// Writes format_tum_trajectory(poses). Throws InputError when the file cannot be written.
 void write_tum_trajectory(const std::string& path, const std::vector<StampedPose>& poses);
 
 }  // namespace fdslam::io
