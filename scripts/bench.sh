@@ -16,13 +16,8 @@ set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
-# `fdslam run` exits 3 when the run failed (under half the frames posed): its stats.json is still a result.
-run_fdslam() {
-  local rc=0
-  "$fdslam" "$@" || rc=$?
-  [[ $rc == 3 ]] && echo "note: fdslam $* reported a failed run (exit 3)" >&2 && rc=0
-  return $rc
-}
+# shellcheck source=scripts/lib.sh
+source "$(dirname "$0")/lib.sh"
 out=out/bench
 mkdir -p "$out"
 

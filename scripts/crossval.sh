@@ -12,13 +12,8 @@ build=${1:-build}
 shift || true
 data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
-# `fdslam run` exits 3 when the run failed (under half the frames posed): its stats.json is still a result.
-run_fdslam() {
-  local rc=0
-  "$fdslam" "$@" || rc=$?
-  [[ $rc == 3 ]] && echo "note: fdslam $* reported a failed run (exit 3)" >&2 && rc=0
-  return $rc
-}
+# shellcheck source=scripts/lib.sh
+source "$(dirname "$0")/lib.sh"
 out=out/crossval
 candidates=("$@")
 [[ ${#candidates[@]} -gt 0 ]] || candidates=(configs/crossval/*.yaml)
@@ -57,12 +52,6 @@ for r in "${rooms[@]}"; do
   names+=("$name") paths+=("$dir")
 done
 
-field() {  # NAME stats.json -> the number, or "nan" when absent
-  local v
-  v=$(grep -m1 "\"$1\"" "$2" | sed 's/.*: *//; s/,$//') || true
-  echo "${v:-nan}"
-}
-
 declare -A ate tracked
 for cand in "${candidates[@]}"; do
   [[ -f "$cand" ]] || { echo "crossval: candidate $cand not found" >&2; exit 1; }
@@ -80,8 +69,8 @@ for cand in "${candidates[@]}"; do
         continue
       fi
     fi
-    ate[$c,$i]=$(field ate_rmse "$run/stats.json")
-    tracked[$c,$i]=$(field tracked_fraction "$run/stats.json")
+    ate[$c,$i]=$(stats_field ate_rmse "$run/stats.json")
+    tracked[$c,$i]=$(stats_field tracked_fraction "$run/stats.json")
   done
 done
 

@@ -11,13 +11,8 @@ build=${1:-build}
 shift || true
 data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
-# `fdslam run` exits 3 when the run failed (under half the frames posed): its stats.json is still a result.
-run_fdslam() {
-  local rc=0
-  "$fdslam" "$@" || rc=$?
-  [[ $rc == 3 ]] && echo "note: fdslam $* reported a failed run (exit 3)" >&2 && rc=0
-  return $rc
-}
+# shellcheck source=scripts/lib.sh
+source "$(dirname "$0")/lib.sh"
 out=out/standard
 configs=("$@")
 [[ ${#configs[@]} -gt 0 ]] || configs=("")
@@ -34,12 +29,6 @@ runs=(  # name|sequence|options
   "kidnap|$rk|--frames 0:400,650:1000" "fr1_rpy|$data/tum_fr1_rpy|" "synth_loop|$out/data/loop|"
   "synth_blackout|$out/data/blackout|" "room1|$out/data/room1|"
 )
-field() {  # NAME stats.json -> the number, or "nan"
-  local v
-  v=$(grep -m1 "\"$1\"" "$2" | sed 's/.*: *//; s/,$//') || true
-  echo "${v:-nan}"
-}
-
 {
 printf '| config |'
 for r in "${runs[@]}"; do printf ' %s |' "${r%%|*}"; done
@@ -61,11 +50,11 @@ for cfg in "${configs[@]}"; do
       printf ' failed |'
       continue
     fi
-    ate=$(field ate_rmse "$dir/stats.json") tracked=$(field tracked_fraction "$dir/stats.json")
+    ate=$(stats_field ate_rmse "$dir/stats.json") tracked=$(stats_field tracked_fraction "$dir/stats.json")
     awk -v a="$ate" -v t="$tracked" 'BEGIN { printf (t < 0.9995 ? " %.4f (%.3f) |" : " %.4f |"), a, t }'
-    false_total=$(awk -v s="$false_total" -v l="$(field false_loops "$dir/stats.json")" \
-      -v r="$(field false_relocalisations "$dir/stats.json")" 'BEGIN { print s + l + r }')
-    [[ $name == synth_loop ]] && fps=$(field fps "$dir/stats.json")
+    false_total=$(awk -v s="$false_total" -v l="$(stats_field false_loops "$dir/stats.json")" \
+      -v r="$(stats_field false_relocalisations "$dir/stats.json")" 'BEGIN { print s + l + r }')
+    [[ $name == synth_loop ]] && fps=$(stats_field fps "$dir/stats.json")
   done
   printf ' %s | %.0f |\n' "$false_total" "$fps"
 done
