@@ -17,6 +17,7 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/io/association.hpp"
+#include "fdslam/io/frame_selection.hpp"
 #include "fdslam/io/matrix_text.hpp"
 #include "fdslam/io/scannet_dataset.hpp"
 #include "fdslam/io/seven_scenes_dataset.hpp"
@@ -62,6 +63,8 @@ std::vector<std::pair<double, double>> associate_reference(const std::vector<dou
   std::sort(matches.begin(), matches.end());
   return matches;
 }
+
+void fuzz_command_line_values(const std::string& text);
 
 /// Differential check of the fast association on the timestamps of two parsed lists.
 void check_association(const std::vector<double>& first, const std::vector<double>& second) {
@@ -128,6 +131,27 @@ void fuzz_other_parsers(const std::string& text) {
     const auto M = fdslam::io::parse_matrix(text, "fuzz.txt", 3, 3);
     fdslam::io::camera_from_matrix(M, "fuzz.txt");
   });
+  fuzz_command_line_values(text);
+}
+
+/// The parsers behind command-line values: a number (--stride, --max-map-memory, ... through the CLI's
+/// validators) and --frames ranges.
+void fuzz_command_line_values(const std::string& text) {
+  double value = 0.0;
+  if (fdslam::io::parse_double(text, value)) {
+    char* end = nullptr;
+    const double reference = std::strtod(text.c_str(), &end);  // the whole field, as strtod reads it
+    check(!text.empty() && end == text.c_str() + text.size() && (value == reference || std::isnan(value)));
+  }
+  for (const std::size_t size : {std::size_t{0}, std::size_t{1}, std::size_t{1000}}) {
+    for (const std::size_t stride : {std::size_t{1}, std::size_t{7}}) {
+      expect_result_or_input_error([&] {
+        const auto frames = fdslam::io::select_frames({text, stride, 0}, size);
+        check(!frames.empty() && std::is_sorted(frames.begin(), frames.end()) && frames.back() < size);
+        check(std::adjacent_find(frames.begin(), frames.end()) == frames.end());
+      });
+    }
+  }
 }
 
 }  // namespace

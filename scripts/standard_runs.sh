@@ -19,9 +19,9 @@ configs=("$@")
 [[ -x "$fdslam" ]] || { echo "standard_runs: $fdslam not found (make build first)" >&2; exit 1; }
 mkdir -p "$out/data"
 small=(--frames 600 --width 320 --height 240)
-[[ -d $out/data/loop ]] || "$fdslam" synth "$out/data/loop" "${small[@]}" 2> /dev/null
-[[ -d $out/data/blackout ]] || "$fdslam" synth "$out/data/blackout" "${small[@]}" --blackout 200:300 2> /dev/null
-[[ -d $out/data/room1 ]] || "$fdslam" synth "$out/data/room1" "${small[@]}" --scene random --seed 1 2> /dev/null
+[[ -d $out/data/loop ]] || "$fdslam" synth "$out/data/loop" "${small[@]}" > /dev/null 2>&1
+[[ -d $out/data/blackout ]] || "$fdslam" synth "$out/data/blackout" "${small[@]}" --blackout 200:300 > /dev/null 2>&1
+[[ -d $out/data/room1 ]] || "$fdslam" synth "$out/data/room1" "${small[@]}" --scene random --seed 1 > /dev/null 2>&1
 
 rk=$data/7scenes_redkitchen
 runs=(  # name|sequence|options

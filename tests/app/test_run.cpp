@@ -234,6 +234,36 @@ TEST(RunCommand, ABadFrameStopsTheRunWithItsOutputsOrIsSkipped) {
   EXPECT_NE(err.find("skipping frame 6"), std::string::npos) << err;
 }
 
+// A map that grows past --max-map-memory stops the run at the next check (every 10 frames) with the outputs
+// of the frames so far (exit 4); a first frame whose map alone would take half the limit is refused before
+// any work (exit 2).
+TEST(RunCommand, AMapPastTheMemoryLimitStopsTheRun) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "30", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  std::string text, err;
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh", "--no-backend"}, &text, &err), 0) << err;
+  const double full_gb = read_json(out + "/stats.json")["map_memory_mb"].get<double>() * 1024 * 1024 / 1e9;
+
+  const std::string half = std::to_string(0.5 * full_gb);
+  EXPECT_EQ(
+      cli({"run", seq, "--out", out, "--no-mesh", "--no-backend", "--max-map-memory", half}, &text, &err), 4)
+      << err;
+  EXPECT_NE(err.find("GB allowed (--max-map-memory"), std::string::npos) << err;
+  const auto stats = read_json(out + "/stats.json");
+  EXPECT_EQ(stats["status"], "interrupted");
+  const std::size_t kept = io::read_tum_trajectory(out + "/trajectory.txt").size();
+  EXPECT_TRUE(kept == 10u || kept == 20u) << kept;
+  EXPECT_NE(text.find("RUN INTERRUPTED: stopped after " + std::to_string(kept) + " of 30 frames"),
+            std::string::npos)
+      << text;
+
+  EXPECT_EQ(cli({"run", seq, "--out", out, "--max-map-memory", "1e-6"}, &text, &err), 2);
+  EXPECT_NE(err.find("integrating this frame alone would take about"), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", out, "--max-map-memory", "0"}, &text, &err), 2);
+  EXPECT_NE(err.find("must be a number > 0, got '0'"), std::string::npos) << err;
+}
+
 TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {
   fdslam::testing::TempDir tmp;
   const std::string seq = tmp / "seq", out = tmp / "out";

@@ -101,10 +101,9 @@ void refuse_exploding_map(const cv::Mat& depth, const PinholeCamera& camera, con
       what, bytes / 1e9, tsdf.voxel_size, tsdf.truncation, camera.fx, limit_bytes / 1e9));
 }
 
-double default_map_memory_limit() {
+double default_max_map_memory() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-  // One frame's map is a few MB at the defaults; an eighth of the memory leaves room for the sequence.
-  return pages > 0 && page > 0 ? 0.125 * double(pages) * double(page) : 2e9;
+  return pages > 0 && page > 0 ? 0.25 * double(pages) * double(page) : 4e9;
 }
 
 }  // namespace fdslam::app

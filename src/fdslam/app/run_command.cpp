@@ -82,7 +82,7 @@ readable files; Ctrl-C or SIGTERM stops after the current frame and writes every
 
 Exit codes: 0 ok; 1 internal error; 2 bad input or usage; 3 the run failed (under half of the frames have a
 pose, or no frame has depth: the scores are not to be trusted); 4 interrupted (signal, a bad frame, or a
-map grown past a quarter of the memory).
+map grown past --max-map-memory).
 
 Examples:
   fdslam run data/rgbd_dataset_freiburg1_xyz --out out/xyz
@@ -106,6 +106,11 @@ class RunCommand : public Command {
         ->check(positive_number());
     sub_->add_option("--max-frames", selection_.max_frames,
                      "Process at most this many frames of the selection (default all)")
+        ->check(positive_number());
+    sub_->add_option("--max-map-memory", max_map_gb_,
+                     "Stop the run (writing its outputs, exit 4) when the map takes more than this many GB; "
+                     "a first frame whose map alone would take half of it is refused (default a quarter "
+                     "of the physical memory)")
         ->check(positive_number());
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
     sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
@@ -134,7 +139,7 @@ class RunCommand : public Command {
                  dataset->camera_source(), dataset->distortion().to_string(), dataset->depth_correction());
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
-    check_plausibility(*dataset, frames, resolved.pipeline.tsdf);
+    check_plausibility(*dataset, frames, resolved.pipeline.tsdf, max_map_bytes());
     io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
     // The back-end describes each closed sub-map with libtorch while tracking runs: one intra-op thread
     // leaves the other core to the front-end (RedKitchen: 32.6 fps with 2, 40 fps without descriptors).
@@ -184,17 +189,20 @@ class RunCommand : public Command {
           "relocalised into it: the larger part is the map (its first keyframe is the world frame)");
   }
 
-  /// Warnings for a camera or depth no RGB-D camera gives, and a refusal (InputError) of settings whose map
-  /// would not fit in memory, from the first selected frame.
+  /// The map-memory limit (bytes): --max-map-memory or default_max_map_memory().
+  double max_map_bytes() const { return max_map_gb_ > 0.0 ? max_map_gb_ * 1e9 : default_max_map_memory(); }
+
+  /// Warnings for a camera or depth no RGB-D camera gives, and a refusal (InputError) of settings under
+  /// which the first selected frame's map alone would take half of `max_map_bytes`.
   static void check_plausibility(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
-                                 const map::TsdfConfig& tsdf) {
+                                 const map::TsdfConfig& tsdf, double max_map_bytes) {
     if (frames.empty()) return;
     for (const std::string& w : dataset.warnings()) spdlog::warn("{}", w);
     const RgbdFrame first = dataset.frame(frames.front());
     for (const std::string& w :
          plausibility_warnings({dataset.camera(), dataset.depth_scale(), median_valid_depth(first.depth)}))
       spdlog::warn("{}", w);
-    refuse_exploding_map(first.depth, dataset.camera(), tsdf, default_map_memory_limit(), first.depth_path);
+    refuse_exploding_map(first.depth, dataset.camera(), tsdf, 0.5 * max_map_bytes, first.depth_path);
   }
 
   /// How the frame loop ended.
@@ -205,12 +213,11 @@ class RunCommand : public Command {
 
   /// Every selected frame through the system, with progress, the outputs so far rewritten every
   /// kWriteEvery frames, and a clean stop on SIGINT / SIGTERM, (without --skip-bad-frames) a bad frame, or a
-  /// map grown past a quarter of the memory.
+  /// map grown past max_map_bytes().
   TrackOutcome track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
                          pipeline::System& system) const {
     constexpr std::size_t kWriteEvery = 100, kMemoryCheckEvery = 10;
-    // A quarter of the physical memory: the process peaks at ~2.5x its map (0.5 mm voxels, fr1/rpy).
-    const double memory_limit = 2.0 * default_map_memory_limit();
+    const double memory_limit = max_map_bytes();
     ProgressBar bar("tracking", frames.size());
     const StopRequest stop;
     TrackOutcome outcome;
@@ -246,9 +253,9 @@ class RunCommand : public Command {
       if ((i + 1) % kMemoryCheckEvery != 0) continue;
       if (const double bytes = double(system.map_memory_bytes()); bytes > memory_limit) {
         outcome.stop = fmt::format(
-            "the map takes {:.1f} GB after {} frames, over a quarter of the machine's memory (a coarser "
-            "pipeline.tsdf.voxel_size or a smaller truncation takes less)",
-            bytes / 1e9, i + 1);
+            "the map takes {:.3g} GB after {} frames, over the {:.3g} GB allowed (--max-map-memory; a "
+            "coarser pipeline.tsdf.voxel_size or a smaller truncation takes less)",
+            bytes / 1e9, i + 1, memory_limit / 1e9);
         break;
       }
     }
@@ -604,6 +611,7 @@ class RunCommand : public Command {
   CLI::App* sub_ = nullptr;
   std::string folder_, out_dir_ = "out/run";
   io::FrameSelection selection_;
+  double max_map_gb_ = 0.0;  ///< --max-map-memory (GB); 0: default_max_map_memory()
   bool no_mesh_ = false;
   bool skip_bad_frames_ = false;
   bool no_backend_ = false;
