@@ -234,7 +234,7 @@ TEST(RunCommand, ABadFrameStopsTheRunWithItsOutputsOrIsSkipped) {
   EXPECT_NE(err.find("skipping frame 6"), std::string::npos) << err;
 }
 
-// A map that grows past --max-map-memory stops the run at the next check (every 10 frames) with the outputs
+// A map that grows past --max-map-memory stops the run after the frame that took it there, with the outputs
 // of the frames so far (exit 4); a first frame whose map alone would take half the limit is refused before
 // any work (exit 2).
 TEST(RunCommand, AMapPastTheMemoryLimitStopsTheRun) {
@@ -253,7 +253,7 @@ TEST(RunCommand, AMapPastTheMemoryLimitStopsTheRun) {
   const auto stats = read_json(out + "/stats.json");
   EXPECT_EQ(stats["status"], "interrupted");
   const std::size_t kept = io::read_tum_trajectory(out + "/trajectory.txt").size();
-  EXPECT_TRUE(kept == 10u || kept == 20u) << kept;
+  EXPECT_TRUE(kept > 0u && kept < 30u) << kept;
   EXPECT_NE(text.find("RUN INTERRUPTED: stopped after " + std::to_string(kept) + " of 30 frames"),
             std::string::npos)
       << text;

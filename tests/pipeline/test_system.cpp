@@ -325,6 +325,23 @@ TEST(System, BackEndOptimisesSubmapPosesWithoutLosingAccuracy) {
   EXPECT_LT(ate[1], ate[0] + 0.002);  // not worse beyond 2 mm
 }
 
+// A run stopped early (Finish::Prompt) does not hand the open sub-map to the back-end nor run the final
+// global bundle adjustment; the keyframes submitted before are done and their poses applied.
+TEST(System, APromptFinishSkipsTheLastKeyframeAndTheGlobalBundleAdjustment) {
+  const SyntheticSequence seq(/*noise=*/false);
+  PipelineConfig config = small_config();
+  config.submaps.max_translation = 0.5;
+  System system(config, seq.camera());
+  for (std::size_t i = 0; i < 90; ++i) system.process(seq.frame(i));
+  ASSERT_GE(system.submaps().size(), 2u);
+  system.finish(System::Finish::Prompt);
+  const auto reports = system.backend_reports();
+  EXPECT_TRUE(system.backend_errors().empty());
+  ASSERT_EQ(reports.size(), system.submaps().size() - 1);  // the closed sub-maps only
+  for (const auto& r : reports) EXPECT_GE(r.keyframe, 0) << "no global BA";
+  EXPECT_EQ(system.trajectory().size(), 90u);
+}
+
 // A frame's world pose, composed from its sub-map's pose and its pose in the sub-map, is where the camera
 // truly was (relative to the first frame), across several sub-maps (small keyframe thresholds).
 TEST(System, FramesFollowTheirSubmapPose) {

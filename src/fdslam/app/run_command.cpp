@@ -148,7 +148,11 @@ class RunCommand : public Command {
     pipeline::System& system = *owned;
     const TrackOutcome outcome = track_all(*dataset, frames, system);
     const Stopwatch wait;
-    system.finish();  // the back-end's last keyframe; sub-maps take their optimised poses
+    // The back-end's last keyframe and global bundle adjustment; sub-maps take their optimised poses. A run
+    // stopped early skips them: the last sub-map's loop search extracts its whole cloud (a map past the
+    // memory limit: 46 s and 2.5x its memory at 0.5 mm voxels).
+    system.finish(outcome.stop.empty() ? pipeline::System::Finish::Complete
+                                       : pipeline::System::Finish::Prompt);
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
     warn_of_unanchored(system);
 
@@ -216,7 +220,7 @@ class RunCommand : public Command {
   /// map grown past max_map_bytes().
   TrackOutcome track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
                          pipeline::System& system) const {
-    constexpr std::size_t kWriteEvery = 100, kMemoryCheckEvery = 10;
+    constexpr std::size_t kWriteEvery = 100;
     const double memory_limit = max_map_bytes();
     ProgressBar bar("tracking", frames.size());
     const StopRequest stop;
@@ -250,7 +254,6 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
-      if ((i + 1) % kMemoryCheckEvery != 0) continue;
       if (const double bytes = double(system.map_memory_bytes()); bytes > memory_limit) {
         outcome.stop = fmt::format(
             "the map takes {:.3g} GB after {} frames, over the {:.3g} GB allowed (--max-map-memory; a "

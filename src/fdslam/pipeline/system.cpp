@@ -505,13 +505,15 @@ void System::apply_backend_poses() {
   }
 }
 
-void System::finish() {
+void System::finish(Finish how) {
   finished_ = true;
   if (submaps_.empty()) return;
   while (reloc_task_.valid()) collect_descriptor_relocalisation(/*wait=*/true);  // and the ones queued
   if (backend_) {
-    submit_keyframe(submaps_.size() - 1, /*force=*/true);
-    if (config_.backend.final_global_ba) backend_->request_global_ba();
+    if (how == Finish::Complete) {
+      submit_keyframe(submaps_.size() - 1, /*force=*/true);
+      if (config_.backend.final_global_ba) backend_->request_global_ba();
+    }
     backend_->finish();
     apply_backend_poses();
     anchor_by_loops();

@@ -118,9 +118,13 @@ class System {
 
   /// Processes the next frame (images of the camera's size; throws InputError otherwise).
   const FrameRecord& process(const RgbdFrame& frame);
-  /// End of the sequence: hands the last sub-map to the back-end, waits for it and applies its poses,
-  /// anchors segments that accepted loops tie to the map, and keeps the largest map (largest_map_kept).
-  void finish();
+  /// How finish() ends a run: Complete hands the last sub-map to the back-end (its bundle adjustment and
+  /// loop search: a cloud of the whole sub-map) and runs the final global bundle adjustment; Prompt (a run
+  /// stopped early, e.g. its map past the memory limit) skips both and only waits for the jobs queued.
+  enum class Finish { Complete, Prompt };
+  /// End of the sequence: as `how` says, then applies the back-end's poses, anchors segments that accepted
+  /// loops tie to the map, and keeps the largest map (largest_map_kept).
+  void finish(Finish how = Finish::Complete);
   /// The back-end's per-keyframe reports and errors (empty without a back-end).
   std::vector<backend::KeyframeReport> backend_reports() const;
   std::vector<std::string> backend_errors() const;
