@@ -28,6 +28,9 @@ TEST(Plausibility, MillimetreDepthReadAsTumNamesTheFix) {
   const auto far = plausibility_warnings({PinholeCamera{}, 500.0, 19.0});  // --depth-scale 500 on TUM
   EXPECT_TRUE(has(far, "farther than RGB-D cameras see")) << far[0];
   EXPECT_TRUE(has(far, "--depth-scale 5000 would make it 1.90 m")) << far[0];
+  const auto metres = plausibility_warnings({PinholeCamera{}, 5000.0, 3.0 / 5000.0});  // whole metres
+  ASSERT_EQ(metres.size(), 1u);
+  EXPECT_TRUE(has(metres, "stored as whole metres, --depth-scale 1 would make it 3.00 m")) << metres[0];
 }
 
 TEST(Plausibility, ImpossibleIntrinsicsAreNamed) {

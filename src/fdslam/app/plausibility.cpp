@@ -20,10 +20,10 @@ constexpr double kMinFovDeg = 30.0, kMaxFovDeg = 130.0;        // Kinect ~57-62,
 constexpr double kMaxPrincipalOffset = 0.2;                    // of the image size
 constexpr double kPi = 3.14159265358979323846;
 
-/// The conventional depth scale (1000: mm, 5000: TUM) that brings `median` (m, read at `scale`) into the
-/// range RGB-D cameras see, or 0.
+/// The conventional depth scale (1000: mm, 5000: TUM, 1: whole metres) that brings `median` (m, read at
+/// `scale`) into the range RGB-D cameras see, or 0.
 double fitting_scale(double median, double scale) {
-  for (const double s : {1000.0, 5000.0}) {
+  for (const double s : {1000.0, 5000.0, 1.0}) {
     const double m = median * scale / s;
     if (s != scale && m >= 0.7 && m <= 5.0) return s;
   }
@@ -37,7 +37,10 @@ std::string depth_warning(const SensorSample& s) {
                               m < kNearestMedian ? "nearer" : "farther", kNearestMedian, kFarthestMedian);
   if (const double fit = fitting_scale(m, s.depth_scale); fit > 0.0)
     w += fmt::format(": if the depth is stored as {}, --depth-scale {:.0f} would make it {:.2f} m",
-                     fit == 1000.0 ? "millimetres" : "1/5000 m (TUM)", fit, m * s.depth_scale / fit);
+                     fit == 1000.0 ? "millimetres"
+                     : fit == 1.0  ? "whole metres"
+                                   : "1/5000 m (TUM)",
+                     fit, m * s.depth_scale / fit);
   else
     w += fmt::format(" (depth scale {:.0f} units/m: check --depth-scale)", s.depth_scale);
   return w;
