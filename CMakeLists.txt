@@ -29,6 +29,11 @@ find_package(Ceres 2.1 REQUIRED)
 # place: libtorch (learned descriptors) and Open3D (FPFH baseline). Torch's config finds its own deps.
 find_package(Torch REQUIRED)
 find_package(Open3D 0.16.1 REQUIRED)
+# map: saved volumes are compressed (zstd, lz4) and checksummed (xxHash).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 if(FDSLAM_BUILD_TESTS)
   enable_testing()

@@ -8,3 +8,8 @@ add_executable(bench_descriptors EXCLUDE_FROM_ALL place/bench_descriptors.cpp)
 target_link_libraries(bench_descriptors PRIVATE fdslam::place fdslam::eval fdslam::io CLI11::CLI11)
 target_compile_definitions(bench_descriptors PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
 fdslam_warnings(bench_descriptors)
+
+add_executable(bench_volume_codec EXCLUDE_FROM_ALL map/bench_volume_codec.cpp)
+target_link_libraries(bench_volume_codec PRIVATE fdslam::map fdslam::io CLI11::CLI11)
+target_compile_definitions(bench_volume_codec PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
+fdslam_warnings(bench_volume_codec)

@@ -103,5 +103,8 @@ fi
 echo "== TSDF integrate + ray-cast vs Open3D VoxelBlockGrid (RedKitchen, 200 frames)"
 "$build/bench/bench_tsdf_vs_open3d" "$data/7scenes_redkitchen" 200
 
+echo "== saved volumes: codec size and speed (RedKitchen, 200 frames in one volume)"
+"$build/bench/bench_volume_codec" "$data/7scenes_redkitchen" 200
+
 echo "== place: sub-map cloud + descriptor network per point budget (RedKitchen, 200 frames)"
 "$build/bench/bench_descriptors" "$data/7scenes_redkitchen"

@@ -17,6 +17,7 @@ required=(
   libceres-dev         # bundle adjustment (backend)
   libtorch-dev         # learned place-recognition descriptors (place), CPU build of PyTorch 1.13's C++ API
   libopen3d-dev        # FPFH baseline of the relocalisation benchmark (place); the TSDF comparison bench
+  libzstd-dev liblz4-dev libxxhash-dev  # saved maps: compression and checksums (map)
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

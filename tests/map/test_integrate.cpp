@@ -105,6 +105,32 @@ TEST(Integrate, WeightsAreCappedAndColourFused) {
   EXPECT_NEAR(s->colour.z(), 50.0, 0.5);
 }
 
+// With depth_weight_power 2 an observation at 1.5 m weighs (1 / 1.5)^2 of one within 1 m; a surface seen
+// from 1.5 m and from 0.75 m lands nearer the near view's measurement, in the weights' proportion.
+TEST(Integrate, DepthWeightsFollowTheConfiguredPower) {
+  TsdfConfig config;
+  config.depth_weight_power = 2;
+  config.depth_weight_near = 1.0;
+  TsdfVolume volume(config);
+  const PinholeCamera camera = small_camera();
+  const cv::Mat far(camera.height, camera.width, CV_32FC1, cv::Scalar(1.5f));
+  volume.integrate(far, cv::Mat(), camera, Pose::Identity());
+  const auto once = volume.sample(Vec3f(0.01f, -0.02f, 1.495f));
+  ASSERT_TRUE(once.has_value());
+  EXPECT_NEAR(once->weight, 1.0 / (1.5 * 1.5), 0.01);
+  // The same plane seen from 0.75 m nearer, measured 6 mm farther (weight 1 against 0.444).
+  Pose T = Pose::Identity();
+  T.translation().z() = 0.75;
+  volume.integrate(cv::Mat(camera.height, camera.width, CV_32FC1, cv::Scalar(0.756f)), cv::Mat(), camera, T);
+  const auto both = volume.sample(Vec3f(0.01f, -0.02f, 1.495f));
+  ASSERT_TRUE(both.has_value());
+  EXPECT_NEAR(both->weight, 1.0 + 1.0 / (1.5 * 1.5), 0.01);
+  const double expected_sdf = (0.005 / (1.5 * 1.5) + 0.011) / (1.0 + 1.0 / (1.5 * 1.5));
+  EXPECT_NEAR(both->sdf, expected_sdf, 0.0005);
+  config.depth_weight_power = 5;
+  EXPECT_THROW(TsdfVolume{config}, InputError);
+}
+
 // A voxel seen first in free space (no colour fused there) takes its first colour as it is; averaged against
 // the colourless observations' weight it came out dark (before session 14: 1/3 of the colour here).
 TEST(Integrate, FirstColourOfAVoxelSeenInFreeSpaceIsNotDarkened) {

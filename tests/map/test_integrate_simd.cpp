@@ -61,14 +61,17 @@ std::size_t differing_voxels(const TsdfVolume& a, const TsdfVolume& b) {
   return differ;
 }
 
-TEST(IntegrateSimd, ReproducesTheScalarKernelBitForBit) {
-  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+// Both kernels on 24 noisy views; with `depth_weight_power` > 0 the weights follow the depth.
+void expect_simd_equals_scalar(int depth_weight_power) {
+  SCOPED_TRACE("depth_weight_power " + std::to_string(depth_weight_power));
   const AnalyticScene scene;
   const PinholeCamera camera = small_camera(160, 120);
   TsdfConfig config;
   config.voxel_size = 0.01;
   config.truncation = 0.03;
   config.max_weight = 8.0;  // so saturated free-space voxels (skipped updates) occur
+  config.depth_weight_power = depth_weight_power;
+  config.depth_weight_near = 0.3;  // within the views' depths: some weights 1, some less
   TsdfConfig scalar_config = config;
   scalar_config.simd = false;
   TsdfVolume simd(config), scalar(scalar_config);
@@ -92,7 +95,9 @@ TEST(IntegrateSimd, ReproducesTheScalarKernelBitForBit) {
       saturated += v.weight >= 8 * kWeightScale && v.tsdf == encode_tsdf(1.0f);
     }
   EXPECT_GT(observed, 10000u);
-  EXPECT_GT(saturated, 100u);
+  if (depth_weight_power == 0) {  // fractional weights rarely reach the cap
+    EXPECT_GT(saturated, 100u);
+  }
   EXPECT_EQ(differing_voxels(simd, scalar), 0u);
   EXPECT_EQ(differing_voxels(scalar, simd), 0u);
 
@@ -107,6 +112,12 @@ TEST(IntegrateSimd, ReproducesTheScalarKernelBitForBit) {
   EXPECT_GT(with_surface, 20u);
   EXPECT_LT(with_surface, scalar.num_blocks());
   EXPECT_EQ(signs_differ, 0u);
+}
+
+TEST(IntegrateSimd, ReproducesTheScalarKernelBitForBit) {
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2: only the scalar kernel runs here";
+  expect_simd_equals_scalar(0);
+  expect_simd_equals_scalar(2);
 }
 
 }  // namespace

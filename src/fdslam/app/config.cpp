@@ -235,6 +235,8 @@ void visit_tsdf(Io& io, map::TsdfConfig& c) {
   io.field("voxel_size", c.voxel_size);
   io.field("truncation", c.truncation);
   io.field("max_weight", c.max_weight);
+  io.field("depth_weight_power", c.depth_weight_power);
+  io.field("depth_weight_near", c.depth_weight_near);
   io.field("min_depth", c.min_depth);
   io.field("max_depth", c.max_depth);
   io.field("raycast_max_depth", c.raycast_max_depth);

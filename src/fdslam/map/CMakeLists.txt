@@ -1,4 +1,4 @@
-fdslam_module(map PUBLIC fdslam::core fdslam::io)
+fdslam_module(map PUBLIC fdslam::core fdslam::io PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 PkgConfig::XXHASH)
 
 # Benchmark on the real 7-Scenes RedKitchen frames; not built by default:
 #   cmake --build build --target bench_tsdf -j1 && build/src/fdslam/map/bench_tsdf [data folder] [frames]

@@ -89,6 +89,8 @@ void TsdfVolume::integrate(const cv::Mat& depth, const cv::Mat& colour, const Pi
   ip.min_depth = ap.min_depth;
   ip.max_depth = ap.max_depth;
   ip.max_weight = static_cast<float>(config_.max_weight) * kWeightScale;
+  ip.weight_power = config_.depth_weight_power;
+  ip.weight_near = static_cast<float>(config_.depth_weight_near);
   const auto update = uses_avx2() ? integrate_block_avx2 : integrate_block;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched.size(), 8), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {

@@ -30,7 +30,19 @@ struct IntegrateParams {
   float truncation = 0.04f;  ///< mu (m)
   float min_depth = 0.2f, max_depth = 4.0f;
   float max_weight = 64.0f * kWeightScale;  ///< W_max in stored (fixed-point) units
+  int weight_power = 0;                     ///< TsdfConfig::depth_weight_power
+  float weight_near = 1.0f;                 ///< TsdfConfig::depth_weight_near (m)
 };
+
+/// The fixed-point weight of one observation at depth d (m): kWeightScale * min(1, near / d)^power
+/// (TsdfConfig::depth_weight_power); the AVX2 kernel computes the same operations in the same order.
+inline float observation_weight(float d, const IntegrateParams& ip) {
+  if (ip.weight_power == 0) return kWeightScale;
+  const float r = std::min(1.0f, ip.weight_near / d);
+  float w = r;
+  for (int k = 1; k < ip.weight_power; ++k) w *= r;
+  return kWeightScale * w;
+}
 
 /// The colour part of fuse_voxel: rgb averaged in with weight `weight` against w_old, inv = 1 / (w_old +
 /// weight).
@@ -83,7 +95,7 @@ inline void integrate_voxel(Voxel& v, Float3 p, const IntegrateParams& ip, const
     return;
   const bool colour = band & (f.rgb != nullptr);
   const Float3 rgb = colour ? pixel_rgb(f, ui, vi) : Float3{};
-  fuse_voxel(v, band ? sdf / ip.truncation : 1.0f, kWeightScale, rgb, colour, ip.max_weight);
+  fuse_voxel(v, band ? sdf / ip.truncation : 1.0f, observation_weight(d, ip), rgb, colour, ip.max_weight);
 }
 
 /// Updates all voxels of block (bx, by, bz); camera-frame voxel centres are stepped incrementally.

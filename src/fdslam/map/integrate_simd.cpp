@@ -17,8 +17,9 @@ namespace {
 /// Per-block constants of integrate_voxel, broadcast to eight lanes.
 struct Lanes {
   __m256 fx, fy, cx, cy, u_hi, v_hi, u_clamp_hi, v_clamp_hi, half, minus_half, one, z_min, min_depth,
-      max_depth, mu, minus_mu, weight, max_weight, tsdf_scale, inv_tsdf_scale;
+      max_depth, mu, minus_mu, weight, max_weight, tsdf_scale, inv_tsdf_scale, weight_near;
   __m256i stride, tsdf_one;
+  int weight_power;
 };
 
 __attribute__((target("avx2"))) Lanes lanes_of(const IntegrateParams& ip, const FrameView& f) {
@@ -40,6 +41,8 @@ __attribute__((target("avx2"))) Lanes lanes_of(const IntegrateParams& ip, const 
   l.minus_mu = _mm256_set1_ps(-ip.truncation);
   l.weight = _mm256_set1_ps(kWeightScale);
   l.max_weight = _mm256_set1_ps(ip.max_weight);
+  l.weight_near = _mm256_set1_ps(ip.weight_near);
+  l.weight_power = ip.weight_power;
   l.tsdf_scale = _mm256_set1_ps(kTsdfScale);
   l.inv_tsdf_scale = _mm256_set1_ps(1.0f / kTsdfScale);
   l.minus_half = _mm256_set1_ps(-0.5f);
@@ -48,9 +51,18 @@ __attribute__((target("avx2"))) Lanes lanes_of(const IntegrateParams& ip, const 
   return l;
 }
 
+/// observation_weight of eight depths (lanes of invalid depth are not used).
+__attribute__((target("avx2"))) __m256 observation_weights(__m256 d, const Lanes& l) {
+  if (l.weight_power == 0) return l.weight;
+  const __m256 r = _mm256_min_ps(l.one, _mm256_div_ps(l.weight_near, d));
+  __m256 w = r;
+  for (int k = 1; k < l.weight_power; ++k) w = _mm256_mul_ps(w, r);
+  return _mm256_mul_ps(l.weight, w);
+}
+
 /// What the colour update of a lane needs after the vector part.
 struct RowState {
-  alignas(32) float w_old[8], inv[8];
+  alignas(32) float w_old[8], inv[8], weight[8];
   alignas(32) int ui[8], vi[8];
 };
 
@@ -76,6 +88,7 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
   const __m256 d = _mm256_i32gather_ps(f.depth, pixel, 4);  // clamped: every lane reads the image
   const __m256 sdf = _mm256_sub_ps(d, z);
   const __m256 band = _mm256_cmp_ps(sdf, l.mu, _CMP_LT_OQ);
+  const __m256 weight = observation_weights(d, l);
 
   // Voxels as 32-bit words: even = tsdf | weight << 16, odd = r | g << 8 | b << 16.
   const __m256i to_planar = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
@@ -99,15 +112,15 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
 
   // fuse_voxel: F = (W F_old + w f) / (W + w), W' = min(W + w, W_max).
   const __m256 tsdf = _mm256_blendv_ps(l.one, _mm256_div_ps(sdf, l.mu), band);
-  const __m256 inv = _mm256_div_ps(l.one, _mm256_add_ps(w_old, l.weight));
+  const __m256 inv = _mm256_div_ps(l.one, _mm256_add_ps(w_old, weight));
   const __m256 t_dec = _mm256_mul_ps(_mm256_cvtepi32_ps(t_old), l.inv_tsdf_scale);
   const __m256 fused =
-      _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(w_old, t_dec), _mm256_mul_ps(l.weight, tsdf)), inv);
+      _mm256_mul_ps(_mm256_add_ps(_mm256_mul_ps(w_old, t_dec), _mm256_mul_ps(weight, tsdf)), inv);
   const __m256 rounding =
       _mm256_blendv_ps(l.minus_half, l.half, _mm256_cmp_ps(fused, _mm256_setzero_ps(), _CMP_GE_OQ));
   const __m256i t_new = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(fused, l.tsdf_scale), rounding));
   const __m256i w_new =
-      _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_add_ps(w_old, l.weight), l.max_weight), l.half));
+      _mm256_cvttps_epi32(_mm256_add_ps(_mm256_min_ps(_mm256_add_ps(w_old, weight), l.max_weight), l.half));
   const __m256i tw_new =
       _mm256_or_si256(_mm256_and_si256(t_new, _mm256_set1_epi32(0xFFFF)), _mm256_slli_epi32(w_new, 16));
   const __m256i tw_out =
@@ -124,6 +137,7 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
   if (colour_bits) {
     _mm256_store_ps(state.w_old, w_old);
     _mm256_store_ps(state.inv, inv);
+    _mm256_store_ps(state.weight, weight);
     _mm256_store_si256(reinterpret_cast<__m256i*>(state.ui), ui);
     _mm256_store_si256(reinterpret_cast<__m256i*>(state.vi), vi);
   }
@@ -133,8 +147,7 @@ __attribute__((target("avx2"))) int integrate_row(Voxel* v, __m256 px, __m256 py
 /// The colour part of fuse_voxel for the lanes in `bits` (scalar: a sixth of the voxels on RedKitchen).
 void fuse_row_colour(Voxel* v, int bits, const RowState& s, const FrameView& f) {
   for (int i = 0; i < 8; ++i)
-    if (bits & (1 << i))
-      fuse_colour(v[i], pixel_rgb(f, s.ui[i], s.vi[i]), s.w_old[i], kWeightScale, s.inv[i]);
+    if (bits & (1 << i)) fuse_colour(v[i], pixel_rgb(f, s.ui[i], s.vi[i]), s.w_old[i], s.weight[i], s.inv[i]);
 }
 
 }  // namespace

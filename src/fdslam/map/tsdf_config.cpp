@@ -23,6 +23,10 @@ void TsdfConfig::validate(const std::string& what) const {
     problem << "raycast_max_depth must exceed min_depth (got " << raycast_max_depth << ")";
   else if (!positive(raycast_step_factor) || raycast_step_factor > 1.0)
     problem << "raycast_step_factor must be in (0, 1] (got " << raycast_step_factor << ")";
+  else if (depth_weight_power < 0 || depth_weight_power > 4)
+    problem << "depth_weight_power must be an integer in [0, 4] (got " << depth_weight_power << ")";
+  else if (!positive(depth_weight_near))
+    problem << "depth_weight_near must be positive (got " << depth_weight_near << ")";
   else if (initial_blocks < 1)
     problem << "initial_blocks must be positive (got " << initial_blocks << ")";
   if (!problem.str().empty()) throw InputError(what + ": " + problem.str());

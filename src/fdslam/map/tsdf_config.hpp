@@ -21,6 +21,11 @@ struct TsdfConfig {
   /// Cap on the accumulated weight W (Newcombe et al. 2011, Sec. 3.3). 64 observations: the average
   /// still follows a changed scene within ~2 s at 30 fps; must be in (0, 255].
   double max_weight = 64.0;
+  /// Weight of one observation by its depth d (m): min(1, depth_weight_near / d)^depth_weight_power, so
+  /// that a far measurement, whose noise grows ~d^2 (Nguyen et al. 2012), counts less where near ones exist.
+  /// Power 0 (default): every observation weighs 1 (KinectFusion). An integer in [0, 4].
+  int depth_weight_power = 0;
+  double depth_weight_near = 1.0;
   /// Depth measurements outside [min_depth, max_depth] (m) are ignored. The Kinect's range starts at
   /// ~0.5 m (7-Scenes' is clipped at 0.8 m); beyond 4 m its noise exceeds the truncation band.
   double min_depth = 0.2;
