@@ -2,8 +2,10 @@
 
 #include <cstring>
 #include <limits>
+#include <memory>
 
 #include <lz4.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <xxhash.h>
 #include <zstd.h>
@@ -30,14 +32,13 @@ struct Header {
   std::uint64_t blocks = 0, raw_bytes = 0, payload_bytes = 0, checksum = 0;
 };
 
-/// Appends / reads fixed-size little-endian fields (x86 and ARM are little-endian; static_assert below).
+/// Writes / reads fixed-size little-endian fields (x86 and ARM are little-endian; static_assert below).
 struct Writer {
-  std::vector<std::uint8_t>& out;
+  std::uint8_t* p;
   template <typename T>
   void put(const T& v) {
-    const std::size_t at = out.size();
-    out.resize(at + sizeof(T));  // (resize + memcpy: GCC 12 warns falsely on insert of a few bytes)
-    std::memcpy(out.data() + at, &v, sizeof(T));
+    std::memcpy(p, &v, sizeof(T));
+    p += sizeof(T);
   }
 };
 struct Reader {
@@ -52,7 +53,8 @@ struct Reader {
 };
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the volume format is little-endian");
 
-void write_header(const Header& h, std::vector<std::uint8_t>& out) {
+/// The header into out[0, kHeaderBytes).
+void write_header(const Header& h, std::uint8_t* out) {
   Writer w{out};
   for (const char c : kMagic) w.put(c);
   w.put(h.version);
@@ -97,89 +99,120 @@ std::uint64_t checksum_of(const std::uint8_t* header, const std::uint8_t* payloa
   return sum;
 }
 
-/// Byte k of voxel i goes to plane k at i: out[k * voxels + i] = in[i * 8 + k].
-void shuffle_voxels(const std::uint8_t* in, std::uint8_t* out, std::size_t voxels) {
-  tbb::parallel_for(std::size_t{0}, sizeof(Voxel), [&](std::size_t k) {
-    std::uint8_t* plane = out + k * voxels;
-    for (std::size_t i = 0; i < voxels; ++i) plane[i] = in[i * sizeof(Voxel) + k];
+/// Transposes an 8x8 byte matrix held as eight little-endian words (x[r] byte c -> x[c] byte r): swap the
+/// off-diagonal 4x4, then 2x2, then 1x1 blocks (each stage an xor-swap under a mask). Its own inverse.
+void transpose_8x8_bytes(std::uint64_t x[8]) {
+  for (int i = 0; i < 4; ++i) {
+    const std::uint64_t t = ((x[i] >> 32) ^ x[i + 4]) & 0x00000000FFFFFFFFull;
+    x[i] ^= t << 32;
+    x[i + 4] ^= t;
+  }
+  for (const int i : {0, 1, 4, 5}) {
+    const std::uint64_t t = ((x[i] >> 16) ^ x[i + 2]) & 0x0000FFFF0000FFFFull;
+    x[i] ^= t << 16;
+    x[i + 2] ^= t;
+  }
+  for (const int i : {0, 2, 4, 6}) {
+    const std::uint64_t t = ((x[i] >> 8) ^ x[i + 1]) & 0x00FF00FF00FF00FFull;
+    x[i] ^= t << 8;
+    x[i + 1] ^= t;
+  }
+}
+
+/// The voxels of `blocks` as eight byte planes: byte k of voxel i at out[k * voxels + i], eight voxels at a
+/// time (byte-wise strided loops ran at ~0.7 GB/s).
+void shuffle_voxels(const std::vector<const VoxelBlock*>& blocks, std::uint8_t* out) {
+  const std::size_t voxels = blocks.size() * kBlockVoxels, groups_per_block = kBlockVoxels / 8;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voxels / 8, 1024), [&](const auto& r) {
+    std::uint64_t x[8];
+    for (std::size_t g = r.begin(); g < r.end(); ++g) {
+      std::memcpy(x, blocks[g / groups_per_block]->voxels + 8 * (g % groups_per_block), 64);
+      transpose_8x8_bytes(x);
+      for (std::size_t k = 0; k < 8; ++k) std::memcpy(out + k * voxels + 8 * g, &x[k], 8);
+    }
   });
 }
 
-/// The inverse of shuffle_voxels.
-void unshuffle_voxels(const std::uint8_t* in, std::uint8_t* out, std::size_t voxels) {
-  tbb::parallel_for(std::size_t{0}, sizeof(Voxel), [&](std::size_t k) {
-    const std::uint8_t* plane = in + k * voxels;
-    for (std::size_t i = 0; i < voxels; ++i) out[i * sizeof(Voxel) + k] = plane[i];
+/// The inverse of shuffle_voxels, into `blocks`.
+void unshuffle_voxels(const std::uint8_t* in, const std::vector<VoxelBlock*>& blocks) {
+  const std::size_t voxels = blocks.size() * kBlockVoxels, groups_per_block = kBlockVoxels / 8;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voxels / 8, 1024), [&](const auto& r) {
+    std::uint64_t x[8];
+    for (std::size_t g = r.begin(); g < r.end(); ++g) {
+      for (std::size_t k = 0; k < 8; ++k) std::memcpy(&x[k], in + k * voxels + 8 * g, 8);
+      transpose_8x8_bytes(x);
+      std::memcpy(blocks[g / groups_per_block]->voxels + 8 * (g % groups_per_block), x, 64);
+    }
   });
 }
 
-/// Coordinates then voxels of every block, in pool order.
-std::vector<std::uint8_t> raw_payload(const TsdfVolume& volume, bool shuffle) {
+/// Coordinates then voxels of every block, in pool order, into raw[0, blocks x (12 + 4096)).
+void write_raw_payload(const TsdfVolume& volume, bool shuffle, std::uint8_t* raw) {
   const std::size_t n = volume.num_blocks();
-  std::vector<std::uint8_t> raw(n * (kCoordBytes + kVoxelBytes));
-  std::uint8_t* coords = raw.data();
-  std::uint8_t* voxels = raw.data() + n * kCoordBytes;
-  std::vector<std::uint8_t> interleaved(shuffle ? n * kVoxelBytes : 0);
-  std::uint8_t* voxel_out = shuffle ? interleaved.data() : voxels;
+  std::vector<const VoxelBlock*> blocks(n);
   for (std::size_t b = 0; b < n; ++b) {
     const auto i = static_cast<std::int32_t>(b);
-    const Eigen::Vector3i& c = volume.pool().coord(i);
-    std::memcpy(coords + b * kCoordBytes, c.data(), kCoordBytes);
-    std::memcpy(voxel_out + b * kVoxelBytes, volume.pool().block(i).voxels, kVoxelBytes);
+    std::memcpy(raw + b * kCoordBytes, volume.pool().coord(i).data(), kCoordBytes);
+    blocks[b] = &volume.pool().block(i);
   }
-  if (shuffle) shuffle_voxels(interleaved.data(), voxels, n * kBlockVoxels);
-  return raw;
+  std::uint8_t* voxels = raw + n * kCoordBytes;
+  if (shuffle) return shuffle_voxels(blocks, voxels);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t b) {
+    std::memcpy(voxels + b * kVoxelBytes, blocks[b]->voxels, kVoxelBytes);
+  });
 }
 
-std::vector<std::uint8_t> compress(const std::vector<std::uint8_t>& raw, const VolumeCodecConfig& c) {
-  std::vector<std::uint8_t> out;
+/// Compresses raw[0, raw_bytes) into out (resized to what it takes).
+void compress(const std::uint8_t* raw, std::size_t raw_bytes, const VolumeCodecConfig& c,
+              std::vector<std::uint8_t>& out, std::size_t at) {
   switch (c.codec) {
     case VolumeCodec::None:
-      return raw;
+      out.resize(at + raw_bytes);
+      std::memcpy(out.data() + at, raw, raw_bytes);
+      return;
     case VolumeCodec::Zstd: {
-      out.resize(ZSTD_compressBound(raw.size()));
-      const std::size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), c.level);
+      out.resize(at + ZSTD_compressBound(raw_bytes));
+      const std::size_t n = ZSTD_compress(out.data() + at, out.size() - at, raw, raw_bytes, c.level);
       if (ZSTD_isError(n)) throw InputError(std::string("zstd: ") + ZSTD_getErrorName(n));
-      out.resize(n);
-      return out;
+      out.resize(at + n);
+      return;
     }
     case VolumeCodec::Lz4: {
-      if (raw.size() > LZ4_MAX_INPUT_SIZE)
-        throw InputError("a volume of " + std::to_string(raw.size()) +
+      if (raw_bytes > LZ4_MAX_INPUT_SIZE)
+        throw InputError("a volume of " + std::to_string(raw_bytes) +
                          " bytes is too large for lz4 (at most " + std::to_string(LZ4_MAX_INPUT_SIZE) +
                          "): use zstd");
-      out.resize(static_cast<std::size_t>(LZ4_compressBound(static_cast<int>(raw.size()))));
+      const int bound = LZ4_compressBound(static_cast<int>(raw_bytes));
+      out.resize(at + static_cast<std::size_t>(bound));
       const int n =
-          LZ4_compress_default(reinterpret_cast<const char*>(raw.data()), reinterpret_cast<char*>(out.data()),
-                               static_cast<int>(raw.size()), static_cast<int>(out.size()));
+          LZ4_compress_default(reinterpret_cast<const char*>(raw), reinterpret_cast<char*>(out.data() + at),
+                               static_cast<int>(raw_bytes), bound);
       if (n <= 0) throw InputError("lz4 compression failed");
-      out.resize(static_cast<std::size_t>(n));
-      return out;
+      out.resize(at + static_cast<std::size_t>(n));
+      return;
     }
   }
   throw InputError("unknown volume codec " + std::to_string(static_cast<std::uint32_t>(c.codec)));
 }
 
-/// The raw payload of `h` from its compressed bytes; false when they do not decompress to raw_bytes.
-bool decompress(const Header& h, const std::uint8_t* payload, std::vector<std::uint8_t>& raw) {
-  raw.resize(h.raw_bytes);
+/// Decompresses the payload of `h` into raw (h.raw_bytes); false when it does not give exactly that.
+bool decompress(const Header& h, const std::uint8_t* payload, std::uint8_t* raw) {
   switch (h.codec) {
     case VolumeCodec::None:
       if (h.payload_bytes != h.raw_bytes) return false;
-      std::memcpy(raw.data(), payload, raw.size());
+      std::memcpy(raw, payload, h.raw_bytes);
       return true;
     case VolumeCodec::Zstd: {
-      const std::size_t n = ZSTD_decompress(raw.data(), raw.size(), payload, h.payload_bytes);
-      return !ZSTD_isError(n) && n == raw.size();
+      const std::size_t n = ZSTD_decompress(raw, h.raw_bytes, payload, h.payload_bytes);
+      return !ZSTD_isError(n) && n == h.raw_bytes;
     }
     case VolumeCodec::Lz4: {
       if (h.raw_bytes > LZ4_MAX_INPUT_SIZE ||
           h.payload_bytes > std::uint64_t(std::numeric_limits<int>::max()))
         return false;
-      const int n =
-          LZ4_decompress_safe(reinterpret_cast<const char*>(payload), reinterpret_cast<char*>(raw.data()),
-                              static_cast<int>(h.payload_bytes), static_cast<int>(raw.size()));
-      return n >= 0 && std::size_t(n) == raw.size();
+      const int n = LZ4_decompress_safe(reinterpret_cast<const char*>(payload), reinterpret_cast<char*>(raw),
+                                        static_cast<int>(h.payload_bytes), static_cast<int>(h.raw_bytes));
+      return n >= 0 && std::uint64_t(n) == h.raw_bytes;
     }
   }
   return false;
@@ -218,25 +251,34 @@ std::vector<std::uint8_t> encode_volume(const TsdfVolume& volume, const VolumeCo
   h.truncation = volume.config().truncation;
   h.max_weight = volume.config().max_weight;
   h.blocks = volume.num_blocks();
-  const std::vector<std::uint8_t> raw = raw_payload(volume, config.shuffle);
-  h.raw_bytes = raw.size();
-  const std::vector<std::uint8_t> payload = compress(raw, config);
-  h.payload_bytes = payload.size();
+  h.raw_bytes = h.blocks * (kCoordBytes + kVoxelBytes);
   std::vector<std::uint8_t> out;
-  out.reserve(kHeaderBytes + payload.size());
-  write_header(h, out);
-  h.checksum = checksum_of(out.data(), payload.data(), payload.size());
+  if (config.codec == VolumeCodec::None) {
+    out.resize(kHeaderBytes + h.raw_bytes);
+    write_raw_payload(volume, config.shuffle, out.data() + kHeaderBytes);
+  } else {
+    const std::unique_ptr<std::uint8_t[]> raw(new std::uint8_t[h.raw_bytes]);  // not zeroed: all written
+    write_raw_payload(volume, config.shuffle, raw.get());
+    compress(raw.get(), h.raw_bytes, config, out, kHeaderBytes);
+  }
+  h.payload_bytes = out.size() - kHeaderBytes;
+  write_header(h, out.data());
+  h.checksum = checksum_of(out.data(), out.data() + kHeaderBytes, h.payload_bytes);
   std::memcpy(out.data() + kChecksumOffset, &h.checksum, sizeof(h.checksum));
-  out.insert(out.end(), payload.begin(), payload.end());
   return out;
 }
 
 TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::string& what,
                          const TsdfConfig& base) {
   const Header h = checked_header(data, size, what);
-  std::vector<std::uint8_t> raw;
-  if (!decompress(h, data + kHeaderBytes, raw))
-    throw InputError(what + ": corrupted (the payload does not decompress to its stated size)");
+  const std::uint8_t* raw = data + kHeaderBytes;
+  std::unique_ptr<std::uint8_t[]> decompressed;
+  if (h.codec != VolumeCodec::None || h.payload_bytes != h.raw_bytes) {
+    decompressed.reset(new std::uint8_t[h.raw_bytes]);
+    if (!decompress(h, data + kHeaderBytes, decompressed.get()))
+      throw InputError(what + ": corrupted (the payload does not decompress to its stated size)");
+    raw = decompressed.get();
+  }
   TsdfConfig config = base;
   config.voxel_size = h.voxel_size;
   config.truncation = h.truncation;
@@ -247,27 +289,27 @@ TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::
   std::vector<BlockKey> keys(n);
   for (std::size_t b = 0; b < n; ++b) {
     std::int32_t c[3];
-    std::memcpy(c, raw.data() + b * kCoordBytes, kCoordBytes);
+    std::memcpy(c, raw + b * kCoordBytes, kCoordBytes);
     if (!block_in_key_range(c[0], c[1], c[2]))
       throw InputError(what + ": block " + std::to_string(b) + " at (" + std::to_string(c[0]) + ", " +
                        std::to_string(c[1]) + ", " + std::to_string(c[2]) + ") is out of range");
     keys[b] = pack_block(c[0], c[1], c[2]);
   }
-  const std::vector<std::int32_t> blocks = volume.allocate({keys});
-  if (blocks.size() != n)
-    throw InputError(what + ": " + std::to_string(n - blocks.size()) + " blocks are stored twice");
-  std::uint8_t* voxels = raw.data() + n * kCoordBytes;
-  std::vector<std::uint8_t> interleaved;
+  const std::vector<std::int32_t> indices = volume.allocate({keys});
+  if (indices.size() != n)
+    throw InputError(what + ": " + std::to_string(n - indices.size()) + " blocks are stored twice");
+  std::vector<VoxelBlock*> blocks(n);
+  for (std::size_t b = 0; b < n; ++b) blocks[b] = &volume.block(indices[b]);
+  const std::uint8_t* voxels = raw + n * kCoordBytes;
   if (h.flags & kShuffled) {
-    interleaved.resize(n * kVoxelBytes);
-    unshuffle_voxels(voxels, interleaved.data(), n * kBlockVoxels);
-    voxels = interleaved.data();
+    unshuffle_voxels(voxels, blocks);
+  } else {
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t b) {
+      std::memcpy(blocks[b]->voxels, voxels + b * kVoxelBytes, kVoxelBytes);
+    });
   }
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t b) {
-    std::memcpy(volume.block(blocks[b]).voxels, voxels + b * kVoxelBytes, kVoxelBytes);
-  });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
-                    [&](const auto& r) { volume.update_surface_flags(blocks, r.begin(), r.end()); });
+                    [&](const auto& r) { volume.update_surface_flags(indices, r.begin(), r.end()); });
   return volume;
 }
 
