@@ -39,8 +39,8 @@ double estimated_frame_map_bytes(const cv::Mat& depth, const PinholeCamera& came
 void refuse_exploding_map(const cv::Mat& depth, const PinholeCamera& camera, const map::TsdfConfig& tsdf,
                           double limit_bytes, const std::string& what);
 
-/// A quarter of the machine's physical memory (bytes): the default map-memory limit of a run. The process
-/// peaks at ~2.5x its map (0.5 mm voxels, fr1/rpy), so a run stopped there still fits in memory.
+/// A quarter of the machine's physical memory (bytes): the default map-memory limit of a run, leaving room
+/// for the frames, the back-end and the mesh of a run stopped there.
 double default_max_map_memory();
 
 }  // namespace fdslam::app

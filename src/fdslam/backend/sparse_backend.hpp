@@ -33,17 +33,14 @@ struct SparseBackendConfig {
   bool final_global_ba = true;  ///< the pipeline runs a global BA at the end of a sequence
   /// Sigmas of the dense odometry's relative pose between consecutive keyframes (sub-maps ~1 m apart).
   /// Dense odometry is far better conditioned than ~100-400 ORB matches between keyframes 1 m apart, so
-  /// the sigmas are tight: measured ATE with the back-end, 0.02 m / 0.005 rad vs these: synthetic loop
-  /// 3.3 vs 2.3 mm (2.1 without back-end), RedKitchen 0.0532 vs 0.0505 m (0.0490 without).
+  /// the sigmas are tight (measurements: docs/defaults.md).
   double odometry_sigma_translation = 0.005;  ///< m
   double odometry_sigma_rotation = 0.002;     ///< rad (0.11 deg)
   /// Bundle adjustment weighs keypoint observations with sigma_px = feature_sigma_scale * 1.2^octave (and
   /// the depth sigma, which grows with it). Their residuals alone look 3x smaller than 1.2^octave (whitened
   /// RMS 0.3 on the synthetic loop), but their errors are correlated: each keyframe's points come from one
-  /// sub-map's surface, and at scale 1 they pulled the keyframes off the dense odometry. Measured ATE with
-  /// the back-end at scales 1 / 3 / 5 / 10 (back-end off): synthetic loop seeds 1, 2, 3: 1.90 / 2.11 / 2.14
-  /// / 2.04 (2.41), 2.51 / 2.19 / 2.07 / 1.87 (2.11), 2.57 / 2.49 / 2.48 / 2.32 mm (2.30); fr1/rpy 17.3 /
-  /// 16.9 / 16.8 / 16.8 mm (21.4); RedKitchen 28.9 / - / 29.0 / 29.4 mm (36.3).
+  /// sub-map's surface, and at scale 1 they pulled the keyframes off the dense odometry (measurements:
+  /// docs/defaults.md).
   double feature_sigma_scale = 10.0;
 
   void validate() const;

@@ -12,9 +12,8 @@ struct TsdfConfig {
   double voxel_size = 0.01;
   /// Truncation distance mu (m). 3 voxels = 3 cm: 5 sigma of the depth noise at 2 m and 2.5 sigma at 2.9 m,
   /// so a noisy measurement still lands in the band and averages out, yet thin (>= 3 cm) objects keep both
-  /// sides. A narrower band also blurs less of the surface into the model the tracker aligns to: RedKitchen
-  /// (1000 frames, no back-end) ATE 0.036 m at 3 cm against 0.042 m at 4 cm (2.5 cm: 0.034, 2 cm: 0.036);
-  /// fr1/rpy 0.023 / 0.022 m, synthetic loop 2.5 / 2.4 mm. Integration and allocation cost grow with it
+  /// sides. A narrower band also blurs less of the surface into the model the tracker aligns to
+  /// (measurements: docs/defaults.md). Integration and allocation cost grow with it
   /// (the band is 2 mu thick); ray-casting steps ~mu in free space. Must be >= 2 voxels so a zero crossing
   /// always has observed voxels on both sides.
   double truncation = 0.03;

@@ -20,14 +20,11 @@ struct LoopAlignmentConfig {
   bool enabled = true;
   /// Older keyframes within this distance (m) and angle (deg) of the new one are candidates; the overlap
   /// test below decides. The guess comes from the back-end's poses, and the tracker corrects up to
-  /// 0.3 m / 30 deg of it (its divergence limits). Measured with the back-end (ATE, loop constraints found):
-  /// 1.5 m / 45 deg: RedKitchen 0.0344 m (3), fr1/rpy 0.0181 m (1), synthetic loop 2.7 mm (0);
-  /// 1.5 m / 90 deg: 0.0345 (4), 0.0180 (1), 2.5 mm (1); 2.5 m / 90 deg: 0.0351 (5), 0.0180 (1), 2.5 mm (3).
+  /// 0.3 m / 30 deg of it (its divergence limits; measurements: docs/defaults.md).
   double max_distance = 1.5;
   double max_angle_deg = 90.0;
   /// An alignment counts when at least this fraction of the keyframe's valid pixels match the older
-  /// sub-map (tracking itself asks for 0.1). With the tracker's 20 deg normal gate, 0.5 found no loop on
-  /// the synthetic sequence (ATE 2.6 mm) and 0.3 two (2.5 mm); RedKitchen 0.0289 / 0.0290 m (3 / 4 loops).
+  /// sub-map (tracking itself asks for 0.1; measurements: docs/defaults.md).
   double min_inlier_fraction = 0.3;
   /// Sigmas of the constraint (m, rad per axis): a frame-to-model alignment like the odometry's.
   double sigma_translation = 0.005;

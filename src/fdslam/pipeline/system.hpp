@@ -34,8 +34,8 @@ struct SubmapConfig {
   double max_rotation_deg = 60.0;  ///< degrees from the keyframe before a new sub-map starts
   /// Hand-over: for this many frames after a sub-map starts (from a keyframe, not after a loss), tracking
   /// still uses the previous sub-map's model, while the frames already go into the new one. A fresh sub-map's
-  /// model is a single frame; tracking against it at once costs accuracy at every switch (RedKitchen, first
-  /// 300 frames: ATE 0.038 m with 4 sub-maps against 0.022 m with one).
+  /// model is a single frame; tracking against it at once costs accuracy at every switch
+  /// (docs/defaults.md).
   int handover_frames = 20;
   /// During the hand-over the previous sub-map's model is used only while it covers at least this fraction
   /// of the frame's valid depth pixels; otherwise (the camera has turned away from it, as in fast rotations)
