@@ -13,6 +13,7 @@
 #include "fdslam/app/config.hpp"
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/trajectory_io.hpp"
+#include "fdslam/pipeline/map_archive.hpp"
 #include "test_data.hpp"
 
 namespace fdslam::app {
@@ -262,6 +263,35 @@ TEST(RunCommand, AMapPastTheMemoryLimitStopsTheRun) {
   EXPECT_NE(err.find("integrating this frame alone would take about"), std::string::npos) << err;
   EXPECT_EQ(cli({"run", seq, "--out", out, "--max-map-memory", "0"}, &text, &err), 2);
   EXPECT_NE(err.find("must be a number > 0, got '0'"), std::string::npos) << err;
+}
+
+// --save-map writes a map that load_map reads back with every sub-map of the run; a second run replaces
+// it; the --out folder itself or a folder of other files is refused before any work.
+TEST(RunCommand, SaveMapWritesAMapThatLoads) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out", saved = tmp / "map";
+  ASSERT_EQ(cli({"synth", seq, "--first", "40", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  { std::ofstream(tmp / "c.yaml") << "pipeline:\n  submaps:\n    max_translation: 0.2\n"; }
+  std::string text, err;
+  ASSERT_EQ(
+      cli({"-c", tmp / "c.yaml", "run", seq, "--out", out, "--no-mesh", "--save-map", saved}, &text, &err), 0)
+      << err;
+  const auto stats = read_json(out + "/stats.json");
+  ASSERT_TRUE(stats.contains("saved_map")) << stats.dump();
+  EXPECT_GE(stats["submaps"].get<int>(), 2);
+  EXPECT_EQ(stats["saved_map"]["submaps"], stats["submaps"]);
+  EXPECT_GT(stats["saved_map"]["disk_mb"].get<double>(), 0.0);
+  EXPECT_LT(stats["saved_map"]["disk_mb"].get<double>(), stats["saved_map"]["memory_mb"].get<double>());
+  EXPECT_NE(err.find("map saved to " + saved), std::string::npos) << err;
+  const pipeline::MapArchive map = pipeline::load_map(saved);
+  EXPECT_EQ(map.submaps.size(), stats["submaps"].get<std::size_t>());
+
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh", "--save-map", saved}, &text, &err), 0) << err;
+  EXPECT_NE(err.find("replacing the earlier map in " + saved), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", out, "--save-map", out}, nullptr, &err), 2);
+  EXPECT_NE(err.find("is the --out folder"), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", out, "--save-map", seq}, nullptr, &err), 2);
+  EXPECT_NE(err.find("holds files that are not a saved map's"), std::string::npos) << err;
 }
 
 TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {

@@ -9,6 +9,7 @@
 #include "fdslam/io/binary_file.hpp"
 #include "fdslam/map/volume_codec.hpp"
 #include "map_test_util.hpp"
+#include "test_data.hpp"
 
 namespace fdslam::map {
 namespace {
@@ -134,21 +135,18 @@ TEST(VolumeCodec, BytesThatAreNotExactlyAVolumeAreRefusedAndNamed) {
 }
 
 TEST(VolumeCodec, FilesAreWrittenWholeAndReadBackOrNamed) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fdslam_volume_codec_test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  fdslam::testing::TempDir dir;
   const TsdfVolume volume = fused_scene();
-  const std::string path = (dir / "submap_0.tsdf").string();
+  const std::string path = dir / "submap_0.tsdf";
   write_volume_file(volume, path);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   expect_same_volume(volume, read_volume_file(path));
   try {
-    read_volume_file((dir / "missing.tsdf").string());
+    read_volume_file(dir / "missing.tsdf");
     ADD_FAILURE() << "a missing file was read";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("missing.tsdf: file not found"), std::string::npos) << e.what();
   }
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

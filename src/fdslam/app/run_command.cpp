@@ -27,6 +27,7 @@
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/io/trajectory_io.hpp"
+#include "fdslam/pipeline/map_archive.hpp"
 #include "fdslam/pipeline/system.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 
@@ -77,6 +78,8 @@ folder holding other files is refused):
                    relocalisations, fps, memory; ATE / RPE / drift (on the frames with a pose) where the data
                    set has ground truth, which is written as groundtruth.txt
   config.yaml      the configuration the run used
+With --save-map DIR, the map goes into DIR: manifest.json (format version, camera, sub-map poses, file
+checksums), submap_<id>.tsdf (zstd-compressed TSDF blocks), keyframe_<id>.png and keyframe_<id>.depth.png.
 trajectory.txt, lost_frames.txt and timing.csv are rewritten every 100 frames, so a killed run leaves
 readable files; Ctrl-C or SIGTERM stops after the current frame and writes every output but the mesh.
 
@@ -112,6 +115,9 @@ class RunCommand : public Command {
                      "a first frame whose map alone would take half of it is refused (default a quarter "
                      "of the physical memory)")
         ->check(positive_number());
+    sub_->add_option("--save-map", save_map_dir_,
+                     "Also save the map into this folder (sub-map TSDFs, poses, keyframes; an earlier saved "
+                     "map there is replaced), for a later session");
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
     sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
                    "Skip (and count) frames whose images cannot be read, instead of stopping there");
@@ -135,6 +141,12 @@ class RunCommand : public Command {
     const std::vector<std::size_t> frames = io::select_frames(selection_, dataset->size());
     if (const std::string replaced = prepare_output_folder(out_dir_); !replaced.empty())
       spdlog::info("{}", replaced);
+    if (!save_map_dir_.empty()) {
+      if (std::filesystem::equivalent(save_map_dir_, out_dir_, ec) || save_map_dir_ == out_dir_)
+        throw InputError("--save-map " + save_map_dir_ + " is the --out folder: give the map its own folder");
+      if (const std::string replaced = prepare_map_folder(save_map_dir_); !replaced.empty())
+        spdlog::info("{}", replaced);
+    }
     spdlog::info("camera: {} ({}), distortion {}, depth x {}", dataset->camera().to_string(),
                  dataset->camera_source(), dataset->distortion().to_string(), dataset->depth_correction());
     AppConfig resolved = config;
@@ -156,10 +168,12 @@ class RunCommand : public Command {
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
     warn_of_unanchored(system);
 
+    if (!save_map_dir_.empty()) stats_of_save_ = save_the_map(system, dataset->camera());
     const auto trajectory = system.trajectory();
     write_progress_files(system);
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     nlohmann::json stats = summary(system);
+    if (!stats_of_save_.is_null()) stats["saved_map"] = stats_of_save_;
     const RunVerdict verdict = judge(system, frames.size(), outcome, trajectory.size(), stats);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const bool mesh_wanted = !no_mesh_ && verdict.status != RunStatus::Interrupted;
@@ -175,6 +189,26 @@ class RunCommand : public Command {
   }
 
  private:
+  /// save_map into --save-map; returns its figures for stats.json and logs them.
+  nlohmann::json save_the_map(const pipeline::System& system, const PinholeCamera& camera) const {
+    const Stopwatch clock;
+    pipeline::save_map(system.submaps(), camera, save_map_dir_);
+    const double seconds = clock.elapsed_ms() / 1000.0;
+    std::uintmax_t bytes = 0;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(save_map_dir_, ec))
+      if (e.is_regular_file(ec)) bytes += e.file_size(ec);
+    const double disk_mb = double(bytes) / (1024.0 * 1024.0);
+    const double memory_mb = double(system.map_memory_bytes()) / (1024.0 * 1024.0);
+    spdlog::info("map saved to {}: {} sub-maps, {:.1f} MB on disk ({:.1f} MB in memory) in {:.2f} s",
+                 save_map_dir_, system.submaps().size(), disk_mb, memory_mb, seconds);
+    return {{"folder", save_map_dir_},
+            {"submaps", system.submaps().size()},
+            {"disk_mb", disk_mb},
+            {"memory_mb", memory_mb},
+            {"seconds", seconds}};
+  }
+
   static std::size_t unanchored_submaps(const pipeline::System& system) {
     std::size_t n = 0;
     for (const auto& s : system.submaps()) n += s.anchored ? 0 : 1;
@@ -614,7 +648,9 @@ class RunCommand : public Command {
   CLI::App* sub_ = nullptr;
   std::string folder_, out_dir_ = "out/run";
   io::FrameSelection selection_;
-  double max_map_gb_ = 0.0;  ///< --max-map-memory (GB); 0: default_max_map_memory()
+  std::string save_map_dir_;      ///< --save-map ("": none)
+  nlohmann::json stats_of_save_;  ///< save_the_map's figures
+  double max_map_gb_ = 0.0;       ///< --max-map-memory (GB); 0: default_max_map_memory()
   bool no_mesh_ = false;
   bool skip_bad_frames_ = false;
   bool no_backend_ = false;

@@ -28,40 +28,64 @@ bool is_run_output(const fs::path& p) {
          (name.size() > 4 && name.rfind(".tmp") == name.size() - 4);  // a killed run's half-written file
 }
 
-}  // namespace
-
-std::string prepare_output_folder(const std::string& folder) {
-  if (folder.empty()) throw InputError("--out is empty: give an output folder");
+/// prepare_output_folder for `option`'s folder, whose own files `ours` recognises (`whose`: "an fdslam
+/// run's").
+std::string prepare_folder(const std::string& folder, const std::string& option,
+                           bool (*ours)(const fs::path&), const std::string& whose,
+                           const std::string& earlier) {
+  if (folder.empty()) throw InputError(option + " is empty: give an output folder");
   std::error_code ec;
   const fs::path dir(folder);
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw InputError("--out " + folder + " is a file, not a folder");
+    throw InputError(option + " " + folder + " is a file, not a folder");
   std::string said;
   if (fs::is_directory(dir, ec)) {
     std::vector<fs::path> old, foreign;
     for (const auto& entry : fs::directory_iterator(dir, ec))
-      (is_run_output(entry.path()) ? old : foreign).push_back(entry.path());
-    if (ec) throw InputError("--out " + folder + ": cannot be read (" + ec.message() + ")");
+      (ours(entry.path()) ? old : foreign).push_back(entry.path());
+    if (ec) throw InputError(option + " " + folder + ": cannot be read (" + ec.message() + ")");
     if (!foreign.empty())
-      throw InputError("--out " + folder + " holds files that are not an fdslam run's (" +
+      throw InputError(option + " " + folder + " holds files that are not " + whose + " (" +
                        foreign.front().filename().string() +
                        (foreign.size() > 1 ? " and " + std::to_string(foreign.size() - 1) + " more" : "") +
                        "): choose a new or empty folder");
     for (const fs::path& p : old) {
       fs::remove(p, ec);
-      if (ec) throw InputError(p.string() + ": cannot remove the earlier run's file (" + ec.message() + ")");
+      if (ec)
+        throw InputError(p.string() + ": cannot remove the " + earlier + "'s file (" + ec.message() + ")");
     }
     if (!old.empty())
-      said = "replacing the earlier run in " + folder + " (its " + std::to_string(old.size()) +
+      said = "replacing the " + earlier + " in " + folder + " (its " + std::to_string(old.size()) +
              " files are removed)";
   } else {
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir))
-      throw InputError("--out " + folder + ": cannot create the folder (" +
+      throw InputError(option + " " + folder + ": cannot create the folder (" +
                        (ec ? ec.message() : std::string("not a folder")) + ")");
   }
-  if (access(folder.c_str(), W_OK) != 0) throw InputError("--out " + folder + ": the folder is not writable");
+  if (access(folder.c_str(), W_OK) != 0)
+    throw InputError(option + " " + folder + ": the folder is not writable");
   return said;
+}
+
+bool is_saved_map_file(const fs::path& p) {
+  const std::string name = p.filename().string();
+  const auto ends = [&](const char* tail) {
+    const std::string t(tail);
+    return name.size() > t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+  };
+  return name == "manifest.json" || ends(".tmp") || (name.rfind("submap_", 0) == 0 && ends(".tsdf")) ||
+         (name.rfind("keyframe_", 0) == 0 && ends(".png"));
+}
+
+}  // namespace
+
+std::string prepare_output_folder(const std::string& folder) {
+  return prepare_folder(folder, "--out", is_run_output, "an fdslam run's", "earlier run");
+}
+
+std::string prepare_map_folder(const std::string& folder) {
+  return prepare_folder(folder, "--save-map", is_saved_map_file, "a saved map's", "earlier map");
 }
 
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {

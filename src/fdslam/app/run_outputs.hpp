@@ -15,6 +15,9 @@ const std::vector<std::string>& run_output_files();
 /// removes them all (returns a sentence saying so, else ""). Throws InputError naming the folder when it is
 /// empty, a file, not writable, or holds files that are not a run's (which it will not delete).
 std::string prepare_output_folder(const std::string& folder);
+/// The same for --save-map's folder: an earlier saved map's files (manifest.json, submap_*.tsdf,
+/// keyframe_*.png) are removed, anything else is refused.
+std::string prepare_map_folder(const std::string& folder);
 
 /// timing.csv: one line per processed frame.
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames);

@@ -218,6 +218,20 @@ bool decompress(const Header& h, const std::uint8_t* payload, std::uint8_t* raw)
   return false;
 }
 
+/// Whether the payload can decompress to raw_bytes, checked before that much memory is allocated: zstd
+/// states its content size, lz4 expands at most 255x, no codec not at all.
+bool payload_can_hold(const Header& h, const std::uint8_t* payload) {
+  switch (h.codec) {
+    case VolumeCodec::None:
+      return h.payload_bytes == h.raw_bytes;
+    case VolumeCodec::Zstd:
+      return ZSTD_getFrameContentSize(payload, h.payload_bytes) == h.raw_bytes;
+    case VolumeCodec::Lz4:
+      return h.raw_bytes <= 255 * h.payload_bytes + 16;
+  }
+  return false;
+}
+
 /// The header's checks, in the order a user can act on them; throws InputError naming `what`.
 Header checked_header(const std::uint8_t* data, std::size_t size, const std::string& what) {
   if (size < kHeaderBytes || std::memcmp(data, kMagic, sizeof(kMagic)) != 0)
@@ -234,10 +248,15 @@ Header checked_header(const std::uint8_t* data, std::size_t size, const std::str
                      " bytes after the volume's end");
   if (checksum_of(data, data + kHeaderBytes, h.payload_bytes) != h.checksum)
     throw InputError(what + ": corrupted (checksum mismatch)");
+  if (h.codec != VolumeCodec::None && h.codec != VolumeCodec::Lz4 && h.codec != VolumeCodec::Zstd)
+    throw InputError(what + ": unknown codec " + std::to_string(static_cast<std::uint32_t>(h.codec)));
   const std::uint64_t per_block = kCoordBytes + kVoxelBytes;
   if (h.blocks > std::numeric_limits<std::uint64_t>::max() / per_block || h.raw_bytes != h.blocks * per_block)
     throw InputError(what + ": inconsistent header (" + std::to_string(h.blocks) + " blocks, " +
                      std::to_string(h.raw_bytes) + " bytes)");
+  if (!payload_can_hold(h, data + kHeaderBytes))
+    throw InputError(what + ": corrupted (" + std::to_string(h.payload_bytes) +
+                     " bytes of payload cannot hold " + std::to_string(h.raw_bytes) + ")");
   return h;
 }
 
