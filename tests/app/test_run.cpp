@@ -265,8 +265,9 @@ TEST(RunCommand, AMapPastTheMemoryLimitStopsTheRun) {
   EXPECT_NE(err.find("must be a number > 0, got '0'"), std::string::npos) << err;
 }
 
-// --save-map writes a map that load_map reads back with every sub-map of the run; a second run replaces
-// it; the --out folder itself or a folder of other files is refused before any work.
+// --save-map writes a map that load_map reads back with every sub-map of the run and 'fdslam mesh'
+// meshes; a second run replaces it; the --out folder itself or a folder of other files is refused before any
+// work.
 TEST(RunCommand, SaveMapWritesAMapThatLoads) {
   fdslam::testing::TempDir tmp;
   const std::string seq = tmp / "seq", out = tmp / "out", saved = tmp / "map";
@@ -285,6 +286,14 @@ TEST(RunCommand, SaveMapWritesAMapThatLoads) {
   EXPECT_NE(err.find("map saved to " + saved), std::string::npos) << err;
   const pipeline::MapArchive map = pipeline::load_map(saved);
   EXPECT_EQ(map.submaps.size(), stats["submaps"].get<std::size_t>());
+  // fdslam mesh fuses the saved map into a mesh; a folder that is not a saved map is named.
+  ASSERT_EQ(cli({"mesh", saved, "--out", tmp / "meshes/saved.ply"}, &text, &err), 0) << err;
+  EXPECT_NE(text.find("loaded " + std::to_string(map.submaps.size()) + " sub-maps"), std::string::npos)
+      << text;
+  const io::TriangleMesh mesh = io::read_ply(tmp / "meshes/saved.ply");
+  EXPECT_GT(mesh.triangles.size(), 1000u);
+  EXPECT_EQ(cli({"mesh", seq}, nullptr, &err), 2);
+  EXPECT_NE(err.find(seq + ": no manifest.json"), std::string::npos) << err;
 
   ASSERT_EQ(cli({"run", seq, "--out", out, "--no-mesh", "--save-map", saved}, &text, &err), 0) << err;
   EXPECT_NE(err.find("replacing the earlier map in " + saved), std::string::npos) << err;

@@ -1,0 +1,74 @@
+// fdslam mesh MAP_DIR: fuses a saved map's anchored sub-maps at their poses into one TSDF and writes its
+// mesh (issue 19).
+#include <filesystem>
+#include <ostream>
+
+#include <spdlog/spdlog.h>
+
+#include "fdslam/app/command.hpp"
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/timer.hpp"
+#include "fdslam/io/ply.hpp"
+#include "fdslam/pipeline/map_archive.hpp"
+
+namespace fdslam::app {
+namespace {
+
+class MeshCommand : public Command {
+ public:
+  explicit MeshCommand(CLI::App& app) {
+    sub_ = app.add_subcommand("mesh", "Fuse a map saved by 'run --save-map' and write its mesh (PLY)");
+    sub_->add_option("MAP_DIR", folder_, "Folder of a saved map (manifest.json, submap_*.tsdf)")->required();
+    sub_->add_option("--out", out_, "Mesh file to write (default out/mesh.ply)");
+    sub_->add_flag("--include-unanchored", include_unanchored_,
+                   "Also fuse sub-maps never relocalised into the map (their poses are guesses)");
+    sub_->footer(
+        "The global TSDF uses pipeline.tsdf from -c (voxel size, truncation); each sub-map is freed once "
+        "fused.\nExample: fdslam run data/redkitchen --save-map out/kitchen_map && fdslam mesh "
+        "out/kitchen_map --out kitchen.ply");
+  }
+  CLI::App* subcommand() const override { return sub_; }
+  void apply_flags(AppConfig&) const override {}
+
+  int run(const AppConfig& config, std::ostream& out) override {
+    if (std::filesystem::is_directory(out_))
+      throw InputError("--out " + out_ + " is a folder: give a .ply file");
+    Stopwatch clock;
+    pipeline::MapArchive map = pipeline::load_map(folder_, config.pipeline.tsdf);
+    const double load_s = clock.elapsed_ms() / 1000.0;
+    clock.reset();
+    map::TsdfVolume global(config.pipeline.tsdf);
+    std::size_t fused = 0;
+    for (pipeline::Submap& s : map.submaps) {
+      if (s.anchored || include_unanchored_) {
+        map::fuse_into(global, *s.volume, s.T_world_submap);
+        ++fused;
+      }
+      s.volume.reset();
+    }
+    const io::TriangleMesh mesh = global.extract_mesh();
+    const std::filesystem::path parent = std::filesystem::path(out_).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    io::write_ply(out_, mesh);
+    out << "loaded " << map.submaps.size() << " sub-maps from " << folder_ << " in " << load_s << " s; fused "
+        << fused << (fused < map.submaps.size() ? " (the others are unanchored)" : "") << " and meshed in "
+        << clock.elapsed_ms() / 1000.0 << " s\n"
+        << "mesh: " << mesh.vertices.size() << " vertices, " << mesh.triangles.size() << " triangles -> "
+        << out_ << "\n";
+    if (mesh.triangles.empty()) spdlog::warn("the mesh is empty: no anchored sub-map holds a surface");
+    return 0;
+  }
+
+ private:
+  CLI::App* sub_ = nullptr;
+  std::string folder_, out_ = "out/mesh.ply";
+  bool include_unanchored_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> make_mesh_command(CLI::App& app) {
+  return std::make_unique<MeshCommand>(app);
+}
+
+}  // namespace fdslam::app
