@@ -18,6 +18,8 @@ pipeline:
     voxel_size: 0.01
     truncation: 0.03
     max_weight: 64
+    depth_weight_power: 0
+    depth_weight_near: 1
     min_depth: 0.2
     max_depth: 4
     raycast_max_depth: 6
@@ -34,6 +36,12 @@ pipeline:
     inverse_depth_power: 3
     photometric_inverse_depth_power: 2
     photometric_affine: false
+    robust_term_scales: false
+    residual_scale:
+      huber_k: 1.345
+      min_geometric: 0.001
+      min_photometric: 0.004
+      min_samples: 50
     max_correspondence_distance: 0.05
     coarse_distance_factor: 1.5
     max_normal_angle_deg: 20
@@ -168,6 +176,7 @@ place:
     seed: 1
   match:
     max_hamming: 80
+    against_every_point: true
   orb:
     num_features: 1000
     scale_factor: 1.2

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "cli_test_util.hpp"
 #include "fdslam/app/command.hpp"
@@ -132,11 +133,25 @@ TEST(Cli, ConfigTyposAndWrongTypesAreErrors) {
   EXPECT_EQ(cli({"-c", tmp / "bad.yaml", "config"}).code, 2);
 }
 
+/// The key paths ("pipeline.tsdf.voxel_size") of a YAML tree's maps.
+void key_paths(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) {
+  if (!node.IsMap()) return out.push_back(prefix);
+  for (const auto& kv : node)
+    key_paths(kv.second, prefix + (prefix.empty() ? "" : ".") + kv.first.as<std::string>(), out);
+}
+
+// The file holds every field of the configuration (a missing one would be read as its default, so the
+// values alone could not tell) with the default values.
 TEST(Cli, DefaultConfigFileMatchesTheDefaults) {
   const auto path = std::filesystem::path(FDSLAM_SOURCE_DIR) / "configs" / "default.yaml";
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   EXPECT_EQ(to_yaml(load_config(path.string())), to_yaml(AppConfig{}))
       << "configs/default.yaml is out of date: regenerate it with 'fdslam config --print'";
+  std::vector<std::string> in_file, in_defaults;
+  key_paths(YAML::LoadFile(path.string()), "", in_file);
+  key_paths(YAML::Load(to_yaml(AppConfig{})), "", in_defaults);
+  EXPECT_EQ(in_file, in_defaults)
+      << "configs/default.yaml lacks or adds fields: compare it with 'fdslam config --print'";
 }
 
 TEST(Cli, IntrinsicsParsing) {
