@@ -25,11 +25,16 @@ std::vector<std::uint8_t> read_binary_file(const std::string& path) {
 }
 
 void write_binary_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  write_binary_file_atomically(path,
+                               std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+void write_binary_file_atomically(const std::string& path, std::string_view bytes) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path + ": cannot be opened for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) throw InputError(path + ": write error (disk full?)");
   }

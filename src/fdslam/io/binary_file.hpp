@@ -2,6 +2,7 @@
 // Whole binary files in and out (saved maps).
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fdslam::io {
@@ -10,6 +11,7 @@ namespace fdslam::io {
 std::vector<std::uint8_t> read_binary_file(const std::string& path);
 /// Writes `bytes` to `path` through `path`.tmp and a rename (a reader, or a process killed mid-write, never
 /// sees half a file); throws InputError naming the file when it cannot be written.
+void write_binary_file_atomically(const std::string& path, std::string_view bytes);
 void write_binary_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
 
 }  // namespace fdslam::io

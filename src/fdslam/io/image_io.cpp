@@ -2,14 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/io/binary_file.hpp"
 
 namespace fdslam::io {
 namespace {
@@ -28,16 +27,9 @@ bool truncated_jpeg(const std::vector<unsigned char>& bytes) {
   return !(bytes[end - 2] == 0xFF && bytes[end - 1] == 0xD9);
 }
 
-std::vector<unsigned char> read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + ": read error");
-  return bytes;
-}
-
 cv::Mat imread_or_throw(const std::string& path, int flags) {
   require_file(path);
-  const std::vector<unsigned char> bytes = read_bytes(path);
+  const std::vector<unsigned char> bytes = read_binary_file(path);
   if (truncated_jpeg(bytes)) throw InputError(path + ": truncated JPEG (no end-of-image marker)");
   cv::Mat image;
   try {

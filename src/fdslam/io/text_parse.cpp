@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/io/binary_file.hpp"
 
 namespace fdslam::io {
 
@@ -59,16 +60,8 @@ void for_each_data_line(const std::string& text,
 }
 
 std::string read_text_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path + ": file not found");
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a text file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be opened for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read error");
-  return strip_utf8_bom(buffer.str());
+  const std::vector<std::uint8_t> bytes = read_binary_file(path);
+  return strip_utf8_bom(std::string(bytes.begin(), bytes.end()));
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
@@ -79,11 +72,7 @@ void write_text_file(const std::string& path, const std::string& text) {
 }
 
 void write_text_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  write_text_file(tmp, text);
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path + ": cannot be written (" + ec.message() + ")");
+  write_binary_file_atomically(path, text);
 }
 
 void make_folder(const std::string& path) {
