@@ -271,15 +271,10 @@ std::vector<std::uint8_t> encode_volume(const TsdfVolume& volume, const VolumeCo
   h.max_weight = volume.config().max_weight;
   h.blocks = volume.num_blocks();
   h.raw_bytes = h.blocks * (kCoordBytes + kVoxelBytes);
+  const std::unique_ptr<std::uint8_t[]> raw(new std::uint8_t[h.raw_bytes]);  // not zeroed: all written
+  write_raw_payload(volume, config.shuffle, raw.get());
   std::vector<std::uint8_t> out;
-  if (config.codec == VolumeCodec::None) {
-    out.resize(kHeaderBytes + h.raw_bytes);
-    write_raw_payload(volume, config.shuffle, out.data() + kHeaderBytes);
-  } else {
-    const std::unique_ptr<std::uint8_t[]> raw(new std::uint8_t[h.raw_bytes]);  // not zeroed: all written
-    write_raw_payload(volume, config.shuffle, raw.get());
-    compress(raw.get(), h.raw_bytes, config, out, kHeaderBytes);
-  }
+  compress(raw.get(), h.raw_bytes, config, out, kHeaderBytes);
   h.payload_bytes = out.size() - kHeaderBytes;
   write_header(h, out.data());
   h.checksum = checksum_of(out.data(), out.data() + kHeaderBytes, h.payload_bytes);
@@ -290,14 +285,9 @@ std::vector<std::uint8_t> encode_volume(const TsdfVolume& volume, const VolumeCo
 TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::string& what,
                          const TsdfConfig& base) {
   const Header h = checked_header(data, size, what);
-  const std::uint8_t* raw = data + kHeaderBytes;
-  std::unique_ptr<std::uint8_t[]> decompressed;
-  if (h.codec != VolumeCodec::None || h.payload_bytes != h.raw_bytes) {
-    decompressed.reset(new std::uint8_t[h.raw_bytes]);
-    if (!decompress(h, data + kHeaderBytes, decompressed.get()))
-      throw InputError(what + ": corrupted (the payload does not decompress to its stated size)");
-    raw = decompressed.get();
-  }
+  const std::unique_ptr<std::uint8_t[]> raw(new std::uint8_t[h.raw_bytes]);
+  if (!decompress(h, data + kHeaderBytes, raw.get()))
+    throw InputError(what + ": corrupted (the payload does not decompress to its stated size)");
   TsdfConfig config = base;
   config.voxel_size = h.voxel_size;
   config.truncation = h.truncation;
@@ -308,7 +298,7 @@ TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::
   std::vector<BlockKey> keys(n);
   for (std::size_t b = 0; b < n; ++b) {
     std::int32_t c[3];
-    std::memcpy(c, raw + b * kCoordBytes, kCoordBytes);
+    std::memcpy(c, raw.get() + b * kCoordBytes, kCoordBytes);
     if (!block_in_key_range(c[0], c[1], c[2]))
       throw InputError(what + ": block " + std::to_string(b) + " at (" + std::to_string(c[0]) + ", " +
                        std::to_string(c[1]) + ", " + std::to_string(c[2]) + ") is out of range");
@@ -319,7 +309,7 @@ TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::
     throw InputError(what + ": " + std::to_string(n - indices.size()) + " blocks are stored twice");
   std::vector<VoxelBlock*> blocks(n);
   for (std::size_t b = 0; b < n; ++b) blocks[b] = &volume.block(indices[b]);
-  const std::uint8_t* voxels = raw + n * kCoordBytes;
+  const std::uint8_t* voxels = raw.get() + n * kCoordBytes;
   if (h.flags & kShuffled) {
     unshuffle_voxels(voxels, blocks);
   } else {
