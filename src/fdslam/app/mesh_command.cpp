@@ -37,15 +37,10 @@ class MeshCommand : public Command {
     pipeline::MapArchive map = pipeline::load_map(folder_, config.pipeline.tsdf);
     const double load_s = clock.elapsed_ms() / 1000.0;
     clock.reset();
-    map::TsdfVolume global(config.pipeline.tsdf);
     std::size_t fused = 0;
-    for (pipeline::Submap& s : map.submaps) {
-      if (s.anchored || include_unanchored_) {
-        map::fuse_into(global, *s.volume, s.T_world_submap);
-        ++fused;
-      }
-      s.volume.reset();
-    }
+    for (const pipeline::Submap& s : map.submaps) fused += s.anchored || include_unanchored_ ? 1 : 0;
+    const map::TsdfVolume global =
+        pipeline::fuse_and_release(map.submaps, config.pipeline.tsdf, include_unanchored_);
     const io::TriangleMesh mesh = global.extract_mesh();
     const std::filesystem::path parent = std::filesystem::path(out_).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

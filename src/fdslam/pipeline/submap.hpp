@@ -33,4 +33,10 @@ struct Submap {
   bool anchored = true;
 };
 
+/// The anchored sub-maps (all with `include_unanchored`: their poses are guesses) resampled into one TSDF
+/// in the world frame, each volume freed once fused so that memory peaks near the larger of the sub-maps
+/// and the fused map instead of their sum. Every sub-map's volume is released.
+map::TsdfVolume fuse_and_release(std::vector<Submap>& submaps, const map::TsdfConfig& tsdf,
+                                 bool include_unanchored = false);
+
 }  // namespace fdslam::pipeline

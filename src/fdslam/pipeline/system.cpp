@@ -656,12 +656,7 @@ map::TsdfVolume System::fuse_global() const {
 map::TsdfVolume System::release_into_global() {
   assert(finished_ && "System::release_into_global before finish()");
   assert(!released() && "System::release_into_global called twice");
-  map::TsdfVolume global(config_.tsdf);
-  for (auto& s : submaps_) {
-    if (s.anchored) map::fuse_into(global, *s.volume, s.T_world_submap);
-    s.volume.reset();
-  }
-  return global;
+  return fuse_and_release(submaps_, config_.tsdf);
 }
 
 std::size_t System::map_memory_bytes() const {
