@@ -142,7 +142,7 @@ class RunCommand : public Command {
     if (const std::string replaced = prepare_output_folder(out_dir_); !replaced.empty())
       spdlog::info("{}", replaced);
     if (!save_map_dir_.empty()) {
-      if (std::filesystem::equivalent(save_map_dir_, out_dir_, ec) || save_map_dir_ == out_dir_)
+      if (std::filesystem::equivalent(save_map_dir_, out_dir_, ec))
         throw InputError("--save-map " + save_map_dir_ + " is the --out folder: give the map its own folder");
       if (const std::string replaced = prepare_map_folder(save_map_dir_); !replaced.empty())
         spdlog::info("{}", replaced);
@@ -168,12 +168,13 @@ class RunCommand : public Command {
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
     warn_of_unanchored(system);
 
-    if (!save_map_dir_.empty()) stats_of_save_ = save_the_map(system, dataset->camera());
+    const nlohmann::json saved =
+        save_map_dir_.empty() ? nlohmann::json() : save_the_map(system, dataset->camera());
     const auto trajectory = system.trajectory();
     write_progress_files(system);
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     nlohmann::json stats = summary(system);
-    if (!stats_of_save_.is_null()) stats["saved_map"] = stats_of_save_;
+    if (!saved.is_null()) stats["saved_map"] = saved;
     const RunVerdict verdict = judge(system, frames.size(), outcome, trajectory.size(), stats);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const bool mesh_wanted = !no_mesh_ && verdict.status != RunStatus::Interrupted;
@@ -192,12 +193,8 @@ class RunCommand : public Command {
   /// save_map into --save-map; returns its figures for stats.json and logs them.
   nlohmann::json save_the_map(const pipeline::System& system, const PinholeCamera& camera) const {
     const Stopwatch clock;
-    pipeline::save_map(system.submaps(), camera, save_map_dir_);
+    const std::uintmax_t bytes = pipeline::save_map(system.submaps(), camera, save_map_dir_);
     const double seconds = clock.elapsed_ms() / 1000.0;
-    std::uintmax_t bytes = 0;
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(save_map_dir_, ec))
-      if (e.is_regular_file(ec)) bytes += e.file_size(ec);
     const double disk_mb = double(bytes) / (1024.0 * 1024.0);
     const double memory_mb = double(system.map_memory_bytes()) / (1024.0 * 1024.0);
     spdlog::info("map saved to {}: {} sub-maps, {:.1f} MB on disk ({:.1f} MB in memory) in {:.2f} s",
@@ -648,9 +645,8 @@ class RunCommand : public Command {
   CLI::App* sub_ = nullptr;
   std::string folder_, out_dir_ = "out/run";
   io::FrameSelection selection_;
-  std::string save_map_dir_;      ///< --save-map ("": none)
-  nlohmann::json stats_of_save_;  ///< save_the_map's figures
-  double max_map_gb_ = 0.0;       ///< --max-map-memory (GB); 0: default_max_map_memory()
+  std::string save_map_dir_;  ///< --save-map ("": none)
+  double max_map_gb_ = 0.0;   ///< --max-map-memory (GB); 0: default_max_map_memory()
   bool no_mesh_ = false;
   bool skip_bad_frames_ = false;
   bool no_backend_ = false;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/pipeline/map_archive.hpp"
 
 namespace fdslam::app {
 namespace fs = std::filesystem;
@@ -68,14 +69,8 @@ std::string prepare_folder(const std::string& folder, const std::string& option,
   return said;
 }
 
-bool is_saved_map_file(const fs::path& p) {
-  const std::string name = p.filename().string();
-  const auto ends = [&](const char* tail) {
-    const std::string t(tail);
-    return name.size() > t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
-  };
-  return name == "manifest.json" || ends(".tmp") || (name.rfind("submap_", 0) == 0 && ends(".tsdf")) ||
-         (name.rfind("keyframe_", 0) == 0 && ends(".png"));
+bool is_map_file(const fs::path& p) {
+  return pipeline::is_saved_map_file(p.filename().string());
 }
 
 }  // namespace
@@ -85,7 +80,7 @@ std::string prepare_output_folder(const std::string& folder) {
 }
 
 std::string prepare_map_folder(const std::string& folder) {
-  return prepare_folder(folder, "--save-map", is_saved_map_file, "a saved map's", "earlier map");
+  return prepare_folder(folder, "--save-map", is_map_file, "a saved map's", "earlier map");
 }
 
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {

@@ -142,8 +142,16 @@ Submap submap_of(const json& j, const std::string& folder, const map::TsdfConfig
 
 }  // namespace
 
-void save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera, const std::string& folder,
-              const map::VolumeCodecConfig& codec) {
+bool is_saved_map_file(const std::string& name) {
+  const auto ends = [&](const std::string& tail) {
+    return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return name == "manifest.json" || ends(".tmp") || (name.rfind("submap_", 0) == 0 && ends(".tsdf")) ||
+         (name.rfind("keyframe_", 0) == 0 && ends(".png"));
+}
+
+std::uintmax_t save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera,
+                        const std::string& folder, const map::VolumeCodecConfig& codec) {
   io::make_folder(folder);
   std::error_code ec;
   std::filesystem::remove(folder + "/manifest.json", ec);  // until the new one is written, no save is there
@@ -157,9 +165,18 @@ void save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera, c
                      {"cx", camera.cx},
                      {"cy", camera.cy}}},
                    {"submaps", json::array()}};
-  for (const Submap& s : submaps)
-    if (s.volume) manifest["submaps"].push_back(submap_json(s, folder, codec));
-  io::write_text_file_atomically(folder + "/manifest.json", manifest.dump(2) + "\n");
+  std::uintmax_t bytes = 0;
+  for (const Submap& s : submaps) {
+    if (!s.volume) continue;
+    json j = submap_json(s, folder, codec);
+    bytes += j["volume"]["bytes"].get<std::uintmax_t>();
+    for (const char* image : {"colour", "depth"})
+      if (j["keyframe"].contains(image)) bytes += j["keyframe"][image]["bytes"].get<std::uintmax_t>();
+    manifest["submaps"].push_back(std::move(j));
+  }
+  const std::string text = manifest.dump(2) + "\n";
+  io::write_text_file_atomically(folder + "/manifest.json", text);
+  return bytes + text.size();
 }
 
 MapArchive load_map(const std::string& folder, const map::TsdfConfig& tsdf) {

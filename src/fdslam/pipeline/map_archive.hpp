@@ -35,8 +35,13 @@ struct MapArchive {
 /// an earlier save there are replaced). Each file goes through a temporary and a rename; the manifest
 /// last, so a folder without manifest.json is an unfinished save. Throws InputError naming the file that
 /// cannot be written.
-void save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera, const std::string& folder,
-              const map::VolumeCodecConfig& codec = {});
+/// Returns the bytes written.
+std::uintmax_t save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera,
+                        const std::string& folder, const map::VolumeCodecConfig& codec = {});
+
+/// Whether a file name is one save_map writes (manifest.json, submap_*.tsdf, keyframe_*.png) or its
+/// temporary (*.tmp).
+bool is_saved_map_file(const std::string& name);
 
 /// Loads a map saved by save_map; the volumes take `tsdf`'s integration settings and their stored voxel
 /// size, truncation and weight cap. Throws InputError naming the folder or file for a missing manifest,
