@@ -27,9 +27,8 @@ bool truncated_jpeg(const std::vector<unsigned char>& bytes) {
   return !(bytes[end - 2] == 0xFF && bytes[end - 1] == 0xD9);
 }
 
-cv::Mat imread_or_throw(const std::string& path, int flags) {
-  require_file(path);
-  const std::vector<unsigned char> bytes = read_binary_file(path);
+/// Decodes the bytes of an image file (`what` names it in messages).
+cv::Mat decode_or_throw(const std::vector<std::uint8_t>& bytes, int flags, const std::string& path) {
   if (truncated_jpeg(bytes)) throw InputError(path + ": truncated JPEG (no end-of-image marker)");
   cv::Mat image;
   try {
@@ -39,6 +38,33 @@ cv::Mat imread_or_throw(const std::string& path, int flags) {
   }
   if (image.empty()) throw InputError(path + ": cannot decode image (corrupt, truncated or unknown format)");
   return image;
+}
+
+/// Metres as 16-bit units: round(depth * depth_scale); invalid / out-of-range -> 0.
+cv::Mat depth_units(const cv::Mat& depth_m, double depth_scale) {
+  cv::Mat raw(depth_m.size(), CV_16UC1);
+  for (int v = 0; v < depth_m.rows; ++v) {
+    const float* in = depth_m.ptr<float>(v);
+    uint16_t* out = raw.ptr<uint16_t>(v);
+    for (int u = 0; u < depth_m.cols; ++u) {
+      const double r = std::isfinite(in[u]) && in[u] > 0.0f ? std::round(in[u] * depth_scale) : 0.0;
+      out[u] = (r >= 1.0 && r < 65535.0) ? static_cast<uint16_t>(r) : 0;
+    }
+  }
+  return raw;
+}
+
+std::vector<std::uint8_t> png_or_throw(const cv::Mat& image, const std::string& what) {
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+    throw InputError(what + ": cannot be encoded as PNG");
+  return bytes;
+}
+
+cv::Mat bgr_of(const cv::Mat& rgb) {
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
 }
 
 void imwrite_or_throw(const std::string& path, const cv::Mat& image, const std::vector<int>& params) {
@@ -54,7 +80,12 @@ void imwrite_or_throw(const std::string& path, const cv::Mat& image, const std::
 }  // namespace
 
 cv::Mat read_colour(const std::string& path) {
-  cv::Mat bgr = imread_or_throw(path, cv::IMREAD_COLOR);
+  require_file(path);
+  return decode_colour(read_binary_file(path), path);
+}
+
+cv::Mat decode_colour(const std::vector<std::uint8_t>& bytes, const std::string& path) {
+  cv::Mat bgr = decode_or_throw(bytes, cv::IMREAD_COLOR, path);
   if (bgr.depth() != CV_8U) throw InputError(path + ": colour image must have 8 bits per channel");
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
@@ -62,7 +93,12 @@ cv::Mat read_colour(const std::string& path) {
 }
 
 cv::Mat read_depth(const std::string& path, double depth_scale) {
-  const cv::Mat raw = imread_or_throw(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  require_file(path);
+  return decode_depth(read_binary_file(path), depth_scale, path);
+}
+
+cv::Mat decode_depth(const std::vector<std::uint8_t>& bytes, double depth_scale, const std::string& path) {
+  const cv::Mat raw = decode_or_throw(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE, path);
   if (raw.type() != CV_16UC1)
     throw InputError(path + ": depth image must be single-channel 16-bit (found " +
                      std::to_string(raw.channels()) + " channel(s) of " +
@@ -78,24 +114,22 @@ cv::Mat read_depth(const std::string& path, double depth_scale) {
 }
 
 void write_colour(const std::string& path, const cv::Mat& rgb) {
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  imwrite_or_throw(path, bgr,
+  imwrite_or_throw(path, bgr_of(rgb),
                    {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
                     cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY, cv::IMWRITE_JPEG_QUALITY, 95});
 }
 
 void write_depth(const std::string& path, const cv::Mat& depth_m, double depth_scale) {
-  cv::Mat raw(depth_m.size(), CV_16UC1);
-  for (int v = 0; v < depth_m.rows; ++v) {
-    const float* in = depth_m.ptr<float>(v);
-    uint16_t* out = raw.ptr<uint16_t>(v);
-    for (int u = 0; u < depth_m.cols; ++u) {
-      const double r = std::isfinite(in[u]) && in[u] > 0.0f ? std::round(in[u] * depth_scale) : 0.0;
-      out[u] = (r >= 1.0 && r < 65535.0) ? static_cast<uint16_t>(r) : 0;
-    }
-  }
-  imwrite_or_throw(path, raw, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  imwrite_or_throw(path, depth_units(depth_m, depth_scale), {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+
+std::vector<std::uint8_t> encode_colour_png(const cv::Mat& rgb, const std::string& what) {
+  return png_or_throw(bgr_of(rgb), what);
+}
+
+std::vector<std::uint8_t> encode_depth_png(const cv::Mat& depth_m, double depth_scale,
+                                           const std::string& what) {
+  return png_or_throw(depth_units(depth_m, depth_scale), what);
 }
 
 }  // namespace fdslam::io

@@ -1,6 +1,8 @@
 #pragma once
 // Reading and writing the image files of RGB-D data sets, with errors that name the file.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -17,5 +19,13 @@ cv::Mat read_depth(const std::string& path, double depth_scale);
 void write_colour(const std::string& path, const cv::Mat& rgb);
 /// Writes metres as a 16-bit PNG with raw = round(depth * depth_scale); invalid / out-of-range -> 0.
 void write_depth(const std::string& path, const cv::Mat& depth_m, double depth_scale);
+
+/// The same in memory (saved maps checksum their files): read_colour / read_depth of a file's bytes, and
+/// PNG bytes of write_colour / write_depth. `what` names the image in messages.
+cv::Mat decode_colour(const std::vector<std::uint8_t>& bytes, const std::string& what);
+cv::Mat decode_depth(const std::vector<std::uint8_t>& bytes, double depth_scale, const std::string& what);
+std::vector<std::uint8_t> encode_colour_png(const cv::Mat& rgb, const std::string& what);
+std::vector<std::uint8_t> encode_depth_png(const cv::Mat& depth_m, double depth_scale,
+                                           const std::string& what);
 
 }  // namespace fdslam::io

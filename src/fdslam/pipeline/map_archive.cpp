@@ -1,16 +1,14 @@
 #include "fdslam/pipeline/map_archive.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include <xxhash.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/io/binary_file.hpp"
+#include "fdslam/io/image_io.hpp"
 #include "fdslam/io/text_parse.hpp"
 
 namespace fdslam::pipeline {
@@ -44,29 +42,6 @@ Pose pose_of(const json& j, const std::string& what) {
   return T;
 }
 
-std::vector<std::uint8_t> png_bytes(const cv::Mat& image, const std::string& what) {
-  std::vector<std::uint8_t> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw InputError(what + ": cannot be encoded as PNG");
-  return bytes;
-}
-
-std::vector<std::uint8_t> colour_png(const cv::Mat& rgb, const std::string& what) {
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return png_bytes(bgr, what);
-}
-
-std::vector<std::uint8_t> depth_png(const cv::Mat& depth, const std::string& what) {
-  cv::Mat units(depth.size(), CV_16UC1);
-  for (int r = 0; r < depth.rows; ++r)
-    for (int c = 0; c < depth.cols; ++c) {
-      const float d = depth.at<float>(r, c);
-      const double u = std::isfinite(d) && d > 0.0f ? std::round(double(d) * kDepthScale) : 0.0;
-      units.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>(std::min(u, 65535.0));
-    }
-  return png_bytes(units, what);
-}
-
 /// Writes `bytes` as `name` in `folder` and returns its manifest entry (name, bytes, xxh64).
 json write_entry(const std::string& folder, const std::string& name, const std::vector<std::uint8_t>& bytes) {
   io::write_binary_file_atomically(folder + "/" + name, bytes);
@@ -86,12 +61,6 @@ std::vector<std::uint8_t> read_entry(const std::string& folder, const json& entr
   return bytes;
 }
 
-cv::Mat decode_image(const std::vector<std::uint8_t>& bytes, int flags, int type, const std::string& what) {
-  cv::Mat image = cv::imdecode(bytes, flags);
-  if (image.empty() || image.type() != type) throw InputError(what + ": not an image of the expected type");
-  return image;
-}
-
 json submap_json(const Submap& s, const std::string& folder, const map::VolumeCodecConfig& codec) {
   const std::string id = std::to_string(s.id);
   json j = {{"id", s.id},
@@ -105,9 +74,10 @@ json submap_json(const Submap& s, const std::string& folder, const map::VolumeCo
   const std::string colour = "keyframe_" + id + ".png", depth = "keyframe_" + id + ".depth.png";
   if (!s.keyframe.colour.empty())
     j["keyframe"]["colour"] =
-        write_entry(folder, colour, colour_png(s.keyframe.colour, folder + "/" + colour));
+        write_entry(folder, colour, io::encode_colour_png(s.keyframe.colour, folder + "/" + colour));
   if (!s.keyframe.depth.empty())
-    j["keyframe"]["depth"] = write_entry(folder, depth, depth_png(s.keyframe.depth, folder + "/" + depth));
+    j["keyframe"]["depth"] =
+        write_entry(folder, depth, io::encode_depth_png(s.keyframe.depth, kDepthScale, folder + "/" + depth));
   return j;
 }
 
@@ -129,13 +99,11 @@ Submap submap_of(const json& j, const std::string& folder, const map::TsdfConfig
       bytes.data(), bytes.size(), folder + "/" + volume.at("name").get<std::string>(), tsdf));
   if (kf.contains("colour")) {
     const std::string path = folder + "/" + kf["colour"].at("name").get<std::string>();
-    cv::cvtColor(decode_image(read_entry(folder, kf["colour"]), cv::IMREAD_COLOR, CV_8UC3, path),
-                 s.keyframe.colour, cv::COLOR_BGR2RGB);
+    s.keyframe.colour = io::decode_colour(read_entry(folder, kf["colour"]), path);
   }
   if (kf.contains("depth")) {
     const std::string path = folder + "/" + kf["depth"].at("name").get<std::string>();
-    decode_image(read_entry(folder, kf["depth"]), cv::IMREAD_UNCHANGED, CV_16UC1, path)
-        .convertTo(s.keyframe.depth, CV_32FC1, 1.0 / kDepthScale);
+    s.keyframe.depth = io::decode_depth(read_entry(folder, kf["depth"]), kDepthScale, path);
   }
   return s;
 }
