@@ -303,6 +303,59 @@ TEST(RunCommand, SaveMapWritesAMapThatLoads) {
   EXPECT_NE(err.find("holds files that are not a saved map's"), std::string::npos) << err;
 }
 
+// --map starts the run inside a saved map: frames 20-59 of the sequence whose frames 0-29 made the map are
+// relocalised into it and extend it (saved again into another folder); the map's own folder as --save-map,
+// and a --map folder that is no saved map, are refused before any output is touched.
+TEST(RunCommand, MapContinuesASavedMap) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out", first = tmp / "map", extended = tmp / "extended";
+  ASSERT_EQ(cli({"synth", seq, "--first", "60", "--width", "320", "--height", "240", "--noise", "off"}), 0);
+  { std::ofstream(tmp / "c.yaml") << "pipeline:\n  submaps:\n    max_translation: 0.2\n"; }
+  std::string text, err;
+  ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--frames", "0:30", "--out", tmp / "first", "--no-mesh",
+                 "--save-map", first},
+                &text, &err),
+            0)
+      << err;
+  const std::size_t saved = pipeline::load_map(first).submaps.size();
+  ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--frames", "20:60", "--out", out, "--no-mesh", "--map",
+                 first, "--save-map", extended},
+                &text, &err),
+            0)
+      << err;
+  EXPECT_NE(err.find("map loaded from " + first + ": " + std::to_string(saved) + " sub-maps"),
+            std::string::npos)
+      << err;
+  const auto stats = read_json(out + "/stats.json");
+  ASSERT_TRUE(stats.contains("loaded_map")) << stats.dump();
+  EXPECT_EQ(stats["loaded_map"]["submaps"].get<std::size_t>(), saved);
+  EXPECT_EQ(stats["loaded_submaps"].get<std::size_t>(), saved);
+  EXPECT_TRUE(stats["loaded_map"]["relocalised"].get<bool>());
+  ASSERT_GE(stats["relocalisations"].size(), 1u);
+  EXPECT_EQ(stats["false_relocalisations"], 0) << "the map's data set is this one: checked";
+  EXPECT_TRUE(stats["relocalisations"][0].contains("false"));
+  EXPECT_GE(stats["tracked_fraction"].get<double>(), 0.9);
+  EXPECT_LT(stats["ate_rmse"].get<double>(), 0.02);
+  // submaps.txt marks the loaded ones (last column); the extended map holds them and the new ones.
+  std::istringstream lines(read_text(out + "/submaps.txt"));
+  std::string line;
+  std::size_t loaded = 0, rows = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    ++rows;
+    loaded += line.back() == '1' ? 1 : 0;
+  }
+  EXPECT_EQ(loaded, saved);
+  EXPECT_GT(rows, saved);
+  EXPECT_EQ(pipeline::load_map(extended).submaps.size(), rows);
+
+  EXPECT_EQ(cli({"run", seq, "--out", tmp / "again", "--map", first, "--save-map", first}, nullptr, &err), 2);
+  EXPECT_NE(err.find("is the --map folder"), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", out, "--map", seq}, nullptr, &err), 2);
+  EXPECT_NE(err.find(seq + ": no manifest.json"), std::string::npos) << err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/stats.json")) << "a bad --map leaves the outputs alone";
+}
+
 TEST(RunCommand, NoBackendRunsTheDenseCoreOnly) {
   fdslam::testing::TempDir tmp;
   const std::string seq = tmp / "seq", out = tmp / "out";

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
@@ -80,6 +82,10 @@ folder holding other files is refused):
   config.yaml      the configuration the run used
 With --save-map DIR, the map goes into DIR: manifest.json (format version, camera, sub-map poses, file
 checksums), submap_<id>.tsdf (zstd-compressed TSDF blocks), keyframe_<id>.png and keyframe_<id>.depth.png.
+With --map DIR, the run starts in that saved map (same camera; its voxel size and truncation apply): the
+first frame is lost to it until a frame is relocalised against its keyframes (or a closed sub-map by its
+descriptors, or a loop at the end); then the trajectory is in the map's world frame. A run that never
+relocalises leaves the loaded map the map, and its own frames without a pose.
 trajectory.txt, lost_frames.txt and timing.csv are rewritten every 100 frames, so a killed run leaves
 readable files; Ctrl-C or SIGTERM stops after the current frame and writes every output but the mesh.
 
@@ -90,7 +96,9 @@ map grown past --max-map-memory).
 Examples:
   fdslam run data/rgbd_dataset_freiburg1_xyz --out out/xyz
   fdslam run data/redkitchen --frames 0:400,650:1000 --no-mesh     (a kidnapped camera)
-  fdslam run data/room --stride 3 -c my.yaml -j 2)";
+  fdslam run data/room --stride 3 -c my.yaml -j 2
+  fdslam run data/redkitchen --frames 0:500 --save-map out/map_a
+  fdslam run data/redkitchen --frames 500:1000 --map out/map_a --save-map out/map_b   (a second session))";
 
 class RunCommand : public Command {
  public:
@@ -118,6 +126,10 @@ class RunCommand : public Command {
     sub_->add_option("--save-map", save_map_dir_,
                      "Also save the map into this folder (sub-map TSDFs, poses, keyframes; an earlier saved "
                      "map there is replaced), for a later session");
+    sub_->add_option("--map", map_dir_,
+                     "Start inside a map saved by --save-map: the run relocalises into it (from its first "
+                     "frames, or when it sees a known place) and extends it; --save-map saves the extended "
+                     "map (into another folder)");
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
     sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
                    "Skip (and count) frames whose images cannot be read, instead of stopping there");
@@ -139,25 +151,35 @@ class RunCommand : public Command {
       throw InputError("--out " + out_dir_ + " is the data-set folder; the run would overwrite its files (" +
                        "groundtruth.txt among them): choose another output folder");
     const std::vector<std::size_t> frames = io::select_frames(selection_, dataset->size());
-    if (const std::string replaced = prepare_output_folder(out_dir_); !replaced.empty())
-      spdlog::info("{}", replaced);
-    if (!save_map_dir_.empty()) {
-      if (std::filesystem::equivalent(save_map_dir_, out_dir_, ec))
-        throw InputError("--save-map " + save_map_dir_ + " is the --out folder: give the map its own folder");
-      if (const std::string replaced = prepare_map_folder(save_map_dir_); !replaced.empty())
-        spdlog::info("{}", replaced);
-    }
-    spdlog::info("camera: {} ({}), distortion {}, depth x {}", dataset->camera().to_string(),
-                 dataset->camera_source(), dataset->distortion().to_string(), dataset->depth_correction());
+    if (!save_map_dir_.empty() && std::filesystem::equivalent(save_map_dir_, out_dir_, ec))
+      throw InputError("--save-map " + save_map_dir_ + " is the --out folder: give the map its own folder");
+    if (!save_map_dir_.empty() && !map_dir_.empty() &&
+        std::filesystem::equivalent(save_map_dir_, map_dir_, ec))
+      throw InputError("--save-map " + save_map_dir_ +
+                       " is the --map folder: save the extended map into another folder (the loaded map "
+                       "then stays whole whatever happens to this run)");
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
-    check_plausibility(*dataset, frames, resolved.pipeline.tsdf, max_map_bytes());
-    io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
+    // A bad map is refused before any output is touched.
+    std::optional<pipeline::MapArchive> archive;
+    nlohmann::json loaded;
+    if (!map_dir_.empty()) std::tie(archive, loaded) = load_the_map(resolved.pipeline.tsdf);
     // The back-end describes each closed sub-map with libtorch while tracking runs: one intra-op thread
     // leaves the other core to the front-end (RedKitchen: 32.6 fps with 2, 40 fps without descriptors).
     place::set_inference_threads(1);
     auto owned = std::make_unique<pipeline::System>(resolved.pipeline, dataset->camera());
     pipeline::System& system = *owned;
+    if (archive) loaded["submaps"] = system.adopt_map(std::move(*archive));
+
+    if (const std::string replaced = prepare_output_folder(out_dir_); !replaced.empty())
+      spdlog::info("{}", replaced);
+    if (!save_map_dir_.empty())
+      if (const std::string replaced = prepare_map_folder(save_map_dir_); !replaced.empty())
+        spdlog::info("{}", replaced);
+    spdlog::info("camera: {} ({}), distortion {}, depth x {}", dataset->camera().to_string(),
+                 dataset->camera_source(), dataset->distortion().to_string(), dataset->depth_correction());
+    check_plausibility(*dataset, frames, resolved.pipeline.tsdf, max_map_bytes());
+    io::write_text_file(out_dir_ + "/config.yaml", to_yaml(resolved));
     const TrackOutcome outcome = track_all(*dataset, frames, system);
     const Stopwatch wait;
     // The back-end's last keyframe and global bundle adjustment; sub-maps take their optimised poses. A run
@@ -167,6 +189,7 @@ class RunCommand : public Command {
                                        : pipeline::System::Finish::Prompt);
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
     warn_of_unanchored(system);
+    if (!loaded.is_null()) loaded["relocalised"] = relocalised_into_map(system);
 
     const nlohmann::json saved =
         save_map_dir_.empty() ? nlohmann::json() : save_the_map(system, dataset->camera());
@@ -175,6 +198,7 @@ class RunCommand : public Command {
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     nlohmann::json stats = summary(system);
     if (!saved.is_null()) stats["saved_map"] = saved;
+    if (!loaded.is_null()) stats["loaded_map"] = loaded;
     const RunVerdict verdict = judge(system, frames.size(), outcome, trajectory.size(), stats);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const bool mesh_wanted = !no_mesh_ && verdict.status != RunStatus::Interrupted;
@@ -190,10 +214,45 @@ class RunCommand : public Command {
   }
 
  private:
+  /// load_map from --map, with its figures for stats.json (logged). `tsdf` takes the map's voxel size,
+  /// truncation and weight cap (the sub-maps this run adds are fused with the loaded ones).
+  std::pair<pipeline::MapArchive, nlohmann::json> load_the_map(map::TsdfConfig& tsdf) const {
+    const Stopwatch clock;
+    pipeline::MapArchive archive = pipeline::load_map(map_dir_, tsdf);
+    const double seconds = clock.elapsed_ms() / 1000.0;
+    const map::TsdfConfig stored = pipeline::with_map_geometry(tsdf, archive);
+    if (stored.voxel_size != tsdf.voxel_size || stored.truncation != tsdf.truncation)
+      spdlog::warn(
+          "the map in {} has {} m voxels and a {} m truncation, the config {} m and {} m: the map's apply",
+          map_dir_, stored.voxel_size, stored.truncation, tsdf.voxel_size, tsdf.truncation);
+    tsdf = stored;
+    std::size_t bytes = 0;
+    for (const auto& s : archive.submaps) bytes += s.volume->memory_bytes();
+    spdlog::info("map loaded from {}: {} sub-maps ({:.1f} MB in memory) in {:.2f} s", map_dir_,
+                 archive.submaps.size(), double(bytes) / (1024.0 * 1024.0), seconds);
+    nlohmann::json j = {{"folder", map_dir_},
+                        {"dataset", archive.dataset},
+                        {"memory_mb", double(bytes) / (1024.0 * 1024.0)},
+                        {"seconds", seconds}};
+    return {std::move(archive), std::move(j)};
+  }
+
+  /// The data-set folder as saved maps record it (absolute, normalised).
+  std::string dataset_path() const { return std::filesystem::weakly_canonical(folder_).string(); }
+
+  /// Whether some sub-map of this run joined the loaded map (anchored to it).
+  static bool relocalised_into_map(const pipeline::System& system) {
+    const auto& submaps = system.submaps();
+    for (std::size_t i = system.loaded_submaps(); i < submaps.size(); ++i)
+      if (submaps[i].anchored) return true;
+    return false;
+  }
+
   /// save_map into --save-map; returns its figures for stats.json and logs them.
   nlohmann::json save_the_map(const pipeline::System& system, const PinholeCamera& camera) const {
     const Stopwatch clock;
-    const std::uintmax_t bytes = pipeline::save_map(system.submaps(), camera, save_map_dir_);
+    const std::uintmax_t bytes =
+        pipeline::save_map(system.submaps(), camera, save_map_dir_, {}, dataset_path());
     const double seconds = clock.elapsed_ms() / 1000.0;
     const double disk_mb = double(bytes) / (1024.0 * 1024.0);
     const double memory_mb = double(system.map_memory_bytes()) / (1024.0 * 1024.0);
@@ -212,8 +271,13 @@ class RunCommand : public Command {
     return n;
   }
 
-  static void warn_of_unanchored(const pipeline::System& system) {
-    if (const std::size_t n = unanchored_submaps(system))
+  void warn_of_unanchored(const pipeline::System& system) const {
+    if (system.loaded_submaps() > 0 && !relocalised_into_map(system))
+      spdlog::warn(
+          "the run never relocalised into the map loaded from {}: its frames have no pose in the map's "
+          "frame (lost_frames.txt lists them)",
+          map_dir_);
+    else if (const std::size_t n = unanchored_submaps(system))
       spdlog::warn(
           "{} sub-maps were never relocalised into the map: their frames are left out of "
           "trajectory.txt and the mesh (lost_frames.txt lists them)",
@@ -345,6 +409,7 @@ class RunCommand : public Command {
     return {{"dataset", folder_},
             {"frames", frames.size()},
             {"submaps", system.submaps().size()},
+            {"loaded_submaps", system.loaded_submaps()},
             {"lost_frames", system.lost_frames()},
             {"tracked_fraction", system.tracked_fraction()},
             {"unanchored_submaps", unanchored_submaps(system)},
@@ -535,10 +600,13 @@ class RunCommand : public Command {
       if (const auto T = dataset.ground_truth(i)) groundtruth.push_back({dataset.timestamp(i), *T});
     if (groundtruth.size() < 3) return;
     io::write_tum_trajectory(out_dir_ + "/groundtruth.txt", groundtruth);
-    stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"]);
-    stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"]);
+    // A loaded map's keyframe indices are its own data set's: checked only when that is this one.
+    const bool foreign_map = stats.contains("loaded_map") && stats["loaded_map"]["dataset"] != dataset_path();
+    const int unchecked = foreign_map ? stats["loaded_submaps"].get<int>() : 0;
+    stats["false_relocalisations"] = check_against_ground_truth(dataset, stats["relocalisations"], unchecked);
+    stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"], unchecked);
     stats["false_relocalisation_candidates"] =
-        check_against_ground_truth(dataset, stats["relocalisation_candidates"]);
+        check_against_ground_truth(dataset, stats["relocalisation_candidates"], unchecked);
     if (trajectory.size() < 3) {  // the evaluation's own message would blame the files
       const std::string why = "only " + std::to_string(trajectory.size()) + " frames have a pose (need 3)";
       spdlog::warn("ATE not computed: {}", why);
@@ -573,11 +641,13 @@ class RunCommand : public Command {
   }
 
   /// Each entry's T_target_submap (relocalisations, loop candidates) against the ground truth of the two
-  /// keyframes; an accepted one that is off by more than 0.1 m or 5 degrees counts as false. Returns the
+  /// keyframes; an accepted one that is off by more than 0.1 m or 5 degrees counts as false. Entries that
+  /// involve sub-maps below `unchecked` (a loaded map of another data set) are left alone. Returns the
   /// false count.
-  static int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entries) {
+  static int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entries, int unchecked) {
     int false_count = 0;
     for (auto& r : entries) {
+      if (std::min(r["submap"].get<int>(), r["target_submap"].get<int>()) < unchecked) continue;
       const auto T_world_target = dataset.ground_truth(r["target_keyframe"].get<std::size_t>());
       const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
       if (!T_world_target || !T_world_submap || !r.contains("T_target_submap")) continue;
@@ -646,6 +716,7 @@ class RunCommand : public Command {
   std::string folder_, out_dir_ = "out/run";
   io::FrameSelection selection_;
   std::string save_map_dir_;  ///< --save-map ("": none)
+  std::string map_dir_;       ///< --map ("": none)
   double max_map_gb_ = 0.0;   ///< --max-map-memory (GB); 0: default_max_map_memory()
   bool no_mesh_ = false;
   bool skip_bad_frames_ = false;

@@ -101,8 +101,8 @@ std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
 
 std::string submaps_text(const pipeline::System& system) {
   std::ostringstream out;
-  out << "# id first_frame last_frame keyframe_timestamp started_lost anchored tx ty tz qx qy qz qw  "
-         "(T_world_submap)\n";
+  out << "# id first_frame last_frame keyframe_timestamp started_lost anchored tx ty tz qx qy qz qw loaded  "
+         "(T_world_submap; loaded: from --map, its frames another run's)\n";
   out << std::setprecision(9);
   for (const auto& s : system.submaps()) {
     const Quat q(s.T_world_submap.linear());
@@ -110,7 +110,8 @@ std::string submaps_text(const pipeline::System& system) {
     out << s.id << " " << s.first_frame << " " << s.last_frame << " " << std::fixed << std::setprecision(6)
         << s.keyframe.timestamp << std::defaultfloat << std::setprecision(9) << " "
         << (s.started_lost ? 1 : 0) << " " << (s.anchored ? 1 : 0) << " " << t.x() << " " << t.y() << " "
-        << t.z() << " " << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << "\n";
+        << t.z() << " " << q.x() << " " << q.y() << " " << q.z() << " " << q.w() << " " << (s.loaded ? 1 : 0)
+        << "\n";
   }
   return out.str();
 }

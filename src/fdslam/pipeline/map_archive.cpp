@@ -110,6 +110,18 @@ Submap submap_of(const json& j, const std::string& folder, const map::TsdfConfig
 
 }  // namespace
 
+map::TsdfConfig with_map_geometry(map::TsdfConfig tsdf, const MapArchive& map) {
+  for (const Submap& s : map.submaps) {
+    if (!s.volume) continue;
+    const map::TsdfConfig& stored = s.volume->config();
+    tsdf.voxel_size = stored.voxel_size;
+    tsdf.truncation = stored.truncation;
+    tsdf.max_weight = stored.max_weight;
+    break;
+  }
+  return tsdf;
+}
+
 bool is_saved_map_file(const std::string& name) {
   const auto ends = [&](const std::string& tail) {
     return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
@@ -119,7 +131,8 @@ bool is_saved_map_file(const std::string& name) {
 }
 
 std::uintmax_t save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera,
-                        const std::string& folder, const map::VolumeCodecConfig& codec) {
+                        const std::string& folder, const map::VolumeCodecConfig& codec,
+                        const std::string& dataset) {
   io::make_folder(folder);
   std::error_code ec;
   std::filesystem::remove(folder + "/manifest.json", ec);  // until the new one is written, no save is there
@@ -132,6 +145,7 @@ std::uintmax_t save_map(const std::vector<Submap>& submaps, const PinholeCamera&
                      {"fy", camera.fy},
                      {"cx", camera.cx},
                      {"cy", camera.cy}}},
+                   {"dataset", dataset},
                    {"submaps", json::array()}};
   std::uintmax_t bytes = 0;
   for (const Submap& s : submaps) {
@@ -166,6 +180,7 @@ MapArchive load_map(const std::string& folder, const map::TsdfConfig& tsdf) {
     archive.camera.fy = c.at("fy").get<double>();
     archive.camera.cx = c.at("cx").get<double>();
     archive.camera.cy = c.at("cy").get<double>();
+    archive.dataset = manifest.value("dataset", "");
     for (const json& s : manifest.at("submaps")) archive.submaps.push_back(submap_of(s, folder, tsdf));
     return archive;
   } catch (const json::exception& e) {

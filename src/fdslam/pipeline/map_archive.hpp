@@ -28,16 +28,25 @@ inline constexpr int kMapFormatVersion = 1;
 /// A map as loaded: the camera it was built with and its sub-maps (volumes, poses, keyframes).
 struct MapArchive {
   PinholeCamera camera;
+  /// The data-set folder of the run that saved it ("" when not recorded): its keyframes' frame_index
+  /// values are that data set's frame indices.
+  std::string dataset;
   std::vector<Submap> submaps;
 };
+
+/// `tsdf` with the voxel size, truncation and weight cap of the map's volumes (the first one's: a map is
+/// saved from one run), for the sub-maps a run adds to it; `tsdf` itself for a map without volumes.
+map::TsdfConfig with_map_geometry(map::TsdfConfig tsdf, const MapArchive& map);
 
 /// Writes the sub-maps (those with a volume) and the camera into `folder` (created if missing; files of
 /// an earlier save there are replaced). Each file goes through a temporary and a rename; the manifest
 /// last, so a folder without manifest.json is an unfinished save. Throws InputError naming the file that
 /// cannot be written.
 /// Returns the bytes written.
+/// `dataset`: the data-set folder the sub-maps were built from (MapArchive::dataset), "" for none.
 std::uintmax_t save_map(const std::vector<Submap>& submaps, const PinholeCamera& camera,
-                        const std::string& folder, const map::VolumeCodecConfig& codec = {});
+                        const std::string& folder, const map::VolumeCodecConfig& codec = {},
+                        const std::string& dataset = "");
 
 /// Whether a file name is one save_map writes (manifest.json, submap_*.tsdf, keyframe_*.png) or its
 /// temporary (*.tmp).

@@ -31,6 +31,7 @@ struct Submap {
   /// until a frame is relocalised (pipeline/relocalisation.hpp). The frames of a sub-map that is never
   /// anchored have no known world pose.
   bool anchored = true;
+  bool loaded = false;  ///< came from a saved map (System::adopt_map), not from this run's frames
 };
 
 /// The anchored sub-maps (all with `include_unanchored`: their poses are guesses) resampled into one TSDF

@@ -92,9 +92,11 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   record.index = frame.index;
   record.timestamp = frame.timestamp;
 
-  if (submaps_.empty()) {
+  if (submaps_.size() == loaded_submaps_) {
     if (has_mappable_depth(frame.depth, config_.tsdf)) {
-      start_submap(frame, Pose::Identity(), false);  // the first frame with depth is the world frame
+      // The first frame with depth is the world frame; in a loaded map, it is lost until relocalised.
+      start_submap(frame, Pose::Identity(), /*lost=*/loaded_submaps_ > 0);
+      if (loaded_submaps_ > 0) build_frame_pyramid(frame);  // try_relocalise verifies the frame with it
       integrate_and_raycast(frame, Pose::Identity(), record);
     } else {  // nothing to start the map from: no sub-map, no pose
       record.submap = -1;
@@ -113,6 +115,38 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   if (record.lost_reason != odometry::LostReason::NoDepth) remember_previous(frame);
   current_keypoints_.reset();
   return frames_.back();
+}
+
+namespace {
+
+bool same_camera(const PinholeCamera& a, const PinholeCamera& b) {
+  const auto close = [](double x, double y) { return std::abs(x - y) <= 1e-6 * std::max(1.0, std::abs(x)); };
+  return a.width == b.width && a.height == b.height && close(a.fx, b.fx) && close(a.fy, b.fy) &&
+         close(a.cx, b.cx) && close(a.cy, b.cy);
+}
+
+}  // namespace
+
+std::size_t System::adopt_map(MapArchive map) {
+  assert(frames_.empty() && submaps_.empty() && "System::adopt_map after the first frame");
+  // The keyframes are relocalised against and verified with this run's camera.
+  if (!same_camera(map.camera, camera_))
+    throw InputError("the saved map was built with camera " + map.camera.to_string() + ", this run's is " +
+                     camera_.to_string() + ": a map is continued with the camera that built it");
+  const map::TsdfConfig tsdf = with_map_geometry(config_.tsdf, map);
+  for (Submap& s : map.submaps) {
+    if (!s.anchored || !s.volume) continue;
+    s.id = static_cast<int>(submaps_.size());
+    // The saved poses are the previous run's optimised ones: the back-end links each loaded sub-map to
+    // the one before by them (a relocalisation that anchored it then is not saved).
+    s.started_lost = false;
+    s.loaded = true;
+    submaps_.push_back(std::move(s));
+  }
+  if (submaps_.empty()) throw InputError("the saved map has no anchored sub-map to continue");
+  loaded_submaps_ = submaps_.size();
+  config_.tsdf = tsdf;
+  return loaded_submaps_;
 }
 
 void System::remember_previous(const RgbdFrame& frame) {
@@ -141,12 +175,16 @@ System::FeatureCheck System::feature_pose(const RgbdFrame& frame) {
   return check;
 }
 
-Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
-  Stopwatch stage;
+void System::build_frame_pyramid(const RgbdFrame& frame) {
   // Geometry-only tracking needs no intensity pyramid.
   const cv::Mat colour = config_.tracker.photometric_weight > 0.0 ? frame.colour : cv::Mat();
   pyramid_ = odometry::build_pyramid(frame.depth, colour, camera_, config_.tracker.levels,
                                      cv::Size(model_camera_.width, model_camera_.height));
+}
+
+Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
+  Stopwatch stage;
+  build_frame_pyramid(frame);
   const odometry::FramePyramid& pyramid = pyramid_;
   record.timing.pyramid = stage.elapsed_ms();
   const Pose T_world_guess = predict_T_world_camera();
@@ -372,7 +410,9 @@ void System::submit_keyframe(std::size_t last, bool force) {
     if (!s.anchored && !force) return;  // waits for its relocalisation
     backend::KeyframeJob job;
     job.keyframe = static_cast<int>(index);
-    if (index > 0) job.T_previous_keyframe = submaps_[index - 1].T_world_submap.inverse() * s.T_world_submap;
+    // Keyframe 0 is placed at its pose (the origin, unless a loaded map puts it elsewhere).
+    job.T_previous_keyframe =
+        index > 0 ? submaps_[index - 1].T_world_submap.inverse() * s.T_world_submap : s.T_world_submap;
     job.odometry_lost = s.started_lost;
     job.colour = s.keyframe.colour;
     // The sub-map is closed: nothing integrates into it any more, so its const ray-cast may run on the
@@ -532,6 +572,7 @@ std::pair<std::size_t, std::size_t> System::segment_of(std::size_t i) const {
 /// replaces them (ORB-SLAM3 saves its biggest map for the same reason): a camera lost in its first frames
 /// and never relocalised keeps the rest of the run. The world frame moves to the new map's first keyframe.
 void System::keep_the_largest_map() {
+  if (loaded_submaps_ > 0) return;                         // a loaded map stays the map (adopt_map)
   std::vector<std::size_t> frames_in(submaps_.size(), 0);  // frames with a pose in their sub-map, per sub-map
   for (const FrameRecord& f : frames_)
     if (f.submap >= 0 && f.lost_reason != odometry::LostReason::NoDepth) ++frames_in[std::size_t(f.submap)];

@@ -23,6 +23,7 @@
 #include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
 #include "fdslam/pipeline/loop_alignment.hpp"
+#include "fdslam/pipeline/map_archive.hpp"
 #include "fdslam/pipeline/place_recognition.hpp"
 #include "fdslam/pipeline/relocalisation.hpp"
 #include "fdslam/pipeline/submap.hpp"
@@ -116,6 +117,19 @@ class System {
   /// `camera`: the input frames' camera. Throws InputError for a bad config or camera.
   System(const PipelineConfig& config, const PinholeCamera& camera);
 
+  /// Starts the run inside a saved map (pipeline/map_archive.hpp), before the first frame. The map's
+  /// anchored sub-maps become closed, anchored sub-maps of this run (renumbered 0, 1, ... in their order;
+  /// unanchored ones, whose poses were guesses, are left out), and its world frame is this run's. The first
+  /// frame then starts an unanchored sub-map at the map's origin, which the relocalisation after a loss
+  /// anchors: a frame's ORB against the loaded keyframes, the learned descriptors when the sub-map closes,
+  /// or an accepted loop at the end. New sub-maps take the map's voxel size, truncation and weight cap.
+  /// A run that never relocalises keeps the loaded map as the map (keep_the_largest_map does not replace
+  /// it), so its frames have no known pose. Returns the number of sub-maps adopted. Throws InputError when
+  /// the map's camera is not the run's, or when it has no anchored sub-map.
+  std::size_t adopt_map(MapArchive map);
+  /// Sub-maps adopted from a saved map (the first ones); 0 without adopt_map.
+  std::size_t loaded_submaps() const { return loaded_submaps_; }
+
   /// Processes the next frame (images of the camera's size; throws InputError otherwise).
   const FrameRecord& process(const RgbdFrame& frame);
   /// How finish() ends a run: Complete hands the last sub-map to the back-end (its bundle adjustment and
@@ -163,6 +177,8 @@ class System {
   std::size_t map_memory_bytes() const;
 
  private:
+  /// pyramid_ of the frame at the model's resolution.
+  void build_frame_pyramid(const RgbdFrame& frame);
   /// Tracks the frame against the model; returns its T_world_camera (the constant-velocity guess when lost).
   Pose track(const RgbdFrame& frame, FrameRecord& record);
   /// T_world_camera of the frame from ORB + RANSAC against the previous frame with depth, if found. A
@@ -251,7 +267,8 @@ class System {
   Pose T_modelsubmap_model_ = Pose::Identity();
 
   bool largest_map_kept_ = false;
-  bool finished_ = false;  ///< finish() ran: no back-end job reads the volumes any more
+  std::size_t loaded_submaps_ = 0;  ///< adopt_map's sub-maps, submaps_[0, loaded_submaps_)
+  bool finished_ = false;           ///< finish() ran: no back-end job reads the volumes any more
   /// release_into_global() ran: the volumes are gone.
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;

@@ -1,0 +1,181 @@
+// A run that starts inside a saved map (issue 19): System::adopt_map takes the map's anchored sub-maps, the
+// new frames are relocalised into its frame, and a run that never finds the map leaves it the map.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fdslam/core/error.hpp"
+#include "fdslam/core/se3.hpp"
+#include "fdslam/eval/trajectory_error.hpp"
+#include "fdslam/pipeline/map_archive.hpp"
+#include "fdslam/pipeline/system.hpp"
+#include "synthetic_sequence.hpp"
+#include "test_data.hpp"
+
+namespace fdslam::pipeline {
+namespace {
+
+PipelineConfig small_config() {
+  PipelineConfig c;
+  c.tsdf.voxel_size = 0.02;  // coarser voxels keep the test fast at 320x240
+  c.tsdf.truncation = 0.08;
+  return c;
+}
+
+std::vector<std::size_t> every_second(std::size_t first, std::size_t end) {
+  std::vector<std::size_t> frames;
+  for (std::size_t i = first; i < end; i += 2) frames.push_back(i);
+  return frames;
+}
+
+std::vector<io::StampedPose> ground_truth_of(const SyntheticSequence& seq,
+                                             const std::vector<std::size_t>& frames) {
+  std::vector<io::StampedPose> gt;
+  for (const std::size_t i : frames) gt.push_back({seq.frame(i).timestamp, seq.poses[i]});
+  return gt;
+}
+
+/// The first session: `frames` of the sequence, saved into `folder` and loaded back. Its trajectory goes
+/// into `trajectory`.
+MapArchive first_session(const SyntheticSequence& seq, const std::vector<std::size_t>& frames,
+                         const PipelineConfig& c, const std::string& folder,
+                         std::vector<io::StampedPose>& trajectory) {
+  System system(c, seq.camera());
+  for (const std::size_t i : frames) system.process(seq.frame(i));
+  system.finish();
+  EXPECT_TRUE(system.backend_errors().empty());
+  EXPECT_EQ(system.lost_frames(), 0u);
+  trajectory = system.trajectory();
+  save_map(system.submaps(), seq.camera(), folder);
+  return load_map(folder, c.tsdf);
+}
+
+// Session one maps the start of the synthetic loop (frames 0-118); session two walks its end (480-598),
+// which comes back to the start. Its first frame is lost to the map until one of its frames is
+// relocalised against a loaded keyframe; then its trajectory is in session one's world frame, and the two
+// trajectories together fit the ground truth with one alignment.
+TEST(MapContinuation, ASecondSessionIsRelocalisedIntoTheSavedMap) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const PipelineConfig c = small_config();
+  fdslam::testing::TempDir tmp;
+  std::vector<io::StampedPose> first;
+  MapArchive map = first_session(seq, every_second(0, 120), c, tmp / "map", first);
+  const std::size_t saved = map.submaps.size();
+  ASSERT_GE(saved, 1u);
+
+  System system(c, seq.camera());
+  EXPECT_EQ(system.adopt_map(std::move(map)), saved);
+  EXPECT_EQ(system.loaded_submaps(), saved);
+  const std::vector<std::size_t> frames = every_second(480, 600);
+  for (const std::size_t i : frames) system.process(seq.frame(i));
+  system.finish();
+  EXPECT_TRUE(system.backend_errors().empty());
+  ASSERT_GE(system.relocalisations().size(), 1u);
+  const RelocalisationEvent& r = system.relocalisations().front();
+  std::cout << "frame " << r.frame << " relocalised against loaded sub-map " << r.target << " ("
+            << r.feature_inliers << " ORB inliers), tracked fraction " << system.tracked_fraction() << "\n";
+  EXPECT_LT(std::size_t(r.target), saved);
+  EXPECT_GE(system.tracked_fraction(), 0.9);
+  EXPECT_FALSE(system.largest_map_kept());
+  for (std::size_t i = 0; i < system.submaps().size(); ++i) {
+    EXPECT_EQ(system.submaps()[i].loaded, i < saved) << i;
+    EXPECT_TRUE(system.submaps()[i].anchored) << i;
+  }
+  EXPECT_TRUE(within(system.submaps()[0].T_world_submap, 1e-3, 0.1)) << "the saved map's world stays";
+
+  // Each frame of session two against the ground truth in session one's world (its first frame).
+  const std::vector<io::StampedPose> second = system.trajectory();
+  double worst = 0.0;
+  for (const FrameRecord& f : system.frames())
+    if (system.pose_known(f)) {
+      const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
+      worst = std::max(worst, error.translation().norm());
+    }
+  std::cout << "session two: worst error in session one's frame " << worst << " m\n";
+  EXPECT_LT(worst, 0.05);
+  std::vector<io::StampedPose> joint = first;
+  joint.insert(joint.end(), second.begin(), second.end());
+  std::vector<std::size_t> all = every_second(0, 120);
+  for (const std::size_t i : frames) all.push_back(i);
+  const double ate = eval::evaluate_ate(ground_truth_of(seq, all), joint).translation.rmse;
+  std::cout << "joint ATE " << ate << " m\n";
+  EXPECT_LT(ate, 0.02);
+}
+
+// Session two starts where session one mapped (frames 40-98 after 0-58): its very first frame, which
+// starts its sub-map without being tracked, is relocalised.
+TEST(MapContinuation, ASecondSessionStartingInTheMapIsRelocalisedAtItsFirstFrame) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const PipelineConfig c = small_config();
+  fdslam::testing::TempDir tmp;
+  std::vector<io::StampedPose> first;
+  MapArchive map = first_session(seq, every_second(0, 60), c, tmp / "map", first);
+  System system(c, seq.camera());
+  system.adopt_map(std::move(map));
+  for (const std::size_t i : every_second(40, 100)) system.process(seq.frame(i));
+  system.finish();
+  ASSERT_GE(system.relocalisations().size(), 1u);
+  EXPECT_EQ(system.relocalisations().front().frame, 40u);
+  EXPECT_EQ(system.tracked_fraction(), 1.0);
+  for (const FrameRecord& f : system.frames()) {
+    const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
+    EXPECT_LT(error.translation().norm(), 0.02) << f.index;
+  }
+}
+
+// Session two never sees the saved map (relocalisation and loops off): the loaded map stays the map, as
+// saved, and session two's frames have no known pose (the larger segment does not replace a loaded map).
+TEST(MapContinuation, ASessionThatNeverFindsTheMapLeavesItTheMap) {
+  const SyntheticSequence seq(/*noise=*/false);
+  PipelineConfig c = small_config();
+  fdslam::testing::TempDir tmp;
+  std::vector<io::StampedPose> first;
+  MapArchive map = first_session(seq, every_second(0, 40), c, tmp / "map", first);
+  std::vector<Pose> saved_poses;
+  for (const Submap& s : map.submaps) saved_poses.push_back(s.T_world_submap);
+  c.relocalisation.enabled = false;
+  c.place_recognition.enabled = false;
+  c.loops.enabled = false;
+  System system(c, seq.camera());
+  system.adopt_map(std::move(map));
+  for (const std::size_t i : every_second(300, 360)) system.process(seq.frame(i));
+  system.finish();
+  EXPECT_FALSE(system.largest_map_kept());
+  EXPECT_TRUE(system.trajectory().empty());
+  EXPECT_EQ(system.tracked_fraction(), 0.0);
+  for (std::size_t i = 0; i < saved_poses.size(); ++i) {
+    EXPECT_TRUE(system.submaps()[i].anchored) << i;
+    EXPECT_TRUE(within(saved_poses[i].inverse() * system.submaps()[i].T_world_submap, 1e-6, 1e-4)) << i;
+  }
+  for (std::size_t i = saved_poses.size(); i < system.submaps().size(); ++i)
+    EXPECT_FALSE(system.submaps()[i].anchored) << i;
+}
+
+TEST(MapContinuation, AMapOfAnotherCameraOrWithoutAnchoredSubmapsIsRefused) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const PipelineConfig c = small_config();
+  fdslam::testing::TempDir tmp;
+  std::vector<io::StampedPose> first;
+  MapArchive map = first_session(seq, every_second(0, 10), c, tmp / "map", first);
+  PinholeCamera other = seq.camera();
+  other.fx *= 1.1;
+  System system(c, other);
+  EXPECT_THROW(
+      {
+        try {
+          system.adopt_map(std::move(map));
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("camera"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      InputError);
+
+  MapArchive unanchored = load_map(tmp / "map", c.tsdf);
+  for (Submap& s : unanchored.submaps) s.anchored = false;
+  System again(c, seq.camera());
+  EXPECT_THROW(again.adopt_map(std::move(unanchored)), InputError);
+}
+
+}  // namespace
+}  // namespace fdslam::pipeline
