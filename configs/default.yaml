@@ -59,6 +59,7 @@ pipeline:
     max_translation_from_guess: 0.3
     max_rotation_from_guess_deg: 30
   use_backend: true
+  localise_only: false
   backend:
     local_window: 5
     final_global_ba: true

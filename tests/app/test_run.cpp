@@ -349,6 +349,26 @@ TEST(RunCommand, MapContinuesASavedMap) {
   EXPECT_GT(rows, saved);
   EXPECT_EQ(pipeline::load_map(extended).submaps.size(), rows);
 
+  // --localise-only tracks in the map without adding to it.
+  ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--frames", "20:40", "--out", tmp / "localised",
+                 "--no-mesh", "--map", first, "--localise-only"},
+                &text, &err),
+            0)
+      << err;
+  const auto localised = read_json(tmp / "localised/stats.json");
+  EXPECT_EQ(localised["submaps"].get<std::size_t>(), saved);
+  EXPECT_TRUE(localised["loaded_map"]["relocalised"].get<bool>());
+  EXPECT_GE(localised["tracked_fraction"].get<double>(), 0.9);
+  EXPECT_FALSE(localised.contains("backend"));
+  EXPECT_EQ(err.find("never relocalised"), std::string::npos) << err;
+  EXPECT_EQ(cli({"run", seq, "--out", tmp / "again", "--localise-only"}, nullptr, &err), 2);
+  EXPECT_NE(err.find("--localise-only needs --map"), std::string::npos) << err;
+  EXPECT_EQ(
+      cli({"run", seq, "--out", tmp / "again", "--map", first, "--localise-only", "--save-map", tmp / "m"},
+          nullptr, &err),
+      2);
+  EXPECT_NE(err.find("no new map for --save-map"), std::string::npos) << err;
+
   EXPECT_EQ(cli({"run", seq, "--out", tmp / "again", "--map", first, "--save-map", first}, nullptr, &err), 2);
   EXPECT_NE(err.find("is the --map folder"), std::string::npos) << err;
   EXPECT_EQ(cli({"run", seq, "--out", out, "--map", seq}, nullptr, &err), 2);
@@ -436,6 +456,55 @@ TEST(RunCommand, RedKitchenBackEnd600Frames) {
   EXPECT_GE(backend["total_loop_constraints"].get<int>(), 1) << "sub-map 2 revisits sub-map 0";
   EXPECT_TRUE(backend["errors"].empty()) << backend["errors"].dump();
   EXPECT_LT(stats["ate_rmse"].get<double>(), 0.04) << text;
+}
+
+// Issue 19's loop on real data: RedKitchen frames 0:500 saved, frames 500:1000 run in the saved map. The
+// second run relocalises into the first one's frame, so the two trajectories together fit the ground truth
+// with one alignment (ATE <= 0.05 m), no relocalisation or loop is false, and the extended map's mesh is
+// close to the reference fused at the ground-truth poses (scripts/map_sessions.sh compares it with a
+// single run's: docs/map_storage.md).
+TEST(RunCommand, RedKitchenSecondSessionInTheSavedMap) {
+  FDSLAM_REQUIRE_DATA(dir, "7scenes_redkitchen");
+  fdslam::testing::TempDir tmp;
+  std::string text, err;
+  ASSERT_EQ(cli({"run", dir.string(), "--frames", "0:500", "--out", tmp / "a", "--no-mesh", "--save-map",
+                 tmp / "map"},
+                &text, &err),
+            0)
+      << err;
+  ASSERT_EQ(cli({"run", dir.string(), "--frames", "500:1000", "--out", tmp / "b", "--map", tmp / "map"},
+                &text, &err),
+            0)
+      << err;
+  const auto stats = read_json(tmp / "b/stats.json");
+  EXPECT_TRUE(stats["loaded_map"]["relocalised"].get<bool>()) << text;
+  EXPECT_EQ(stats["false_relocalisations"], 0);
+  EXPECT_EQ(stats["false_loops"], 0);
+  EXPECT_GE(stats["tracked_fraction"].get<double>(), 0.95);
+  {
+    std::ofstream joint(tmp / "joint.txt"), gt(tmp / "joint_gt.txt");
+    joint << read_text(tmp / "a/trajectory.txt") << read_text(tmp / "b/trajectory.txt");
+    gt << read_text(tmp / "a/groundtruth.txt") << read_text(tmp / "b/groundtruth.txt");
+  }
+  ASSERT_EQ(cli({"eval", "ate", tmp / "joint_gt.txt", tmp / "joint.txt", "--save-json", tmp / "ate.json"},
+                &text, &err),
+            0)
+      << err;
+  const auto ate = read_json(tmp / "ate.json");
+  std::cout << "two sessions, one alignment: ATE " << ate["rmse"] << " m over " << ate["pairs"] << " poses\n";
+  EXPECT_GE(ate["pairs"].get<int>(), 975) << "both sessions' frames";
+  EXPECT_LE(ate["rmse"].get<double>(), 0.05);
+  ASSERT_EQ(cli({"fuse", dir.string(), "--origin", "world", "--out", tmp / "reference.ply"}, &text, &err), 0)
+      << err;
+  ASSERT_EQ(cli({"eval", "recon", tmp / "b/mesh.ply", tmp / "reference.ply", "--align", tmp / "joint_gt.txt",
+                 tmp / "joint.txt", "--save-json", tmp / "recon.json"},
+                &text, &err),
+            0)
+      << err;
+  const auto recon = read_json(tmp / "recon.json");
+  std::cout << "extended map against the ground-truth fusion: " << recon.dump() << "\n";
+  EXPECT_LT(recon["mean"].get<double>(), 0.03);
+  EXPECT_GT(recon["completeness"].get<double>(), 0.5);
 }
 
 }  // namespace

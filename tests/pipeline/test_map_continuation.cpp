@@ -151,6 +151,40 @@ TEST(MapContinuation, ASessionThatNeverFindsTheMapLeavesItTheMap) {
     EXPECT_FALSE(system.submaps()[i].anchored) << i;
 }
 
+// Localising only: frames 20-58 and then, after a jump, 10-28 of the part that session one mapped (0-58)
+// are tracked in the loaded map or relocalised against its keyframes; the map does not change.
+TEST(MapContinuation, LocalisingOnlyTracksInTheMapWithoutChangingIt) {
+  const SyntheticSequence seq(/*noise=*/false);
+  PipelineConfig c = small_config();
+  fdslam::testing::TempDir tmp;
+  std::vector<io::StampedPose> first;
+  MapArchive map = first_session(seq, every_second(0, 60), c, tmp / "map", first);
+  std::vector<std::size_t> blocks;
+  for (const Submap& s : map.submaps) blocks.push_back(s.volume->num_blocks());
+  c.localise_only = true;
+  System system(c, seq.camera());
+  EXPECT_THROW(system.process(seq.frame(0)), InputError) << "nothing to localise in";
+  System localiser(c, seq.camera());
+  localiser.adopt_map(std::move(map));
+  std::vector<std::size_t> frames = every_second(20, 60);
+  for (const std::size_t i : every_second(10, 30)) frames.push_back(i);
+  for (const std::size_t i : frames) localiser.process(seq.frame(i));
+  localiser.finish();
+  ASSERT_GE(localiser.relocalisations().size(), 2u) << "the first frame, and after the jump";
+  EXPECT_EQ(localiser.relocalisations().front().frame, 20u);
+  EXPECT_GE(localiser.tracked_fraction(), 0.95);
+  for (const FrameRecord& f : localiser.frames()) {
+    if (!localiser.pose_known(f)) continue;
+    const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * localiser.T_world_camera(f);
+    EXPECT_LT(error.translation().norm(), 0.02) << f.index;
+    EXPECT_EQ(f.timing.integration, 0.0);
+  }
+  ASSERT_EQ(localiser.submaps().size(), blocks.size()) << "no new sub-map";
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    EXPECT_EQ(localiser.submaps()[i].volume->num_blocks(), blocks[i]) << "nothing integrated";
+  EXPECT_TRUE(localiser.backend_reports().empty());
+}
+
 TEST(MapContinuation, AMapOfAnotherCameraOrWithoutAnchoredSubmapsIsRefused) {
   const SyntheticSequence seq(/*noise=*/false);
   const PipelineConfig c = small_config();

@@ -325,6 +325,7 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.section("tsdf", [&](auto& s) { visit_tsdf(s, c.tsdf); });
   io.section("tracker", [&](auto& s) { visit_tracker(s, c.tracker); });
   io.field("use_backend", c.use_backend);
+  io.field("localise_only", c.localise_only);
   io.section("backend", [&](auto& s) { visit_backend(s, c.backend); });
   io.section("loops", [&](auto& s) {
     s.field("enabled", c.loops.enabled);

@@ -51,7 +51,7 @@ class EvalCommand : public Command {
   int run(const AppConfig& config, std::ostream& out) override {
     if (ate_->parsed()) return run_ate(config.ate, out);
     if (rpe_->parsed()) return run_rpe(config.rpe, out);
-    return run_recon(config.recon, out);
+    return run_recon(config, out);
   }
 
  private:
@@ -96,6 +96,12 @@ class EvalCommand : public Command {
     threshold_opt_ =
         recon_->add_option("--threshold", threshold_, "Completeness distance threshold (m, default 0.02)")
             ->check(positive_number());
+    recon_
+        ->add_option("--align", align_,
+                     "GROUNDTRUTH ESTIMATE: trajectories (TUM format) whose ATE alignment moves the "
+                     "reconstruction into the ground truth's frame first, as 'fdslam run' does (e.g. "
+                     "out/run/groundtruth.txt out/run/trajectory.txt)")
+        ->expected(2);
     recon_out_.add_to(*recon_);
   }
 
@@ -139,11 +145,19 @@ class EvalCommand : public Command {
     return 0;
   }
 
-  int run_recon(const eval::ReconstructionConfig& config, std::ostream& out) const {
-    const auto recon = io::read_ply(recon_path_);
+  int run_recon(const AppConfig& app_config, std::ostream& out) const {
+    const eval::ReconstructionConfig& config = app_config.recon;
+    auto recon = io::read_ply(recon_path_);
+    std::ostringstream text;
+    if (!align_.empty()) {
+      const auto ate = eval::evaluate_ate(io::read_tum_trajectory(align_[0]),
+                                          io::read_tum_trajectory(align_[1]), app_config.ate);
+      for (auto& v : recon.vertices) v = ate.T_groundtruth_estimate.apply(v.cast<double>()).cast<float>();
+      text << "aligned by the ATE alignment of " << align_[1] << " to " << align_[0] << " (ATE rmse "
+           << ate.translation.rmse << " m over " << ate.translation.count << " poses)\n";
+    }
     const auto gt = io::read_ply(gt_mesh_path_);
     const auto result = eval::evaluate_reconstruction(recon, gt, config);
-    std::ostringstream text;
     text << "Reconstruction error (" << config.samples << " samples per surface)\n"
          << "accuracy (reconstruction -> ground truth):\n"
          << format_stats(result.accuracy, "m") << "coverage (ground truth -> reconstruction):\n"
@@ -156,6 +170,7 @@ class EvalCommand : public Command {
 
   CLI::App *eval_ = nullptr, *ate_ = nullptr, *rpe_ = nullptr, *recon_ = nullptr;
   std::string gt_path_, est_path_, aligned_path_, recon_path_, gt_mesh_path_, unit_;
+  std::vector<std::string> align_;  ///< eval recon --align GROUNDTRUTH ESTIMATE
   double max_diff_ = 0, ate_offset_ = 0, ate_scale_ = 1, delta_ = 1, rpe_offset_ = 0, rpe_scale_ = 1,
          threshold_ = 0;
   std::size_t samples_ = 0;

@@ -85,7 +85,8 @@ checksums), submap_<id>.tsdf (zstd-compressed TSDF blocks), keyframe_<id>.png an
 With --map DIR, the run starts in that saved map (same camera; its voxel size and truncation apply): the
 first frame is lost to it until a frame is relocalised against its keyframes (or a closed sub-map by its
 descriptors, or a loop at the end); then the trajectory is in the map's world frame. A run that never
-relocalises leaves the loaded map the map, and its own frames without a pose.
+relocalises leaves the loaded map the map, and its own frames without a pose. With --localise-only the map
+is not changed: each frame is tracked against it, or relocalised against its keyframes, or has no pose.
 trajectory.txt, lost_frames.txt and timing.csv are rewritten every 100 frames, so a killed run leaves
 readable files; Ctrl-C or SIGTERM stops after the current frame and writes every output but the mesh.
 
@@ -130,6 +131,9 @@ class RunCommand : public Command {
                      "Start inside a map saved by --save-map: the run relocalises into it (from its first "
                      "frames, or when it sees a known place) and extends it; --save-map saves the extended "
                      "map (into another folder)");
+    sub_->add_flag("--localise-only", localise_only_,
+                   "With --map: track in the saved map without changing it (no integration, no new "
+                   "sub-maps, no back-end); lost frames are relocalised against its keyframes");
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
     sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
                    "Skip (and count) frames whose images cannot be read, instead of stopping there");
@@ -142,6 +146,7 @@ class RunCommand : public Command {
   void apply_flags(AppConfig& c) const override {
     flags_.apply(c.dataset);
     if (no_backend_) c.pipeline.use_backend = false;
+    if (localise_only_) c.pipeline.localise_only = true;
   }
 
   int run(const AppConfig& config, std::ostream& out) override {
@@ -158,8 +163,13 @@ class RunCommand : public Command {
       throw InputError("--save-map " + save_map_dir_ +
                        " is the --map folder: save the extended map into another folder (the loaded map "
                        "then stays whole whatever happens to this run)");
+    if (config.pipeline.localise_only && map_dir_.empty())
+      throw InputError("--localise-only needs --map DIR: the saved map to localise in");
+    if (config.pipeline.localise_only && !save_map_dir_.empty())
+      throw InputError("--localise-only leaves the map as it is: there is no new map for --save-map");
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
+    if (resolved.pipeline.localise_only) resolved.pipeline.use_backend = false;  // as System does
     // A bad map is refused before any output is touched.
     std::optional<pipeline::MapArchive> archive;
     nlohmann::json loaded;
@@ -240,8 +250,10 @@ class RunCommand : public Command {
   /// The data-set folder as saved maps record it (absolute, normalised).
   std::string dataset_path() const { return std::filesystem::weakly_canonical(folder_).string(); }
 
-  /// Whether some sub-map of this run joined the loaded map (anchored to it).
+  /// Whether a frame was relocalised against the loaded map or some sub-map of this run joined it.
   static bool relocalised_into_map(const pipeline::System& system) {
+    for (const auto& r : system.relocalisations())
+      if (std::size_t(r.target) < system.loaded_submaps()) return true;
     const auto& submaps = system.submaps();
     for (std::size_t i = system.loaded_submaps(); i < submaps.size(); ++i)
       if (submaps[i].anchored) return true;
@@ -721,6 +733,7 @@ class RunCommand : public Command {
   bool no_mesh_ = false;
   bool skip_bad_frames_ = false;
   bool no_backend_ = false;
+  bool localise_only_ = false;
   DatasetFlags flags_;
 };
 

@@ -333,6 +333,8 @@ std::string to_string(LostReason reason) {
       return "diverged";
     case LostReason::Unconfirmed:
       return "unconfirmed";
+    case LostReason::NotLocalised:
+      return "not localised";
   }
   return "unknown";
 }

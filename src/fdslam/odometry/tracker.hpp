@@ -138,6 +138,8 @@ enum class LostReason {
   /// Set by the pipeline, not the tracker: a fast or large correction that neither the ORB features nor
   /// the overlap with the model confirm (a kidnapped camera the tracker locked onto the wrong surface).
   Unconfirmed,
+  /// Set by the pipeline: localising in a saved map, the frame was neither tracked nor relocalised.
+  NotLocalised,
 };
 
 std::string to_string(LostReason reason);

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
@@ -56,6 +57,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
                      " is not divisible by pipeline.model_downscale " +
                      std::to_string(config_.model_downscale));
   model_camera_ = camera_.scaled(1.0 / config_.model_downscale);
+  if (config_.localise_only) config_.use_backend = false;  // nothing changes the loaded map
   if (config_.use_backend && config_.place_recognition.enabled)
     places_ = std::make_shared<PlaceDatabase>(config_.place_recognition);
   if (config_.use_backend) loop_log_ = std::make_shared<LoopLog>();
@@ -92,7 +94,10 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   record.index = frame.index;
   record.timestamp = frame.timestamp;
 
-  if (submaps_.size() == loaded_submaps_) {
+  if (config_.localise_only) {
+    if (loaded_submaps_ == 0) throw InputError("localising without a map: adopt a saved map first");
+    localise(frame, record);
+  } else if (submaps_.size() == loaded_submaps_) {
     if (has_mappable_depth(frame.depth, config_.tsdf)) {
       // The first frame with depth is the world frame; in a loaded map, it is lost until relocalised.
       start_submap(frame, Pose::Identity(), /*lost=*/loaded_submaps_ > 0);
@@ -108,7 +113,7 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   }
   record.timing.total = total.elapsed_ms();
   frames_.push_back(record);
-  if (!record.lost && !submaps_.back().anchored && config_.relocalisation.enabled &&
+  if (!config_.localise_only && !record.lost && !submaps_.back().anchored && config_.relocalisation.enabled &&
       (++frames_unanchored_ <= config_.relocalisation.every_frames ||
        frames_unanchored_ % config_.relocalisation.every_frames == 0))
     try_relocalise(frame);
@@ -208,6 +213,82 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
   // Chained products drift off SO(3) by rounding; Isometry inverses assume orthonormal rotations.
   T_world_camera.linear() = orthonormalize(T_world_camera.linear());
   return T_world_camera;
+}
+
+void System::localise(const RgbdFrame& frame, FrameRecord& record) {
+  Stopwatch stage;
+  build_frame_pyramid(frame);
+  record.timing.pyramid = stage.elapsed_ms();
+  stage.reset();
+  std::optional<Pose> T_world_camera;
+  std::size_t submap = model_submap_;
+  if (localised_) {  // from the motion guess against the model ray-cast at the previous frame
+    const Pose T_world_model = this->T_world_model();
+    const odometry::TrackingResult result =
+        tracker_.track(model_, pyramid_, T_world_model.inverse() * predict_T_world_camera());
+    record.inliers = result.inliers;
+    record.inlier_fraction = result.inlier_fraction;
+    record.overlap_agreement = result.overlap_agreement;
+    record.widened_normal_gate = result.widened_normal_gate;
+    record.photometric_gain = result.photometric_gain;
+    if (result.ok()) {
+      T_world_camera = T_world_model * result.T_model_camera;
+    } else {
+      record.lost = true;
+      record.lost_reason = result.reason;
+    }
+  }
+  if (!T_world_camera && record.lost_reason != odometry::LostReason::NoDepth && !frame.colour.empty()) {
+    std::vector<RelocalisationTarget> targets;
+    for (std::size_t j = 0; j < loaded_submaps_; ++j)
+      targets.push_back({submaps_[j].id, &keyframe_orb(j), Pose::Identity(), submaps_[j].volume.get()});
+    current_keypoints_ = orb_of(frame.colour, frame.depth);
+    if (const std::optional<Relocalisation> r =
+            relocalise_frame(*current_keypoints_, pyramid_, targets, verifier_, model_camera_,
+                             config_.recovery, config_.relocalisation)) {
+      submap = std::size_t(r->submap);
+      T_world_camera = submaps_[submap].T_world_submap * r->T_submap_camera;
+      relocalisations_.push_back(
+          {frame.index, r->submap, r->submap, r->feature_inliers, r->inlier_fraction, r->T_submap_camera});
+    }
+  }
+  record.timing.tracking = stage.elapsed_ms();
+  localised_ = T_world_camera.has_value();
+  if (!localised_) {
+    record.submap = -1;  // no pose
+    record.lost = true;
+    if (record.lost_reason == odometry::LostReason::None)
+      record.lost_reason = odometry::LostReason::NotLocalised;
+    return;
+  }
+  stage.reset();
+  T_world_camera->linear() = orthonormalize(T_world_camera->linear());
+  raycast_localisation_model(submap, *T_world_camera, frame.depth);
+  record.timing.raycast = stage.elapsed_ms();
+  record.submap = submaps_[model_submap_].id;
+  record.T_submap_camera = T_modelsubmap_model_;
+}
+
+void System::raycast_localisation_model(std::size_t current, const Pose& T_world_camera,
+                                        const cv::Mat& depth) {
+  const double scale = 1.0 / (config_.model_downscale * config_.model_downscale);
+  const double wanted = config_.submaps.handover_min_coverage * double(count_valid_depth(depth)) * scale;
+  raycast_model(current, T_world_camera);
+  if (double(model_.num_valid()) >= wanted) return;
+  // The sub-map whose keyframe is nearest, in units of the sub-map thresholds.
+  std::size_t nearest = current;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < loaded_submaps_; ++j) {
+    const Pose T_keyframe_camera = submaps_[j].T_world_submap.inverse() * T_world_camera;
+    const double d =
+        T_keyframe_camera.translation().norm() / config_.submaps.max_translation +
+        rotation_angle(T_keyframe_camera.linear()) * 180.0 / M_PI / config_.submaps.max_rotation_deg;
+    if (d < best) best = d, nearest = j;
+  }
+  if (nearest == current) return;
+  const std::size_t covered = model_.num_valid();
+  raycast_model(nearest, T_world_camera);
+  if (model_.num_valid() < covered) raycast_model(current, T_world_camera);
 }
 
 bool System::needs_feature_check(const odometry::TrackingResult& result, const Pose& T_world_guess,
@@ -647,7 +728,7 @@ Pose System::T_world_model() const {
 
 Pose System::predict_T_world_camera() const {
   const std::size_t n = frames_.size();
-  if (n == 1) return T_world_camera(frames_[0]);
+  if (n == 1 || frames_[n - 2].submap < 0) return T_world_camera(frames_[n - 1]);  // no velocity yet
   return odometry::predict_constant_velocity(T_world_camera(frames_[n - 2]), T_world_camera(frames_[n - 1]));
 }
 

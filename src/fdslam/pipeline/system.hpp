@@ -65,6 +65,10 @@ struct PipelineConfig {
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;
+  /// Track in a loaded map (System::adopt_map) without changing it: no integration, no new sub-maps, no
+  /// back-end. Each frame is tracked against the ray-cast of one loaded sub-map; a frame that tracking
+  /// loses (and the first) is relocalised against the map's keyframes, and has no pose when that fails.
+  bool localise_only = false;
 
   /// Throws InputError for values that cannot work.
   void validate() const;
@@ -177,6 +181,12 @@ class System {
   std::size_t map_memory_bytes() const;
 
  private:
+  /// localise_only: the frame tracked against the loaded map from the motion guess, else relocalised
+  /// against its keyframes; the model is then ray-cast at its pose.
+  void localise(const RgbdFrame& frame, FrameRecord& record);
+  /// localise_only: ray-casts the model at T_world_camera from the sub-map `current` while it covers the
+  /// frame (SubmapConfig::handover_min_coverage), else from the one whose keyframe is nearest.
+  void raycast_localisation_model(std::size_t current, const Pose& T_world_camera, const cv::Mat& depth);
   /// pyramid_ of the frame at the model's resolution.
   void build_frame_pyramid(const RgbdFrame& frame);
   /// Tracks the frame against the model; returns its T_world_camera (the constant-velocity guess when lost).
@@ -268,7 +278,8 @@ class System {
 
   bool largest_map_kept_ = false;
   std::size_t loaded_submaps_ = 0;  ///< adopt_map's sub-maps, submaps_[0, loaded_submaps_)
-  bool finished_ = false;           ///< finish() ran: no back-end job reads the volumes any more
+  bool localised_ = false;  ///< localise_only: the previous frame has a pose (model_ is ray-cast there)
+  bool finished_ = false;   ///< finish() ran: no back-end job reads the volumes any more
   /// release_into_global() ran: the volumes are gone.
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;
