@@ -52,6 +52,7 @@ add_subdirectory(src/fdslam/backend)
 add_subdirectory(src/fdslam/place)
 add_subdirectory(src/fdslam/pipeline)
 add_subdirectory(src/fdslam/eval)
+add_subdirectory(src/fdslam/report)
 add_subdirectory(src/fdslam/app)
 
 if(FDSLAM_BUILD_TESTS)

@@ -16,7 +16,7 @@ echo "== 2. Inspect it"
 
 echo
 echo "== 3. Run SLAM on it (dense sub-maps + feature back-end; trajectory, mesh, errors against the exact ground truth)"
-"$fdslam" run "$out/synth" --out "$out/run"
+"$fdslam" run "$out/synth" --out "$out/run" --report
 
 echo
 echo "== 4. Evaluate a published trajectory (TUM fr1/xyz: published RGBD-SLAM estimate vs motion capture)"
@@ -34,5 +34,6 @@ echo
 echo "== Outputs"
 echo "  synthetic sequence (TUM layout): $out/synth  (ground-truth mesh: $out/synth/scene_mesh.ply)"
 echo "  SLAM outputs:                    $out/run  (trajectory.txt mesh.ply submaps.txt timing.csv stats.json)"
+echo "  the run's report (open it):      $out/run/report.html"
 [[ -f "$out/fr1_xyz_ate.json" ]] && echo "  fr1/xyz ATE/RPE as JSON:         $out/fr1_xyz_ate.json $out/fr1_xyz_rpe.json"
 awk -v s="$start" -v e="$end" 'BEGIN { printf "  demo took %.1f s (after the build)\n", e - s }'

@@ -20,6 +20,7 @@ required=(
   libzstd-dev liblz4-dev libxxhash-dev  # saved maps: compression and checksums (map)
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  chromium             # the report's test opens the page in headless Chromium
 )
 want=("${required[@]}")
 
@@ -30,8 +31,27 @@ for pkg in "${want[@]}"; do
   fi
 done
 
+# npm packages of web/ (three.js), at the versions web/package-lock.json pins.
+install_web() {
+  local web
+  web="$(cd "$(dirname "$0")/.." && pwd)/web"
+  if [[ -f "$web/node_modules/three/package.json" ]] &&
+     grep -q "\"version\": \"$(grep -A2 '"node_modules/three"' "$web/package-lock.json" | sed -n 's/.*"version": "\(.*\)".*/\1/p')\"" \
+       "$web/node_modules/three/package.json"; then
+    echo "install_deps: web/node_modules up to date"
+    return
+  fi
+  echo "install_deps: npm ci in web/"
+  (cd "$web" && npm ci --no-audit --no-fund)
+}
+
+# npm installs three.js for report.html (web/package.json), bundled into the page at build time. It comes
+# with a nodejs package (nodesource's) or as Debian's npm package: only a missing command is installed.
+command -v npm > /dev/null || missing+=(npm)
+
 if ((${#missing[@]} == 0)); then
   echo "install_deps: all ${#want[@]} packages present"
+  install_web
   exit 0
 fi
 
@@ -41,4 +61,5 @@ if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_web
 echo "install_deps: done"

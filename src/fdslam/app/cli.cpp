@@ -113,6 +113,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   commands.push_back(make_train_command(app));
   commands.push_back(make_mesh_command(app));
   commands.push_back(make_fuse_command(app));
+  commands.push_back(make_report_command(app));
   commands.push_back(make_config_command(app));
 
   try {

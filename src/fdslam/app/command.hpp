@@ -33,6 +33,7 @@ std::unique_ptr<Command> make_dataset_command(CLI::App& app);
 std::unique_ptr<Command> make_train_command(CLI::App& app);
 std::unique_ptr<Command> make_mesh_command(CLI::App& app);
 std::unique_ptr<Command> make_fuse_command(CLI::App& app);
+std::unique_ptr<Command> make_report_command(CLI::App& app);
 
 /// Adds --layout, --intrinsics and --depth-scale to `sub`; apply_dataset_flags copies the given ones.
 struct DatasetFlags {

@@ -32,6 +32,7 @@
 #include "fdslam/pipeline/map_archive.hpp"
 #include "fdslam/pipeline/system.hpp"
 #include "fdslam/place/descriptor_model.hpp"
+#include "fdslam/report/run_report.hpp"
 
 namespace fdslam::app {
 namespace {
@@ -134,6 +135,9 @@ class RunCommand : public Command {
     sub_->add_flag("--localise-only", localise_only_,
                    "With --map: track in the saved map without changing it (no integration, no new "
                    "sub-maps, no back-end); lost frames are relocalised against its keyframes");
+    sub_->add_flag("--report", report_,
+                   "Also write report.html into --out at the end (as 'fdslam report'): plots, figures and a "
+                   "3-D view of the mesh, in one page that opens from disk");
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
     sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
                    "Skip (and count) frames whose images cannot be read, instead of stopping there");
@@ -219,6 +223,7 @@ class RunCommand : public Command {
     stats["peak_rss_mb"] = peak_rss_mb();
     io::write_text_file_atomically(out_dir_ + "/stats.json", stats.dump(2) + "\n");
     print_summary(stats, mesh_wanted, out);
+    if (report_) out << "report: " << report::write_report(out_dir_).path << "\n";
     print_verdict(verdict, out);
     return verdict.exit_code();
   }
@@ -734,6 +739,7 @@ class RunCommand : public Command {
   bool skip_bad_frames_ = false;
   bool no_backend_ = false;
   bool localise_only_ = false;
+  bool report_ = false;
   DatasetFlags flags_;
 };
 
