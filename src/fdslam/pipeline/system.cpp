@@ -66,6 +66,15 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
 
 namespace {
 
+/// The kept tracking result's figures in the frame's record.
+void keep_figures(const odometry::TrackingResult& result, FrameRecord& record) {
+  record.inliers = result.inliers;
+  record.inlier_fraction = result.inlier_fraction;
+  record.overlap_agreement = result.overlap_agreement;
+  record.widened_normal_gate = result.widened_normal_gate;
+  record.photometric_gain = result.photometric_gain;
+}
+
 /// True when some pixel's depth lies in the range the map integrates (a first frame without any cannot
 /// start the map: its sub-map would stay empty and every later frame would be lost against it).
 bool has_mappable_depth(const cv::Mat& depth, const map::TsdfConfig& tsdf) {
@@ -199,11 +208,7 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
   if (needs_feature_check(result, T_world_guess, T_world_model))
     check_with_features(frame, pyramid, T_world_guess, result, T_world_model, record);
   record.timing.tracking = stage.elapsed_ms();
-  record.inliers = result.inliers;
-  record.inlier_fraction = result.inlier_fraction;
-  record.overlap_agreement = result.overlap_agreement;
-  record.widened_normal_gate = result.widened_normal_gate;
-  record.photometric_gain = result.photometric_gain;
+  keep_figures(result, record);
   if (!result.ok()) {
     record.lost = true;
     record.lost_reason = result.reason;
@@ -226,11 +231,7 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
     const Pose T_world_model = this->T_world_model();
     const odometry::TrackingResult result =
         tracker_.track(model_, pyramid_, T_world_model.inverse() * predict_T_world_camera());
-    record.inliers = result.inliers;
-    record.inlier_fraction = result.inlier_fraction;
-    record.overlap_agreement = result.overlap_agreement;
-    record.widened_normal_gate = result.widened_normal_gate;
-    record.photometric_gain = result.photometric_gain;
+    keep_figures(result, record);
     if (result.ok()) {
       T_world_camera = T_world_model * result.T_model_camera;
     } else {
