@@ -1,0 +1,120 @@
+// Compact and spilled volumes (issue 19, bounded memory): a volume compacted or spilled to disk comes back
+// bit for bit when pinned, a pinned volume is never freed, writing drops the stale copies, and readers on
+// several threads share one decoded volume.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+#include "fdslam/map/block_hash.hpp"
+#include "fdslam/map/volume_handle.hpp"
+#include "test_data.hpp"
+#include "volume_test_util.hpp"
+
+namespace fdslam::map {
+namespace {
+
+using testing::expect_same_volume;
+using testing::fused_scene;
+
+TEST(VolumeHandle, ACompactOrSpilledVolumeComesBackBitForBit) {
+  TsdfVolume volume = fused_scene();
+  const auto raw = encode_volume(volume, {VolumeCodec::None, 0, false});
+  const TsdfVolume reference = decode_volume(raw.data(), raw.size(), "copy");  // the same pool order
+  VolumeHandle handle(std::move(volume));
+  const std::size_t resident = handle.memory_bytes();
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
+  ASSERT_TRUE(handle.compact());
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);
+  std::cout << "resident " << resident << " bytes (payload " << raw.size() << "), compact " << handle.memory_bytes()
+            << "\n";
+  // The analytic scene's smooth voxels hardly repeat byte for byte (lz4: ~1.0x of the payload); RedKitchen
+  // sub-maps compact to ~0.28x (docs/map_storage.md). Here only the unused pool capacity goes.
+  EXPECT_LT(handle.memory_bytes(), resident);
+  expect_same_volume(reference, *handle.pin());
+
+  fdslam::testing::TempDir tmp;
+  const std::string file = tmp / "spill/volume_0.tsdf";
+  std::filesystem::create_directories(tmp / "spill");
+  ASSERT_TRUE(handle.spill(file));
+  EXPECT_EQ(handle.state(), VolumeHandle::State::OnDisk);
+  EXPECT_EQ(handle.memory_bytes(), 0u);
+  EXPECT_TRUE(std::filesystem::exists(file));
+  expect_same_volume(reference, *handle.pin());
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
+  // Unchanged since it was spilled: freeing it again writes nothing and keeps the file.
+  ASSERT_TRUE(handle.compact());
+  EXPECT_EQ(handle.state(), VolumeHandle::State::OnDisk);
+  expect_same_volume(reference, *handle.pin());
+}
+
+TEST(VolumeHandle, APinnedVolumeIsNotFreed) {
+  VolumeHandle handle(fused_scene());
+  {
+    const std::shared_ptr<const TsdfVolume> pinned = handle.pin();
+    const std::shared_ptr<const TsdfVolume> copy = pinned;
+    EXPECT_FALSE(handle.compact());
+    fdslam::testing::TempDir tmp;
+    EXPECT_FALSE(handle.spill(tmp / "v.tsdf"));
+    EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
+    EXPECT_GT(copy->num_blocks(), 0u);
+  }
+  EXPECT_TRUE(handle.compact());
+}
+
+TEST(VolumeHandle, WritingDropsTheStaleCopies) {
+  fdslam::testing::TempDir tmp;
+  const std::string file = tmp / "v.tsdf";
+  VolumeHandle handle(fused_scene());
+  ASSERT_TRUE(handle.spill(file));
+  TsdfVolume& volume = handle.writable();  // back from disk, then changed
+  const std::size_t before = volume.num_blocks();
+  volume.allocate({{pack_block(100, 100, 100)}});
+  ASSERT_EQ(volume.num_blocks(), before + 1);
+  ASSERT_TRUE(handle.compact());  // encoded again: the file is stale
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);
+  EXPECT_EQ(handle.pin()->num_blocks(), before + 1);
+  ASSERT_TRUE(handle.spill(file));
+  EXPECT_EQ(handle.pin()->num_blocks(), before + 1);
+}
+
+TEST(VolumeHandle, TheSpillFileGoesWithTheHandle) {
+  fdslam::testing::TempDir tmp;
+  const std::string file = tmp / "v.tsdf";
+  {
+    VolumeHandle handle(fused_scene());
+    ASSERT_TRUE(handle.spill(file));
+    EXPECT_TRUE(std::filesystem::exists(file));
+  }
+  EXPECT_FALSE(std::filesystem::exists(file));
+}
+
+// Readers on four threads pin, ray-cast and let go while another thread compacts over and over: each
+// ray-cast sees the whole volume (the same valid pixels as the reference's).
+TEST(VolumeHandle, ConcurrentReadersAndCompactionAgree) {
+  const TsdfVolume reference = fused_scene();
+  const PinholeCamera camera = testing::small_camera(80, 60);
+  const Pose T = testing::look_at(Vec3(0.0, 0.0, -0.3), testing::AnalyticScene{}.centre);
+  const std::size_t valid = reference.raycast(camera, T).num_valid();
+  ASSERT_GT(valid, 100u);
+  VolumeHandle handle(fused_scene());
+  std::atomic<bool> stop{false};
+  std::atomic<int> compactions{0}, mismatches{0};
+  std::thread compactor([&] {
+    while (!stop) compactions += handle.compact() ? 1 : 0;
+  });
+  std::vector<std::thread> readers;
+  for (int r = 0; r < 4; ++r)
+    readers.emplace_back([&] {
+      for (int i = 0; i < 25; ++i) mismatches += handle.pin()->raycast(camera, T).num_valid() != valid;
+    });
+  for (auto& t : readers) t.join();
+  stop = true;
+  compactor.join();
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(compactions, 0);
+}
+
+}  // namespace
+}  // namespace fdslam::map
