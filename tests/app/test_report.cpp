@@ -51,7 +51,7 @@ std::string headless(const std::string& chromium, const std::string& what, const
   const std::string command =
       "'" + chromium +
       "' --headless --no-sandbox --disable-dev-shm-usage --use-angle=swiftshader "
-      "--enable-unsafe-swiftshader --hide-scrollbars --window-size=1000,2400 "
+      "--enable-unsafe-swiftshader --hide-scrollbars --window-size=1000,2800 "
       "--force-device-scale-factor=1 --virtual-time-budget=20000 --enable-logging=stderr "
       "--v=0 " +
       what + " '" + url + "' 2>'" + log + "'";
@@ -109,7 +109,7 @@ TEST(Report, TheRunReportDrawsInHeadlessChromium) {
   EXPECT_EQ(body_attribute(dom, "status"), "ready") << "the page did not finish";
   EXPECT_EQ(body_attribute(dom, "errors"), "0") << dom.substr(0, 2000);
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
-  for (const char* id : {"top", "error", "timing", "view3d"}) {
+  for (const char* id : {"top", "error", "timing", "memory", "view3d"}) {
     SCOPED_TRACE(id);
     EXPECT_GT(std::atol(attribute(dom, id, "drawn").c_str()), 2000) << "the page counts its drawn pixels";
   }
@@ -119,7 +119,7 @@ TEST(Report, TheRunReportDrawsInHeadlessChromium) {
   const cv::Mat shot = cv::imread(tmp / "page.png", cv::IMREAD_COLOR);
   ASSERT_FALSE(shot.empty());
   std::cout << "screenshot " << shot.cols << "x" << shot.rows << "\n";
-  for (const char* id : {"top", "error", "timing", "view3d"}) {
+  for (const char* id : {"top", "error", "timing", "memory", "view3d"}) {
     SCOPED_TRACE(id);
     int x = 0, y = 0, w = 0, h = 0;
     ASSERT_EQ(std::sscanf(attribute(dom, id, "rect").c_str(), "%d,%d,%d,%d", &x, &y, &w, &h), 4);

@@ -66,6 +66,10 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
     std::string field;
     for (int k = 0; k < 4; ++k) std::getline(row, field, ',');
     EXPECT_EQ(field, "0") << "lost: " << line;
+    // The last two fields: peak RSS so far and the sub-maps' memory (MB), both after the frame.
+    const std::size_t map_at = line.rfind(',') + 1, rss_at = line.rfind(',', map_at - 2) + 1;
+    EXPECT_GT(std::stod(line.substr(rss_at)), 10.0) << line;
+    EXPECT_GT(std::stod(line.substr(map_at)), 0.0) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 40);

@@ -331,7 +331,7 @@ class RunCommand : public Command {
   /// kWriteEvery frames, and a clean stop on SIGINT / SIGTERM, (without --skip-bad-frames) a bad frame, or a
   /// map grown past max_map_bytes().
   TrackOutcome track_all(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
-                         pipeline::System& system) const {
+                         pipeline::System& system) {
     constexpr std::size_t kWriteEvery = 100;
     const double memory_limit = max_map_bytes();
     ProgressBar bar("tracking", frames.size());
@@ -366,7 +366,9 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
-      if (const double bytes = double(system.map_memory_bytes()); bytes > memory_limit) {
+      const double bytes = double(system.map_memory_bytes());
+      memory_.push_back({peak_rss_mb(), bytes / (1024.0 * 1024.0)});
+      if (bytes > memory_limit) {
         outcome.stop = fmt::format(
             "the map takes {:.3g} GB after {} frames, over the {:.3g} GB allowed (--max-map-memory; a "
             "coarser pipeline.tsdf.voxel_size or a smaller truncation takes less)",
@@ -385,7 +387,7 @@ class RunCommand : public Command {
     io::write_text_file_atomically(out_dir_ + "/trajectory.txt",
                                    io::format_tum_trajectory(system.trajectory()));
     io::write_text_file_atomically(out_dir_ + "/lost_frames.txt", lost_frames_text(system));
-    io::write_text_file_atomically(out_dir_ + "/timing.csv", timing_csv(system.frames()));
+    io::write_text_file_atomically(out_dir_ + "/timing.csv", timing_csv(system.frames(), memory_));
   }
 
   /// The verdict, recorded in stats.json (`status`, `status_reasons`).
@@ -740,6 +742,7 @@ class RunCommand : public Command {
   bool no_backend_ = false;
   bool localise_only_ = false;
   bool report_ = false;
+  std::vector<FrameMemory> memory_;  ///< per processed frame (timing.csv)
   DatasetFlags flags_;
 };
 

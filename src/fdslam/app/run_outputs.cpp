@@ -83,19 +83,27 @@ std::string prepare_map_folder(const std::string& folder) {
   return prepare_folder(folder, "--save-map", is_map_file, "a saved map's", "earlier map");
 }
 
-std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames) {
+std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
+                       const std::vector<FrameMemory>& memory) {
   std::ostringstream out;
   out << "frame,timestamp,submap,lost,feature_checked,feature_guess,wide_search,inliers,inlier_fraction,"
          "overlap_agreement,widened_gate,gain,pyramid_ms,tracking_ms,"
-         "integration_ms,raycast_ms,total_ms\n";
+         "integration_ms,raycast_ms,total_ms,peak_rss_mb,map_mb\n";
   out << std::fixed << std::setprecision(3);
-  for (const auto& f : frames)
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const pipeline::FrameRecord& f = frames[i];
     out << f.index << "," << std::setprecision(6) << f.timestamp << std::setprecision(3) << "," << f.submap
         << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
         << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
         << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
         << f.timing.pyramid << "," << f.timing.tracking << "," << f.timing.integration << ","
-        << f.timing.raycast << "," << f.timing.total << "\n";
+        << f.timing.raycast << "," << f.timing.total << ",";
+    if (i < memory.size())
+      out << std::setprecision(1) << memory[i].peak_rss_mb << "," << memory[i].map_mb << std::setprecision(3);
+    else
+      out << ",";
+    out << "\n";
+  }
   return out.str();
 }
 

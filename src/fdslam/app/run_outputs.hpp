@@ -20,7 +20,13 @@ std::string prepare_output_folder(const std::string& folder);
 std::string prepare_map_folder(const std::string& folder);
 
 /// timing.csv: one line per processed frame.
-std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames);
+/// Memory after a frame: the process's peak RSS so far and the sub-maps' bytes (MB).
+struct FrameMemory {
+  double peak_rss_mb = 0.0, map_mb = 0.0;
+};
+/// `memory`: per frame, in the same order (frames past its end get empty fields).
+std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
+                       const std::vector<FrameMemory>& memory);
 /// submaps.txt: one line per sub-map with T_world_submap.
 std::string submaps_text(const pipeline::System& system);
 /// lost_frames.txt: frames the tracker lost and frames of sub-maps never anchored.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -75,8 +76,8 @@ std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
       throw InputError(io::where(path, line_number) + ": " + std::to_string(fields.size()) +
                        " fields where the header has " + std::to_string(names.size()));
     for (std::size_t i = 0; i < fields.size(); ++i) {
-      double v = 0.0;
-      if (!io::parse_double(fields[i], v))
+      double v = std::numeric_limits<double>::quiet_NaN();  // an empty field: no value (null in the page)
+      if (!fields[i].empty() && !io::parse_double(fields[i], v))
         throw InputError(io::where(path, line_number) + ": '" + fields[i] + "' is not a number");
       columns[names[i]].push_back(v);
     }
@@ -190,6 +191,8 @@ ReportSummary write_report(const std::string& run_dir, const ReportConfig& confi
     if (!columns.count(c)) throw InputError(timing_path + ": no column '" + std::string(c) + "'");
     frames[c] = columns.at(c);
   }
+  for (const char* c : {"peak_rss_mb", "map_mb"})  // absent from the timing.csv of older builds
+    if (columns.count(c)) frames[c] = columns.at(c);
   summary.frames = columns.at("frame").size();
 
   json data = {{"run", std::filesystem::path(run_dir).lexically_normal().filename().string()},
