@@ -136,6 +136,25 @@ TEST(Report, TheRunReportDrawsInHeadlessChromium) {
   }
 }
 
+// A run that failed (no frame has depth in range: exit 3) still gets its report, which says so and draws.
+TEST(Report, AFailedRunGetsAReportToo) {
+  const std::string chromium = chromium_binary();
+  ASSERT_FALSE(chromium.empty()) << "headless Chromium not found: scripts/install_deps.sh installs it";
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "run";
+  ASSERT_EQ(cli({"synth", seq, "--first", "5", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  std::string text, err;
+  ASSERT_EQ(cli({"run", seq, "--out", out, "--report", "--depth-scale", "50"}, &text, &err), 3) << err;
+  EXPECT_NE(text.find("report: " + out + "/report.html"), std::string::npos) << text << err;
+  int status = 0;
+  const std::string dom =
+      headless(chromium, "--dump-dom", "file://" + out + "/report.html", tmp / "dom.log", status);
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(body_attribute(dom, "status"), "ready");
+  EXPECT_EQ(body_attribute(dom, "errors"), "0");
+  EXPECT_NE(dom.find("status failed"), std::string::npos) << "the page says the run failed";
+}
+
 TEST(Report, ARunFolderWithoutStatsIsNamed) {
   fdslam::testing::TempDir tmp;
   std::string err;

@@ -223,7 +223,7 @@ class RunCommand : public Command {
     stats["peak_rss_mb"] = peak_rss_mb();
     io::write_text_file_atomically(out_dir_ + "/stats.json", stats.dump(2) + "\n");
     print_summary(stats, mesh_wanted, out);
-    if (report_) out << "report: " << report::write_report(out_dir_).path << "\n";
+    if (report_) write_the_report(out);
     print_verdict(verdict, out);
     return verdict.exit_code();
   }
@@ -254,6 +254,16 @@ class RunCommand : public Command {
 
   /// The data-set folder as saved maps record it (absolute, normalised).
   std::string dataset_path() const { return std::filesystem::weakly_canonical(folder_).string(); }
+
+  /// report.html into --out. A report that cannot be written is a warning: the run's own verdict and exit
+  /// code stand.
+  void write_the_report(std::ostream& out) const {
+    try {
+      out << "report: " + report::write_report(out_dir_).path + "\n";
+    } catch (const InputError& e) {
+      spdlog::warn("report.html not written: {}", e.what());
+    }
+  }
 
   /// Whether a frame was relocalised against the loaded map or some sub-map of this run joined it.
   static bool relocalised_into_map(const pipeline::System& system) {

@@ -86,6 +86,16 @@ std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
   return columns;
 }
 
+/// A TUM trajectory file's poses; none for a missing file or one without data lines (a run in which no
+/// frame has a pose writes only the header).
+std::vector<io::StampedPose> read_trajectory_if_any(const std::string& path) {
+  if (!exists(path)) return {};
+  const std::string text = io::read_text_file(path);
+  bool any = false;
+  io::for_each_data_line(text, [&](const std::string&, std::size_t) { any = true; });
+  return any ? io::parse_tum_trajectory(text, path) : std::vector<io::StampedPose>{};
+}
+
 /// The axis (0, 1, 2) along which the points vary least: "up" for a camera carried through a room.
 int least_varying_axis(const std::vector<io::StampedPose>& poses) {
   if (poses.size() < 2) return 2;
@@ -200,13 +210,12 @@ ReportSummary write_report(const std::string& run_dir, const ReportConfig& confi
                {"frames", frames},
                {"submaps", submaps_json(run_dir + "/submaps.txt")}};
   const std::string trajectory_path = run_dir + "/trajectory.txt";
-  const auto trajectory =
-      exists(trajectory_path) ? io::read_tum_trajectory(trajectory_path) : std::vector<io::StampedPose>{};
+  const auto trajectory = read_trajectory_if_any(trajectory_path);
   data["trajectory"] = positions(trajectory);
   data["up_axis"] = least_varying_axis(trajectory);
   const std::string gt_path = run_dir + "/groundtruth.txt";
   if (exists(gt_path) && trajectory.size() >= 3) {
-    const auto groundtruth = io::read_tum_trajectory(gt_path);
+    const auto groundtruth = read_trajectory_if_any(gt_path);
     try {
       const eval::AteResult ate = eval::evaluate_ate(groundtruth, trajectory);
       data["groundtruth"] = positions(groundtruth);
