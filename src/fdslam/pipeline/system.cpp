@@ -102,6 +102,11 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
   FrameRecord record;
   record.index = frame.index;
   record.timestamp = frame.timestamp;
+  {  // every frame's: tracking and relocalisation use it (a map's first frame too)
+    const Stopwatch stage;
+    build_frame_pyramid(frame);
+    record.timing.pyramid = stage.elapsed_ms();
+  }
 
   if (config_.localise_only) {
     if (loaded_submaps_ == 0) throw InputError("localising without a map: adopt a saved map first");
@@ -110,7 +115,6 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
     if (has_mappable_depth(frame.depth, config_.tsdf)) {
       // The first frame with depth is the world frame; in a loaded map, it is lost until relocalised.
       start_submap(frame, Pose::Identity(), /*lost=*/loaded_submaps_ > 0);
-      if (loaded_submaps_ > 0) build_frame_pyramid(frame);  // try_relocalise verifies the frame with it
       integrate_and_raycast(frame, Pose::Identity(), record);
     } else {  // nothing to start the map from: no sub-map, no pose
       record.submap = -1;
@@ -163,6 +167,14 @@ std::size_t System::adopt_map(MapArchive map) {
   return loaded_submaps_;
 }
 
+bool System::found_loaded_map() const {
+  for (const RelocalisationEvent& r : relocalisations_)
+    if (std::size_t(r.target) < loaded_submaps_) return true;
+  for (std::size_t i = loaded_submaps_; i < submaps_.size(); ++i)
+    if (submaps_[i].anchored) return true;
+  return false;
+}
+
 void System::remember_previous(const RgbdFrame& frame) {
   if (!config_.recovery.enabled) return;
   frame.colour.copyTo(previous_colour_);
@@ -197,12 +209,9 @@ void System::build_frame_pyramid(const RgbdFrame& frame) {
 }
 
 Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
-  Stopwatch stage;
-  build_frame_pyramid(frame);
   const odometry::FramePyramid& pyramid = pyramid_;
-  record.timing.pyramid = stage.elapsed_ms();
   const Pose T_world_guess = predict_T_world_camera();
-  stage.reset();
+  Stopwatch stage;
   Pose T_world_model = this->T_world_model();
   odometry::TrackingResult result = tracker_.track(model_, pyramid, T_world_model.inverse() * T_world_guess);
   if (needs_feature_check(result, T_world_guess, T_world_model))
@@ -222,12 +231,10 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
 
 void System::localise(const RgbdFrame& frame, FrameRecord& record) {
   Stopwatch stage;
-  build_frame_pyramid(frame);
-  record.timing.pyramid = stage.elapsed_ms();
-  stage.reset();
   std::optional<Pose> T_world_camera;
   std::size_t submap = model_submap_;
-  if (localised_) {  // from the motion guess against the model ray-cast at the previous frame
+  // The previous frame has a pose: model_ is ray-cast there, and this one is tracked from the motion guess.
+  if (!frames_.empty() && frames_.back().submap >= 0) {
     const Pose T_world_model = this->T_world_model();
     const odometry::TrackingResult result =
         tracker_.track(model_, pyramid_, T_world_model.inverse() * predict_T_world_camera());
@@ -240,13 +247,7 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
     }
   }
   if (!T_world_camera && record.lost_reason != odometry::LostReason::NoDepth && !frame.colour.empty()) {
-    std::vector<RelocalisationTarget> targets;
-    for (std::size_t j = 0; j < loaded_submaps_; ++j)
-      targets.push_back({submaps_[j].id, &keyframe_orb(j), Pose::Identity(), submaps_[j].volume.get()});
-    current_keypoints_ = orb_of(frame.colour, frame.depth);
-    if (const std::optional<Relocalisation> r =
-            relocalise_frame(*current_keypoints_, pyramid_, targets, verifier_, model_camera_,
-                             config_.recovery, config_.relocalisation)) {
+    if (const std::optional<Relocalisation> r = relocalise(frame, keyframe_targets(loaded_submaps_))) {
       submap = std::size_t(r->submap);
       T_world_camera = submaps_[submap].T_world_submap * r->T_submap_camera;
       relocalisations_.push_back(
@@ -254,8 +255,7 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
     }
   }
   record.timing.tracking = stage.elapsed_ms();
-  localised_ = T_world_camera.has_value();
-  if (!localised_) {
+  if (!T_world_camera) {
     record.submap = -1;  // no pose
     record.lost = true;
     if (record.lost_reason == odometry::LostReason::None)
@@ -272,10 +272,8 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
 
 void System::raycast_localisation_model(std::size_t current, const Pose& T_world_camera,
                                         const cv::Mat& depth) {
-  const double scale = 1.0 / (config_.model_downscale * config_.model_downscale);
-  const double wanted = config_.submaps.handover_min_coverage * double(count_valid_depth(depth)) * scale;
   raycast_model(current, T_world_camera);
-  if (double(model_.num_valid()) >= wanted) return;
+  if (model_covers(depth)) return;
   // The sub-map whose keyframe is nearest, in units of the sub-map thresholds.
   std::size_t nearest = current;
   double best = std::numeric_limits<double>::infinity();
@@ -474,12 +472,7 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   const std::size_t active_index = submaps_.size() - 1;
   const std::size_t preferred = model_submap();
   raycast_model(preferred, T_world_camera);
-  if (preferred != active_index) {
-    const double scale = 1.0 / (config_.model_downscale * config_.model_downscale);
-    const double frame_pixels = static_cast<double>(count_valid_depth(frame.depth)) * scale;
-    if (static_cast<double>(model_.num_valid()) < config_.submaps.handover_min_coverage * frame_pixels)
-      raycast_model(active_index, T_world_camera);
-  }
+  if (preferred != active_index && !model_covers(frame.depth)) raycast_model(active_index, T_world_camera);
   record.timing.raycast = stage.elapsed_ms();
   record.T_submap_camera = T_submap_camera;
   active.last_frame = frame.index;
@@ -527,23 +520,32 @@ const place::Keypoints3d& System::keyframe_orb(std::size_t submap) {
   return *k;
 }
 
-void System::try_relocalise(const RgbdFrame& frame) {
-  if (frame.colour.empty()) return;
+std::vector<RelocalisationTarget> System::keyframe_targets(std::size_t end) {
   std::vector<RelocalisationTarget> targets;
-  for (std::size_t j = 0; j < segment_start_; ++j)
+  for (std::size_t j = 0; j < end; ++j)
     if (submaps_[j].anchored)
       targets.push_back({submaps_[j].id, &keyframe_orb(j), Pose::Identity(), submaps_[j].volume.get()});
+  return targets;
+}
+
+std::optional<Relocalisation> System::relocalise(const RgbdFrame& frame,
+                                                 const std::vector<RelocalisationTarget>& targets) {
+  if (targets.empty()) return std::nullopt;
+  // The frame's keypoints, kept for the next frame's check as a checked frame's are.
+  if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
+  // The pyramid built for this frame.
+  return relocalise_frame(*current_keypoints_, pyramid_, targets, verifier_, model_camera_, config_.recovery,
+                          config_.relocalisation);
+}
+
+void System::try_relocalise(const RgbdFrame& frame) {
+  if (frame.colour.empty()) return;
+  std::vector<RelocalisationTarget> targets = keyframe_targets(segment_start_);
   if (before_loss_orb_)
     targets.push_back({submaps_[before_loss_submap_].id, &*before_loss_orb_, T_submap_before_loss_,
                        submaps_[before_loss_submap_].volume.get()});
-  if (targets.empty()) return;
-  // The frame's keypoints, kept for the next frame's check as a checked frame's are.
-  if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
-  const place::Keypoints3d& orb = *current_keypoints_;
-  // The pyramid track() built for this frame.
-  const std::optional<Relocalisation> r = relocalise_frame(orb, pyramid_, targets, verifier_, model_camera_,
-                                                           config_.recovery, config_.relocalisation);
-  if (r) anchor_segment(*r, frames_.back().T_submap_camera, frame.index);
+  if (const std::optional<Relocalisation> r = relocalise(frame, targets))
+    anchor_segment(*r, frames_.back().T_submap_camera, frame.index);
 }
 
 /// The unanchored segment (sub-maps segment_start_ .. active) moves rigidly so that the relocalised frame
@@ -715,6 +717,12 @@ std::size_t System::model_submap() const {
       active > 0 && !s.started_lost &&
       s.last_frame - s.first_frame < static_cast<std::size_t>(config_.submaps.handover_frames);
   return handing_over ? active - 1 : active;
+}
+
+bool System::model_covers(const cv::Mat& depth) const {
+  const double scale = 1.0 / (config_.model_downscale * config_.model_downscale);
+  const double frame_pixels = static_cast<double>(count_valid_depth(depth)) * scale;
+  return static_cast<double>(model_.num_valid()) >= config_.submaps.handover_min_coverage * frame_pixels;
 }
 
 void System::raycast_model(std::size_t submap, const Pose& T_world_camera) {

@@ -131,8 +131,13 @@ class System {
   /// it), so its frames have no known pose. Returns the number of sub-maps adopted. Throws InputError when
   /// the map's camera is not the run's, or when it has no anchored sub-map.
   std::size_t adopt_map(MapArchive map);
+  /// The configuration in use: the constructor's, with a loaded map's voxel size, truncation and weight cap
+  /// (adopt_map), and no back-end when localising only.
+  const PipelineConfig& config() const { return config_; }
   /// Sub-maps adopted from a saved map (the first ones); 0 without adopt_map.
   std::size_t loaded_submaps() const { return loaded_submaps_; }
+  /// A frame was relocalised against the loaded map, or a sub-map of this run joined it.
+  bool found_loaded_map() const;
 
   /// Processes the next frame (images of the camera's size; throws InputError otherwise).
   const FrameRecord& process(const RgbdFrame& frame);
@@ -187,7 +192,7 @@ class System {
   /// localise_only: ray-casts the model at T_world_camera from the sub-map `current` while it covers the
   /// frame (SubmapConfig::handover_min_coverage), else from the one whose keyframe is nearest.
   void raycast_localisation_model(std::size_t current, const Pose& T_world_camera, const cv::Mat& depth);
-  /// pyramid_ of the frame at the model's resolution.
+  /// pyramid_ of the frame at the model's resolution (process() builds it for every frame).
   void build_frame_pyramid(const RgbdFrame& frame);
   /// Tracks the frame against the model; returns its T_world_camera (the constant-velocity guess when lost).
   Pose track(const RgbdFrame& frame, FrameRecord& record);
@@ -215,6 +220,11 @@ class System {
   /// Submits the closed sub-maps up to `submap` in order; an unanchored one (and those after it) waits
   /// until it is anchored, unless `force` (its segment was given up, or the sequence ended).
   void submit_keyframe(std::size_t submap, bool force = false);
+  /// Relocalisation targets: the keyframes of the anchored sub-maps among the first `end`.
+  std::vector<RelocalisationTarget> keyframe_targets(std::size_t end);
+  /// The frame (its ORB, computed once, and pyramid_) relocalised against `targets` (relocalise_frame).
+  std::optional<Relocalisation> relocalise(const RgbdFrame& frame,
+                                           const std::vector<RelocalisationTarget>& targets);
   /// Every few frames while the active sub-map is unanchored: relocalises the frame and anchors it.
   void try_relocalise(const RgbdFrame& frame);
   /// A sub-map of the unanchored segment closed: its learned descriptors are matched against the anchored
@@ -252,6 +262,8 @@ class System {
   Pose T_world_model() const;
   std::size_t model_submap() const;
   void raycast_model(std::size_t submap, const Pose& T_world_camera);
+  /// model_ holds SubmapConfig::handover_min_coverage of the frame's valid depth pixels (at its resolution).
+  bool model_covers(const cv::Mat& depth) const;
 
   /// The previous frame with depth: its images (copied into reused buffers) and its index in frames_.
   cv::Mat previous_colour_, previous_depth_;
@@ -271,15 +283,14 @@ class System {
   /// The relocalisation constraint for the active sub-map's back-end job (from = target, to = active).
   std::optional<backend::RelativePoseConstraint> pending_reloc_;
 
-  odometry::FramePyramid pyramid_;  ///< the current frame's, from track() (try_relocalise reuses it)
+  odometry::FramePyramid pyramid_;  ///< the current frame's (built first in process())
   SurfaceImage model_;              ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
 
   bool largest_map_kept_ = false;
   std::size_t loaded_submaps_ = 0;  ///< adopt_map's sub-maps, submaps_[0, loaded_submaps_)
-  bool localised_ = false;  ///< localise_only: the previous frame has a pose (model_ is ray-cast there)
-  bool finished_ = false;   ///< finish() ran: no back-end job reads the volumes any more
+  bool finished_ = false;           ///< finish() ran: no back-end job reads the volumes any more
   /// release_into_global() ran: the volumes are gone.
   bool released() const { return !submaps_.empty() && !submaps_.front().volume; }
   std::size_t submitted_keyframes_ = 0;
