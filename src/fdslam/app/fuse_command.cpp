@@ -1,6 +1,5 @@
 // fdslam fuse DATASET: the data set's frames integrated at their ground-truth poses into one TSDF, meshed:
 // the reference model for `eval recon` where a data set has no ground-truth mesh (7-Scenes, TUM).
-#include <filesystem>
 #include <optional>
 #include <ostream>
 
@@ -8,11 +7,11 @@
 
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
+#include "fdslam/app/run_outputs.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/io/frame_selection.hpp"
-#include "fdslam/io/ply.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 
 namespace fdslam::app {
@@ -45,8 +44,7 @@ class FuseCommand : public Command {
   void apply_flags(AppConfig& c) const override { flags_.apply(c.dataset); }
 
   int run(const AppConfig& config, std::ostream& out) override {
-    if (std::filesystem::is_directory(out_))
-      throw InputError("--out " + out_ + " is a folder: give a .ply file");
+    check_mesh_output(out_);
     const auto dataset = io::open_dataset(folder_, config.dataset);
     const std::vector<std::size_t> frames = io::select_frames(selection_, dataset->size());
     const Stopwatch clock;
@@ -68,9 +66,7 @@ class FuseCommand : public Command {
     bar.finish();
     if (fused == 0) throw InputError(folder_ + ": none of the selected frames has a ground-truth pose");
     const io::TriangleMesh mesh = volume.extract_mesh();
-    const std::filesystem::path parent = std::filesystem::path(out_).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
-    io::write_ply(out_, mesh);
+    write_mesh_output(out_, mesh);
     out << "fused " << fused << " frames at their ground-truth poses"
         << (without_pose ? " (" + std::to_string(without_pose) + " without one skipped)" : std::string())
         << " in " << clock.elapsed_ms() / 1000.0 << " s\nmesh: " << mesh.vertices.size() << " vertices, "

@@ -1,14 +1,12 @@
 // fdslam mesh MAP_DIR: fuses a saved map's anchored sub-maps at their poses into one TSDF and writes its
 // mesh (issue 19).
-#include <filesystem>
 #include <ostream>
 
 #include <spdlog/spdlog.h>
 
 #include "fdslam/app/command.hpp"
-#include "fdslam/core/error.hpp"
+#include "fdslam/app/run_outputs.hpp"
 #include "fdslam/core/timer.hpp"
-#include "fdslam/io/ply.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
 
 namespace fdslam::app {
@@ -31,8 +29,7 @@ class MeshCommand : public Command {
   void apply_flags(AppConfig&) const override {}
 
   int run(const AppConfig& config, std::ostream& out) override {
-    if (std::filesystem::is_directory(out_))
-      throw InputError("--out " + out_ + " is a folder: give a .ply file");
+    check_mesh_output(out_);
     Stopwatch clock;
     pipeline::MapArchive map = pipeline::load_map(folder_, config.pipeline.tsdf);
     const double load_s = clock.elapsed_ms() / 1000.0;
@@ -42,9 +39,7 @@ class MeshCommand : public Command {
     const map::TsdfVolume global =
         pipeline::fuse_and_release(map.submaps, config.pipeline.tsdf, include_unanchored_);
     const io::TriangleMesh mesh = global.extract_mesh();
-    const std::filesystem::path parent = std::filesystem::path(out_).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
-    io::write_ply(out_, mesh);
+    write_mesh_output(out_, mesh);
     out << "loaded " << map.submaps.size() << " sub-maps from " << folder_ << " in " << load_s << " s; fused "
         << fused << (fused < map.submaps.size() ? " (the others are unanchored)" : "") << " and meshed in "
         << clock.elapsed_ms() / 1000.0 << " s\n"

@@ -6,10 +6,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
-#include <optional>
 #include <ostream>
 #include <sstream>
-#include <tuple>
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
@@ -173,17 +171,14 @@ class RunCommand : public Command {
       throw InputError("--localise-only leaves the map as it is: there is no new map for --save-map");
     AppConfig resolved = config;
     resolved.pipeline = for_dataset(config.pipeline, *dataset);
-    if (resolved.pipeline.localise_only) resolved.pipeline.use_backend = false;  // as System does
-    // A bad map is refused before any output is touched.
-    std::optional<pipeline::MapArchive> archive;
-    nlohmann::json loaded;
-    if (!map_dir_.empty()) std::tie(archive, loaded) = load_the_map(resolved.pipeline.tsdf);
     // The back-end describes each closed sub-map with libtorch while tracking runs: one intra-op thread
     // leaves the other core to the front-end (RedKitchen: 32.6 fps with 2, 40 fps without descriptors).
     place::set_inference_threads(1);
     auto owned = std::make_unique<pipeline::System>(resolved.pipeline, dataset->camera());
     pipeline::System& system = *owned;
-    if (archive) loaded["submaps"] = system.adopt_map(std::move(*archive));
+    // A bad map is refused before any output is touched.
+    const nlohmann::json loaded = map_dir_.empty() ? nlohmann::json() : load_into(system);
+    resolved.pipeline = system.config();  // what the run uses (a loaded map's voxels; no back-end localising)
 
     if (const std::string replaced = prepare_output_folder(out_dir_); !replaced.empty())
       spdlog::info("{}", replaced);
@@ -203,7 +198,6 @@ class RunCommand : public Command {
                                        : pipeline::System::Finish::Prompt);
     const double backend_wait_s = wait.elapsed_ms() / 1000.0;
     warn_of_unanchored(system);
-    if (!loaded.is_null()) loaded["relocalised"] = relocalised_into_map(system);
 
     const nlohmann::json saved =
         save_map_dir_.empty() ? nlohmann::json() : save_the_map(system, dataset->camera());
@@ -212,7 +206,10 @@ class RunCommand : public Command {
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     nlohmann::json stats = summary(system);
     if (!saved.is_null()) stats["saved_map"] = saved;
-    if (!loaded.is_null()) stats["loaded_map"] = loaded;
+    if (!loaded.is_null()) {
+      stats["loaded_map"] = loaded;
+      stats["loaded_map"]["relocalised"] = system.found_loaded_map();
+    }
     const RunVerdict verdict = judge(system, frames.size(), outcome, trajectory.size(), stats);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const bool mesh_wanted = !no_mesh_ && verdict.status != RunStatus::Interrupted;
@@ -229,27 +226,28 @@ class RunCommand : public Command {
   }
 
  private:
-  /// load_map from --map, with its figures for stats.json (logged). `tsdf` takes the map's voxel size,
-  /// truncation and weight cap (the sub-maps this run adds are fused with the loaded ones).
-  std::pair<pipeline::MapArchive, nlohmann::json> load_the_map(map::TsdfConfig& tsdf) const {
+  /// load_map from --map into the system (adopt_map); returns its figures for stats.json and logs them.
+  /// The sub-maps this run adds take the map's voxel size and truncation (a config that differs is said).
+  nlohmann::json load_into(pipeline::System& system) const {
     const Stopwatch clock;
-    pipeline::MapArchive archive = pipeline::load_map(map_dir_, tsdf);
+    const map::TsdfConfig asked = system.config().tsdf;
+    pipeline::MapArchive archive = pipeline::load_map(map_dir_, asked);
+    const std::string dataset = archive.dataset;
+    const std::size_t submaps = system.adopt_map(std::move(archive));
     const double seconds = clock.elapsed_ms() / 1000.0;
-    const map::TsdfConfig stored = pipeline::with_map_geometry(tsdf, archive);
-    if (stored.voxel_size != tsdf.voxel_size || stored.truncation != tsdf.truncation)
+    const map::TsdfConfig& used = system.config().tsdf;
+    if (used.voxel_size != asked.voxel_size || used.truncation != asked.truncation)
       spdlog::warn(
           "the map in {} has {} m voxels and a {} m truncation, the config {} m and {} m: the map's apply",
-          map_dir_, stored.voxel_size, stored.truncation, tsdf.voxel_size, tsdf.truncation);
-    tsdf = stored;
-    std::size_t bytes = 0;
-    for (const auto& s : archive.submaps) bytes += s.volume->memory_bytes();
-    spdlog::info("map loaded from {}: {} sub-maps ({:.1f} MB in memory) in {:.2f} s", map_dir_,
-                 archive.submaps.size(), double(bytes) / (1024.0 * 1024.0), seconds);
-    nlohmann::json j = {{"folder", map_dir_},
-                        {"dataset", archive.dataset},
-                        {"memory_mb", double(bytes) / (1024.0 * 1024.0)},
-                        {"seconds", seconds}};
-    return {std::move(archive), std::move(j)};
+          map_dir_, used.voxel_size, used.truncation, asked.voxel_size, asked.truncation);
+    const double memory_mb = double(system.map_memory_bytes()) / (1024.0 * 1024.0);
+    spdlog::info("map loaded from {}: {} sub-maps ({:.1f} MB in memory) in {:.2f} s", map_dir_, submaps,
+                 memory_mb, seconds);
+    return {{"folder", map_dir_},
+            {"dataset", dataset},
+            {"submaps", submaps},
+            {"memory_mb", memory_mb},
+            {"seconds", seconds}};
   }
 
   /// The data-set folder as saved maps record it (absolute, normalised).
@@ -263,16 +261,6 @@ class RunCommand : public Command {
     } catch (const InputError& e) {
       spdlog::warn("report.html not written: {}", e.what());
     }
-  }
-
-  /// Whether a frame was relocalised against the loaded map or some sub-map of this run joined it.
-  static bool relocalised_into_map(const pipeline::System& system) {
-    for (const auto& r : system.relocalisations())
-      if (std::size_t(r.target) < system.loaded_submaps()) return true;
-    const auto& submaps = system.submaps();
-    for (std::size_t i = system.loaded_submaps(); i < submaps.size(); ++i)
-      if (submaps[i].anchored) return true;
-    return false;
   }
 
   /// save_map into --save-map; returns its figures for stats.json and logs them.
@@ -299,7 +287,7 @@ class RunCommand : public Command {
   }
 
   void warn_of_unanchored(const pipeline::System& system) const {
-    if (system.loaded_submaps() > 0 && !relocalised_into_map(system))
+    if (system.loaded_submaps() > 0 && !system.found_loaded_map())
       spdlog::warn(
           "the run never relocalised into the map loaded from {}: its frames have no pose in the map's "
           "frame (lost_frames.txt lists them)",
@@ -375,9 +363,9 @@ class RunCommand : public Command {
       std::snprintf(extra, sizeof(extra), "%.1f fps, %zu sub-maps, %zu lost", fps, system.submaps().size(),
                     system.lost_frames());
       bar.update(i + 1, extra);
-      if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
       const double bytes = double(system.map_memory_bytes());
-      memory_.push_back({peak_rss_mb(), bytes / (1024.0 * 1024.0)});
+      memory_.push_back({peak_rss_mb(), bytes / (1024.0 * 1024.0)});  // before timing.csv is written
+      if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
       if (bytes > memory_limit) {
         outcome.stop = fmt::format(
             "the map takes {:.3g} GB after {} frames, over the {:.3g} GB allowed (--max-map-memory; a "

@@ -3,11 +3,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cassert>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/io/ply.hpp"
+#include "fdslam/io/text_parse.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
 
 namespace fdslam::app {
@@ -83,8 +86,19 @@ std::string prepare_map_folder(const std::string& folder) {
   return prepare_folder(folder, "--save-map", is_map_file, "a saved map's", "earlier map");
 }
 
+void check_mesh_output(const std::string& path) {
+  if (fs::is_directory(path)) throw InputError("--out " + path + " is a folder: give a .ply file");
+}
+
+void write_mesh_output(const std::string& path, const io::TriangleMesh& mesh) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) io::make_folder(parent.string());
+  io::write_ply(path, mesh);
+}
+
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
                        const std::vector<FrameMemory>& memory) {
+  assert(memory.size() == frames.size() && "timing_csv: one FrameMemory per frame");
   std::ostringstream out;
   out << "frame,timestamp,submap,lost,feature_checked,feature_guess,wide_search,inliers,inlier_fraction,"
          "overlap_agreement,widened_gate,gain,pyramid_ms,tracking_ms,"
@@ -97,12 +111,8 @@ std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
         << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
         << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
         << f.timing.pyramid << "," << f.timing.tracking << "," << f.timing.integration << ","
-        << f.timing.raycast << "," << f.timing.total << ",";
-    if (i < memory.size())
-      out << std::setprecision(1) << memory[i].peak_rss_mb << "," << memory[i].map_mb << std::setprecision(3);
-    else
-      out << ",";
-    out << "\n";
+        << f.timing.raycast << "," << f.timing.total << "," << std::setprecision(1) << memory[i].peak_rss_mb
+        << "," << memory[i].map_mb << std::setprecision(3) << "\n";
   }
   return out.str();
 }

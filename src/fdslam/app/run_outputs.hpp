@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "fdslam/io/mesh.hpp"
 #include "fdslam/pipeline/system.hpp"
 
 namespace fdslam::app {
@@ -19,12 +20,17 @@ std::string prepare_output_folder(const std::string& folder);
 /// keyframe_*.png) are removed, anything else is refused.
 std::string prepare_map_folder(const std::string& folder);
 
+/// --out of a command that writes one mesh (mesh, fuse): refused (InputError) when it is a folder.
+void check_mesh_output(const std::string& path);
+/// The mesh as PLY into `path`, its folder created first.
+void write_mesh_output(const std::string& path, const io::TriangleMesh& mesh);
+
 /// timing.csv: one line per processed frame.
 /// Memory after a frame: the process's peak RSS so far and the sub-maps' bytes (MB).
 struct FrameMemory {
   double peak_rss_mb = 0.0, map_mb = 0.0;
 };
-/// `memory`: per frame, in the same order (frames past its end get empty fields).
+/// `memory`: one per frame, in the same order.
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
                        const std::vector<FrameMemory>& memory);
 /// submaps.txt: one line per sub-map with T_world_submap.
