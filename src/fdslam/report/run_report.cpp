@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -50,38 +49,24 @@ std::string base64(const void* data, std::size_t size) {
 
 /// timing.csv as columns by header name (numbers).
 std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
-  const std::string text = io::read_text_file(path);
   std::map<std::string, std::vector<double>> columns;
   std::vector<std::string> names;
-  std::size_t line_number = 0, start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    for (std::size_t a = 0;;) {
-      const std::size_t b = line.find(',', a);
-      fields.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
-      if (b == std::string::npos) break;
-      a = b + 1;
-    }
+  io::for_each_data_line(io::read_text_file(path), [&](const std::string& line, std::size_t line_number) {
+    const std::vector<std::string_view> fields = io::split_fields(line);
     if (names.empty()) {
-      names = fields;
-      continue;
+      names.assign(fields.begin(), fields.end());
+      return;
     }
     if (fields.size() != names.size())
       throw InputError(io::where(path, line_number) + ": " + std::to_string(fields.size()) +
                        " fields where the header has " + std::to_string(names.size()));
     for (std::size_t i = 0; i < fields.size(); ++i) {
-      double v = std::numeric_limits<double>::quiet_NaN();  // an empty field: no value (null in the page)
-      if (!fields[i].empty() && !io::parse_double(fields[i], v))
-        throw InputError(io::where(path, line_number) + ": '" + fields[i] + "' is not a number");
+      double v = 0.0;
+      if (!io::parse_double(fields[i], v))
+        throw InputError(io::where(path, line_number) + ": '" + std::string(fields[i]) + "' is not a number");
       columns[names[i]].push_back(v);
     }
-  }
+  });
   if (names.empty()) throw InputError(path + ": empty (no header)");
   return columns;
 }
