@@ -1,8 +1,11 @@
 #pragma once
 // Runs the fdslam CLI in-process for the app tests.
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "fdslam/app/command.hpp"
 
@@ -29,6 +32,20 @@ inline int cli(std::vector<std::string> args, std::string* out = nullptr, std::s
   if (out) *out = r.out;
   if (err) *err = r.err;
   return r.code;
+}
+
+/// A file's whole text ("" when it cannot be read).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A JSON file (stats.json, --save-json outputs).
+inline nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
 }
 
 }  // namespace fdslam::app::testing

@@ -17,11 +17,7 @@ namespace fdslam::app {
 namespace {
 
 using testing::cli;
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
+using testing::read_json;
 
 class FuseCommand : public ::testing::Test {
  protected:

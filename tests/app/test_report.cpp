@@ -90,25 +90,39 @@ double drawn_fraction(const cv::Mat& image, const cv::Rect& region, const cv::Ve
   return double(drawn) / double(r.area());
 }
 
+/// `fdslam run --report` on the first `frames` frames of a 160x120 synthetic sequence in `tmp`, with
+/// `options` added; expects `exit_code` and the report line. Returns the page's file:// URL.
+std::string run_with_report(const fdslam::testing::TempDir& tmp, const char* frames,
+                            const std::vector<std::string>& options, int exit_code) {
+  const std::string seq = tmp / "seq", out = tmp / "run";
+  EXPECT_EQ(cli({"synth", seq, "--first", frames, "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  std::vector<std::string> args = {"run", seq, "--out", out, "--report"};
+  args.insert(args.end(), options.begin(), options.end());
+  std::string text, err;
+  EXPECT_EQ(cli(args, &text, &err), exit_code) << err;
+  EXPECT_NE(text.find("report: " + out + "/report.html"), std::string::npos) << text << err;
+  return "file://" + out + "/report.html";
+}
+
+/// The page as headless Chromium leaves it, which must have finished with no error.
+std::string ready_dom(const std::string& chromium, const std::string& url, const std::string& log) {
+  int status = 0;
+  const std::string dom = headless(chromium, "--dump-dom", url, log, status);
+  EXPECT_EQ(status, 0) << "chromium --dump-dom failed";
+  EXPECT_EQ(body_attribute(dom, "status"), "ready") << "the page did not finish";
+  EXPECT_EQ(body_attribute(dom, "errors"), "0") << dom.substr(0, 2000);
+  return dom;
+}
+
 TEST(Report, TheRunReportDrawsInHeadlessChromium) {
   const std::string chromium = chromium_binary();
   ASSERT_FALSE(chromium.empty()) << "headless Chromium not found: scripts/install_deps.sh installs it";
   fdslam::testing::TempDir tmp;
-  const std::string seq = tmp / "seq", out = tmp / "run";
-  ASSERT_EQ(cli({"synth", seq, "--first", "30", "--width", "160", "--height", "120", "--noise", "off"}), 0);
-  std::string text, err;
-  ASSERT_EQ(cli({"run", seq, "--out", out, "--report"}, &text, &err), 0) << err;
-  EXPECT_NE(text.find("report: " + out + "/report.html"), std::string::npos) << text;
-  const std::string url = "file://" + out + "/report.html";
-
-  int status = 0;
-  const std::string dom = headless(chromium, "--dump-dom", url, tmp / "dom.log", status);
-  ASSERT_EQ(status, 0) << "chromium --dump-dom failed";
-  std::ifstream dom_log(tmp / "dom.log");
-  const std::string log((std::istreambuf_iterator<char>(dom_log)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(body_attribute(dom, "status"), "ready") << "the page did not finish";
-  EXPECT_EQ(body_attribute(dom, "errors"), "0") << dom.substr(0, 2000);
+  const std::string url = run_with_report(tmp, "30", {}, 0);
+  const std::string dom = ready_dom(chromium, url, tmp / "dom.log");
+  const std::string log = testing::read_text(tmp / "dom.log");
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
+  int status = 0;
   for (const char* id : {"top", "error", "timing", "memory", "view3d"}) {
     SCOPED_TRACE(id);
     EXPECT_GT(std::atol(attribute(dom, id, "drawn").c_str()), 2000) << "the page counts its drawn pixels";
@@ -141,17 +155,8 @@ TEST(Report, AFailedRunGetsAReportToo) {
   const std::string chromium = chromium_binary();
   ASSERT_FALSE(chromium.empty()) << "headless Chromium not found: scripts/install_deps.sh installs it";
   fdslam::testing::TempDir tmp;
-  const std::string seq = tmp / "seq", out = tmp / "run";
-  ASSERT_EQ(cli({"synth", seq, "--first", "5", "--width", "160", "--height", "120", "--noise", "off"}), 0);
-  std::string text, err;
-  ASSERT_EQ(cli({"run", seq, "--out", out, "--report", "--depth-scale", "50"}, &text, &err), 3) << err;
-  EXPECT_NE(text.find("report: " + out + "/report.html"), std::string::npos) << text << err;
-  int status = 0;
-  const std::string dom =
-      headless(chromium, "--dump-dom", "file://" + out + "/report.html", tmp / "dom.log", status);
-  ASSERT_EQ(status, 0);
-  EXPECT_EQ(body_attribute(dom, "status"), "ready");
-  EXPECT_EQ(body_attribute(dom, "errors"), "0");
+  const std::string url = run_with_report(tmp, "5", {"--depth-scale", "50"}, 3);
+  const std::string dom = ready_dom(chromium, url, tmp / "dom.log");
   EXPECT_NE(dom.find("status failed"), std::string::npos) << "the page says the run failed";
 }
 

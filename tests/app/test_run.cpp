@@ -20,18 +20,8 @@ namespace fdslam::app {
 namespace {
 
 using testing::cli;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
+using testing::read_json;
+using testing::read_text;
 
 TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
   fdslam::testing::TempDir tmp;

@@ -5,6 +5,8 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/rgbd_frame.hpp"
+#include "fdslam/io/trajectory_io.hpp"
+#include "fdslam/pipeline/system.hpp"
 #include "fdslam/sim/random_scene.hpp"
 #include "fdslam/sim/render.hpp"
 #include "fdslam/sim/scene.hpp"
@@ -30,12 +32,34 @@ struct SyntheticSequence {
     return c;
   }
   PinholeCamera camera() const { return config.camera(); }
+  static double timestamp(std::size_t i) { return 1.0 + static_cast<double>(i) / 30.0; }
   RgbdFrame frame(std::size_t i) const {
     RgbdFrame f = sim::render_frame(scene, camera(), poses[i], config.noise, 1000 + i, config.noise_model);
     f.index = i;
-    f.timestamp = 1.0 + static_cast<double>(i) / 30.0;
+    f.timestamp = timestamp(i);
     return f;
   }
 };
+
+/// The pipeline's defaults with coarser voxels, which keep the tests fast at 320x240.
+inline PipelineConfig small_config() {
+  PipelineConfig c;
+  c.tsdf.voxel_size = 0.02;
+  c.tsdf.truncation = 0.08;
+  return c;
+}
+
+/// A frame's world pose against the ground truth, in a world that is frame 0's camera: T_true^-1 T_estimate.
+inline Pose world_pose_error(const SyntheticSequence& seq, const System& system, const FrameRecord& f) {
+  return (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
+}
+
+/// The ground truth of the given frames of the sequence.
+inline std::vector<io::StampedPose> ground_truth_of(const SyntheticSequence& seq,
+                                                    const std::vector<std::size_t>& frames) {
+  std::vector<io::StampedPose> gt;
+  for (const std::size_t i : frames) gt.push_back({SyntheticSequence::timestamp(i), seq.poses[i]});
+  return gt;
+}
 
 }  // namespace fdslam::pipeline

@@ -15,59 +15,49 @@
 namespace fdslam::pipeline {
 namespace {
 
-PipelineConfig small_config() {
-  PipelineConfig c;
-  c.tsdf.voxel_size = 0.02;  // coarser voxels keep the test fast at 320x240
-  c.tsdf.truncation = 0.08;
-  return c;
-}
-
 std::vector<std::size_t> every_second(std::size_t first, std::size_t end) {
   std::vector<std::size_t> frames;
   for (std::size_t i = first; i < end; i += 2) frames.push_back(i);
   return frames;
 }
 
-std::vector<io::StampedPose> ground_truth_of(const SyntheticSequence& seq,
-                                             const std::vector<std::size_t>& frames) {
-  std::vector<io::StampedPose> gt;
-  for (const std::size_t i : frames) gt.push_back({seq.frame(i).timestamp, seq.poses[i]});
-  return gt;
-}
+/// The synthetic loop without noise, and a saved map of session one in a temporary folder.
+class MapContinuation : public ::testing::Test {
+ protected:
+  /// Session one: `frames` of the sequence, saved into map_folder() and loaded back. Its trajectory goes
+  /// into first_.
+  MapArchive first_session(const std::vector<std::size_t>& frames) {
+    System system(c_, seq_.camera());
+    for (const std::size_t i : frames) system.process(seq_.frame(i));
+    system.finish();
+    EXPECT_TRUE(system.backend_errors().empty());
+    EXPECT_EQ(system.lost_frames(), 0u);
+    first_ = system.trajectory();
+    save_map(system.submaps(), seq_.camera(), map_folder());
+    return load_map(map_folder(), c_.tsdf);
+  }
+  std::string map_folder() const { return tmp_ / "map"; }
 
-/// The first session: `frames` of the sequence, saved into `folder` and loaded back. Its trajectory goes
-/// into `trajectory`.
-MapArchive first_session(const SyntheticSequence& seq, const std::vector<std::size_t>& frames,
-                         const PipelineConfig& c, const std::string& folder,
-                         std::vector<io::StampedPose>& trajectory) {
-  System system(c, seq.camera());
-  for (const std::size_t i : frames) system.process(seq.frame(i));
-  system.finish();
-  EXPECT_TRUE(system.backend_errors().empty());
-  EXPECT_EQ(system.lost_frames(), 0u);
-  trajectory = system.trajectory();
-  save_map(system.submaps(), seq.camera(), folder);
-  return load_map(folder, c.tsdf);
-}
+  const SyntheticSequence seq_{/*noise=*/false};
+  PipelineConfig c_ = small_config();
+  fdslam::testing::TempDir tmp_;
+  std::vector<io::StampedPose> first_;
+};
 
 // Session one maps the start of the synthetic loop (frames 0-118); session two walks its end (480-598),
 // which comes back to the start. Its first frame is lost to the map until one of its frames is
 // relocalised against a loaded keyframe; then its trajectory is in session one's world frame, and the two
 // trajectories together fit the ground truth with one alignment.
-TEST(MapContinuation, ASecondSessionIsRelocalisedIntoTheSavedMap) {
-  const SyntheticSequence seq(/*noise=*/false);
-  const PipelineConfig c = small_config();
-  fdslam::testing::TempDir tmp;
-  std::vector<io::StampedPose> first;
-  MapArchive map = first_session(seq, every_second(0, 120), c, tmp / "map", first);
+TEST_F(MapContinuation, ASecondSessionIsRelocalisedIntoTheSavedMap) {
+  MapArchive map = first_session(every_second(0, 120));
   const std::size_t saved = map.submaps.size();
   ASSERT_GE(saved, 1u);
 
-  System system(c, seq.camera());
+  System system(c_, seq_.camera());
   EXPECT_EQ(system.adopt_map(std::move(map)), saved);
   EXPECT_EQ(system.loaded_submaps(), saved);
   const std::vector<std::size_t> frames = every_second(480, 600);
-  for (const std::size_t i : frames) system.process(seq.frame(i));
+  for (const std::size_t i : frames) system.process(seq_.frame(i));
   system.finish();
   EXPECT_TRUE(system.backend_errors().empty());
   ASSERT_GE(system.relocalisations().size(), 1u);
@@ -88,57 +78,46 @@ TEST(MapContinuation, ASecondSessionIsRelocalisedIntoTheSavedMap) {
   double worst = 0.0;
   for (const FrameRecord& f : system.frames())
     if (system.pose_known(f)) {
-      const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
-      worst = std::max(worst, error.translation().norm());
+      worst = std::max(worst, world_pose_error(seq_, system, f).translation().norm());
     }
   std::cout << "session two: worst error in session one's frame " << worst << " m\n";
   EXPECT_LT(worst, 0.05);
-  std::vector<io::StampedPose> joint = first;
+  std::vector<io::StampedPose> joint = first_;
   joint.insert(joint.end(), second.begin(), second.end());
   std::vector<std::size_t> all = every_second(0, 120);
   for (const std::size_t i : frames) all.push_back(i);
-  const double ate = eval::evaluate_ate(ground_truth_of(seq, all), joint).translation.rmse;
+  const double ate = eval::evaluate_ate(ground_truth_of(seq_, all), joint).translation.rmse;
   std::cout << "joint ATE " << ate << " m\n";
   EXPECT_LT(ate, 0.02);
 }
 
 // Session two starts where session one mapped (frames 40-98 after 0-58): its very first frame, which
 // starts its sub-map without being tracked, is relocalised.
-TEST(MapContinuation, ASecondSessionStartingInTheMapIsRelocalisedAtItsFirstFrame) {
-  const SyntheticSequence seq(/*noise=*/false);
-  const PipelineConfig c = small_config();
-  fdslam::testing::TempDir tmp;
-  std::vector<io::StampedPose> first;
-  MapArchive map = first_session(seq, every_second(0, 60), c, tmp / "map", first);
-  System system(c, seq.camera());
+TEST_F(MapContinuation, ASecondSessionStartingInTheMapIsRelocalisedAtItsFirstFrame) {
+  MapArchive map = first_session(every_second(0, 60));
+  System system(c_, seq_.camera());
   system.adopt_map(std::move(map));
-  for (const std::size_t i : every_second(40, 100)) system.process(seq.frame(i));
+  for (const std::size_t i : every_second(40, 100)) system.process(seq_.frame(i));
   system.finish();
   ASSERT_GE(system.relocalisations().size(), 1u);
   EXPECT_EQ(system.relocalisations().front().frame, 40u);
   EXPECT_EQ(system.tracked_fraction(), 1.0);
-  for (const FrameRecord& f : system.frames()) {
-    const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
-    EXPECT_LT(error.translation().norm(), 0.02) << f.index;
-  }
+  for (const FrameRecord& f : system.frames())
+    EXPECT_LT(world_pose_error(seq_, system, f).translation().norm(), 0.02) << f.index;
 }
 
 // Session two never sees the saved map (relocalisation and loops off): the loaded map stays the map, as
 // saved, and session two's frames have no known pose (the larger segment does not replace a loaded map).
-TEST(MapContinuation, ASessionThatNeverFindsTheMapLeavesItTheMap) {
-  const SyntheticSequence seq(/*noise=*/false);
-  PipelineConfig c = small_config();
-  fdslam::testing::TempDir tmp;
-  std::vector<io::StampedPose> first;
-  MapArchive map = first_session(seq, every_second(0, 40), c, tmp / "map", first);
+TEST_F(MapContinuation, ASessionThatNeverFindsTheMapLeavesItTheMap) {
+  MapArchive map = first_session(every_second(0, 40));
   std::vector<Pose> saved_poses;
   for (const Submap& s : map.submaps) saved_poses.push_back(s.T_world_submap);
-  c.relocalisation.enabled = false;
-  c.place_recognition.enabled = false;
-  c.loops.enabled = false;
-  System system(c, seq.camera());
+  c_.relocalisation.enabled = false;
+  c_.place_recognition.enabled = false;
+  c_.loops.enabled = false;
+  System system(c_, seq_.camera());
   system.adopt_map(std::move(map));
-  for (const std::size_t i : every_second(300, 360)) system.process(seq.frame(i));
+  for (const std::size_t i : every_second(300, 360)) system.process(seq_.frame(i));
   system.finish();
   EXPECT_FALSE(system.largest_map_kept());
   EXPECT_TRUE(system.trajectory().empty());
@@ -153,30 +132,25 @@ TEST(MapContinuation, ASessionThatNeverFindsTheMapLeavesItTheMap) {
 
 // Localising only: frames 20-58 and then, after a jump, 10-28 of the part that session one mapped (0-58)
 // are tracked in the loaded map or relocalised against its keyframes; the map does not change.
-TEST(MapContinuation, LocalisingOnlyTracksInTheMapWithoutChangingIt) {
-  const SyntheticSequence seq(/*noise=*/false);
-  PipelineConfig c = small_config();
-  fdslam::testing::TempDir tmp;
-  std::vector<io::StampedPose> first;
-  MapArchive map = first_session(seq, every_second(0, 60), c, tmp / "map", first);
+TEST_F(MapContinuation, LocalisingOnlyTracksInTheMapWithoutChangingIt) {
+  MapArchive map = first_session(every_second(0, 60));
   std::vector<std::size_t> blocks;
   for (const Submap& s : map.submaps) blocks.push_back(s.volume->num_blocks());
-  c.localise_only = true;
-  System system(c, seq.camera());
-  EXPECT_THROW(system.process(seq.frame(0)), InputError) << "nothing to localise in";
-  System localiser(c, seq.camera());
+  c_.localise_only = true;
+  System system(c_, seq_.camera());
+  EXPECT_THROW(system.process(seq_.frame(0)), InputError) << "nothing to localise in";
+  System localiser(c_, seq_.camera());
   localiser.adopt_map(std::move(map));
   std::vector<std::size_t> frames = every_second(20, 60);
   for (const std::size_t i : every_second(10, 30)) frames.push_back(i);
-  for (const std::size_t i : frames) localiser.process(seq.frame(i));
+  for (const std::size_t i : frames) localiser.process(seq_.frame(i));
   localiser.finish();
   ASSERT_GE(localiser.relocalisations().size(), 2u) << "the first frame, and after the jump";
   EXPECT_EQ(localiser.relocalisations().front().frame, 20u);
   EXPECT_GE(localiser.tracked_fraction(), 0.95);
   for (const FrameRecord& f : localiser.frames()) {
     if (!localiser.pose_known(f)) continue;
-    const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * localiser.T_world_camera(f);
-    EXPECT_LT(error.translation().norm(), 0.02) << f.index;
+    EXPECT_LT(world_pose_error(seq_, localiser, f).translation().norm(), 0.02) << f.index;
     EXPECT_EQ(f.timing.integration, 0.0);
   }
   ASSERT_EQ(localiser.submaps().size(), blocks.size()) << "no new sub-map";
@@ -185,15 +159,11 @@ TEST(MapContinuation, LocalisingOnlyTracksInTheMapWithoutChangingIt) {
   EXPECT_TRUE(localiser.backend_reports().empty());
 }
 
-TEST(MapContinuation, AMapOfAnotherCameraOrWithoutAnchoredSubmapsIsRefused) {
-  const SyntheticSequence seq(/*noise=*/false);
-  const PipelineConfig c = small_config();
-  fdslam::testing::TempDir tmp;
-  std::vector<io::StampedPose> first;
-  MapArchive map = first_session(seq, every_second(0, 10), c, tmp / "map", first);
-  PinholeCamera other = seq.camera();
+TEST_F(MapContinuation, AMapOfAnotherCameraOrWithoutAnchoredSubmapsIsRefused) {
+  MapArchive map = first_session(every_second(0, 10));
+  PinholeCamera other = seq_.camera();
   other.fx *= 1.1;
-  System system(c, other);
+  System system(c_, other);
   EXPECT_THROW(
       {
         try {
@@ -205,9 +175,9 @@ TEST(MapContinuation, AMapOfAnotherCameraOrWithoutAnchoredSubmapsIsRefused) {
       },
       InputError);
 
-  MapArchive unanchored = load_map(tmp / "map", c.tsdf);
+  MapArchive unanchored = load_map(map_folder(), c_.tsdf);
   for (Submap& s : unanchored.submaps) s.anchored = false;
-  System again(c, seq.camera());
+  System again(c_, seq_.camera());
   EXPECT_THROW(again.adopt_map(std::move(unanchored)), InputError);
 }
 

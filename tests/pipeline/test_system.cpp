@@ -22,24 +22,9 @@
 namespace fdslam::pipeline {
 namespace {
 
-PipelineConfig small_config() {
-  PipelineConfig c;
-  c.tsdf.voxel_size = 0.02;  // coarser voxels keep the test fast at 320x240
-  c.tsdf.truncation = 0.08;
-  return c;
-}
-
 std::vector<io::StampedPose> ground_truth(const SyntheticSequence& seq, std::size_t n) {
   std::vector<io::StampedPose> gt;
-  for (std::size_t i = 0; i < n; ++i) gt.push_back({1.0 + static_cast<double>(i) / 30.0, seq.poses[i]});
-  return gt;
-}
-
-/// The ground truth of the given frames of the sequence.
-std::vector<io::StampedPose> ground_truth_of(const SyntheticSequence& seq,
-                                             const std::vector<std::size_t>& frames) {
-  std::vector<io::StampedPose> gt;
-  for (const std::size_t i : frames) gt.push_back({1.0 + double(i) / 30.0, seq.poses[i]});
+  for (std::size_t i = 0; i < n; ++i) gt.push_back({SyntheticSequence::timestamp(i), seq.poses[i]});
   return gt;
 }
 
@@ -188,7 +173,7 @@ TEST(System, AKidnappedCameraIsRelocalisedIntoTheMap) {
     // The relocalised frame's world pose against the ground truth (the first frame defines the world).
     for (const FrameRecord& f : system.frames())
       if (f.index == r.frame) {
-        const Pose error = (seq.poses[0].inverse() * seq.poses[f.index]).inverse() * system.T_world_camera(f);
+        const Pose error = world_pose_error(seq, system, f);
         EXPECT_LT(error.translation().norm(), 0.05);
         EXPECT_LT(rotation_angle(error.linear()), 2.0 * M_PI / 180.0);
       }
