@@ -60,6 +60,11 @@ pipeline:
     max_rotation_from_guess_deg: 30
   use_backend: true
   localise_only: false
+  map_memory:
+    compact: true
+    budget_mb: 1024
+    keep_recent: 2
+    spill_folder: ""
   backend:
     local_window: 5
     final_global_ba: true

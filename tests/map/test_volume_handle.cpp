@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "fdslam/core/error.hpp"
 #include "fdslam/map/block_hash.hpp"
 #include "fdslam/map/volume_handle.hpp"
 #include "test_data.hpp"
@@ -27,8 +28,8 @@ TEST(VolumeHandle, ACompactOrSpilledVolumeComesBackBitForBit) {
   EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
   ASSERT_TRUE(handle.compact());
   EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);
-  std::cout << "resident " << resident << " bytes (payload " << raw.size() << "), compact " << handle.memory_bytes()
-            << "\n";
+  std::cout << "resident " << resident << " bytes (payload " << raw.size() << "), compact "
+            << handle.memory_bytes() << "\n";
   // The analytic scene's smooth voxels hardly repeat byte for byte (lz4: ~1.0x of the payload); RedKitchen
   // sub-maps compact to ~0.28x (docs/map_storage.md). Here only the unused pool capacity goes.
   EXPECT_LT(handle.memory_bytes(), resident);
@@ -41,12 +42,37 @@ TEST(VolumeHandle, ACompactOrSpilledVolumeComesBackBitForBit) {
   EXPECT_EQ(handle.state(), VolumeHandle::State::OnDisk);
   EXPECT_EQ(handle.memory_bytes(), 0u);
   EXPECT_TRUE(std::filesystem::exists(file));
+  {
+    const auto pinned = handle.pin();
+    expect_same_volume(reference, *pinned);
+    EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
+  }
+  EXPECT_EQ(handle.state(), VolumeHandle::State::OnDisk) << "cold: freed when the last pin went";
+  // Warm again, it stays resident after reading; unchanged since it was spilled, freeing it again writes
+  // nothing and keeps the file.
+  handle.keep_resident();
   expect_same_volume(reference, *handle.pin());
   EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
-  // Unchanged since it was spilled: freeing it again writes nothing and keeps the file.
   ASSERT_TRUE(handle.compact());
   EXPECT_EQ(handle.state(), VolumeHandle::State::OnDisk);
   expect_same_volume(reference, *handle.pin());
+}
+
+TEST(VolumeHandle, AHandleOnEncodedBytesDecodesOnlyWhenPinned) {
+  const TsdfVolume reference = fused_scene();
+  VolumeHandle handle(encode_volume(reference), "submap_0.tsdf", reference.config());
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);
+  EXPECT_TRUE(handle.cold());
+  expect_same_volume(reference, *handle.pin());
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);
+  std::vector<std::uint8_t> garbage(64, 7);
+  VolumeHandle bad(garbage, "submap_1.tsdf", reference.config());
+  try {
+    (void)bad.pin();
+    FAIL() << "bad bytes were decoded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("submap_1.tsdf"), std::string::npos) << e.what();
+  }
 }
 
 TEST(VolumeHandle, APinnedVolumeIsNotFreed) {
@@ -60,6 +86,7 @@ TEST(VolumeHandle, APinnedVolumeIsNotFreed) {
     EXPECT_EQ(handle.state(), VolumeHandle::State::Resident);
     EXPECT_GT(copy->num_blocks(), 0u);
   }
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Compact) << "freed when the last pin went";
   EXPECT_TRUE(handle.compact());
 }
 

@@ -32,12 +32,15 @@ struct LoopScene {
   RgbdFrame frame(const Pose& T_world_camera) const {
     return sim::render_frame(scene, camera(), T_world_camera, /*noise=*/false, 7);
   }
-  /// A sub-map anchored at poses[first] holding frames first..first+count-1.
-  std::unique_ptr<map::TsdfVolume> submap(std::size_t first, std::size_t count) const {
-    auto volume = std::make_unique<map::TsdfVolume>(tsdf);
+  /// A sub-map anchored at poses[first] holding frames first..first+count-1, kept compact (the alignment
+  /// pins what it reads).
+  std::shared_ptr<const map::VolumeHandle> submap(std::size_t first, std::size_t count) const {
+    map::TsdfVolume volume(tsdf);
     for (std::size_t i = first; i < first + count; ++i)
-      volume->integrate(frame(poses[i]), camera(), poses[first].inverse() * poses[i]);
-    return volume;
+      volume.integrate(frame(poses[i]), camera(), poses[first].inverse() * poses[i]);
+    auto handle = std::make_shared<map::VolumeHandle>(std::move(volume));
+    handle->compact();
+    return handle;
   }
   odometry::FramePyramid pyramid(const Pose& T_world_camera, const odometry::Tracker& tracker) const {
     const RgbdFrame f = frame(T_world_camera);
@@ -59,9 +62,8 @@ TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
   // Keyframe 2 revisits sub-map 0's view from 6 frames in (a few cm and degrees away from its keyframe).
   const Pose T_world_kf2 = s.poses[6];
   const std::vector<Pose> estimate = {s.poses[0], s.poses[10], perturbed(T_world_kf2, 0.03, 2.0)};
-  const auto constraints =
-      align_to_older_submaps(2, false, s.pyramid(T_world_kf2, tracker), {v0.get(), v1.get()}, estimate,
-                             tracker, s.camera(), LoopAlignmentConfig{});
+  const auto constraints = align_to_older_submaps(2, false, s.pyramid(T_world_kf2, tracker), {v0, v1},
+                                                  estimate, tracker, s.camera(), LoopAlignmentConfig{});
   ASSERT_EQ(constraints.size(), 1u);
   const auto& c = constraints[0];
   EXPECT_EQ(c.from, 0);
@@ -78,7 +80,7 @@ TEST(LoopAlignment, ALostKeyframeIsRelocalisedAgainstThePreviousSubmap) {
   const odometry::Tracker tracker;
   const auto v0 = s.submap(0, 5);
   const auto constraints =
-      align_to_older_submaps(1, /*started_lost=*/true, s.pyramid(s.poses[3], tracker), {v0.get()},
+      align_to_older_submaps(1, /*started_lost=*/true, s.pyramid(s.poses[3], tracker), {v0},
                              {s.poses[0], perturbed(s.poses[3], 0.05, 3.0)}, tracker, s.camera(), {});
   ASSERT_EQ(constraints.size(), 1u);
   EXPECT_EQ(constraints[0].from, 0);
@@ -96,15 +98,14 @@ TEST(LoopAlignment, FarOrPreviousOrDisabledGivesNone) {
   LoopAlignmentConfig config;
   config.enabled = false;
   EXPECT_TRUE(
-      align_to_older_submaps(2, false, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(), config)
-          .empty());
+      align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, tracker, s.camera(), config).empty());
   // For keyframe 1 the only older sub-map is the previous one, which the odometry links: no candidate.
-  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0.get()}, {s.poses[0], s.poses[3]}, tracker,
-                                     s.camera(), LoopAlignmentConfig{})
+  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0}, {s.poses[0], s.poses[3]}, tracker, s.camera(),
+                                     LoopAlignmentConfig{})
                   .empty());
   // Keyframe 2 placed 3 m away from sub-map 0: not a candidate.
   estimate[2].translation() += Vec3(3.0, 0.0, 0.0);
-  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0.get(), v1.get()}, estimate, tracker, s.camera(),
+  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, tracker, s.camera(),
                                      LoopAlignmentConfig{})
                   .empty());
 }
@@ -119,8 +120,8 @@ TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
   const std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[0]};
   LoopAlignmentConfig config;
   config.max_angle_deg = 180.0;
-  EXPECT_TRUE(align_to_older_submaps(2, false, s.pyramid(turned, tracker), {v0.get(), v1.get()}, estimate,
-                                     tracker, s.camera(), config)
+  EXPECT_TRUE(align_to_older_submaps(2, false, s.pyramid(turned, tracker), {v0, v1}, estimate, tracker,
+                                     s.camera(), config)
                   .empty());
 }
 

@@ -135,7 +135,7 @@ TEST_F(MapContinuation, ASessionThatNeverFindsTheMapLeavesItTheMap) {
 TEST_F(MapContinuation, LocalisingOnlyTracksInTheMapWithoutChangingIt) {
   MapArchive map = first_session(every_second(0, 60));
   std::vector<std::size_t> blocks;
-  for (const Submap& s : map.submaps) blocks.push_back(s.volume->num_blocks());
+  for (const Submap& s : map.submaps) blocks.push_back(s.volume->pin()->num_blocks());
   c_.localise_only = true;
   System system(c_, seq_.camera());
   EXPECT_THROW(system.process(seq_.frame(0)), InputError) << "nothing to localise in";
@@ -155,7 +155,7 @@ TEST_F(MapContinuation, LocalisingOnlyTracksInTheMapWithoutChangingIt) {
   }
   ASSERT_EQ(localiser.submaps().size(), blocks.size()) << "no new sub-map";
   for (std::size_t i = 0; i < blocks.size(); ++i)
-    EXPECT_EQ(localiser.submaps()[i].volume->num_blocks(), blocks[i]) << "nothing integrated";
+    EXPECT_EQ(localiser.submaps()[i].volume->pin()->num_blocks(), blocks[i]) << "nothing integrated";
   EXPECT_TRUE(localiser.backend_reports().empty());
 }
 

@@ -26,13 +26,13 @@ struct Loop {
     return sim::render_frame(scene, config.camera(), poses[i], false, 1, {});
   }
   /// Frames first..first+count-1 fused in the frame of `first` (the sub-map's keyframe).
-  std::unique_ptr<map::TsdfVolume> submap(std::size_t first, std::size_t count = 10) const {
+  std::shared_ptr<const map::VolumeHandle> submap(std::size_t first, std::size_t count = 10) const {
     auto v = std::make_unique<map::TsdfVolume>(map::TsdfConfig{});
     for (std::size_t i = first; i < first + count; ++i) {
       const RgbdFrame f = frame(i);
       v->integrate(f.depth, f.colour, config.camera(), poses[first].inverse() * poses[i]);
     }
-    return v;
+    return std::make_shared<map::VolumeHandle>(std::move(*v));
   }
 };
 
@@ -43,14 +43,12 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
   // Sub-maps by id: 0 and 2 see the loop's start (frames 0-9 and 20-29), 1 and 3 the far side (300-309
   // and 320-329). Sub-map 3's candidates are 0 (another place: never accepted) and 1.
   const std::size_t first[] = {0, 300, 20, 320};
-  std::vector<std::unique_ptr<map::TsdfVolume>> owned;
-  std::vector<const map::TsdfVolume*> volumes;
+  VolumeHandles volumes;
   PlaceDatabase db(PlaceRecognitionConfig{});
   LoopLog loop_log;
   std::vector<backend::RelativePoseConstraint> found;
   for (int k = 0; k < 4; ++k) {
-    owned.push_back(loop.submap(first[k]));
-    volumes.push_back(owned.back().get());
+    volumes.push_back(loop.submap(first[k]));
     const RgbdFrame kf = loop.frame(first[k]);
     const auto pyramid = odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
                                                  cv::Size(camera.width, camera.height));
@@ -90,12 +88,10 @@ TEST(PlaceRecognition, ALoopIsVerifiedFromTheCandidatesKeyframeToo) {
   const PinholeCamera camera = loop.config.camera();
   const odometry::Tracker tracker;
   const std::size_t first[] = {0, 300, 540}, count[] = {10, 10, 60};
-  std::vector<std::unique_ptr<map::TsdfVolume>> owned;
-  std::vector<const map::TsdfVolume*> volumes;
+  VolumeHandles volumes;
   std::vector<odometry::FramePyramid> pyramids;
   for (int k = 0; k < 3; ++k) {
-    owned.push_back(loop.submap(first[k], count[k]));
-    volumes.push_back(owned.back().get());
+    volumes.push_back(loop.submap(first[k], count[k]));
     const RgbdFrame kf = loop.frame(first[k]);
     pyramids.push_back(odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
                                                cv::Size(camera.width, camera.height)));

@@ -239,7 +239,7 @@ TEST(System, TheLargestMapIsKeptWhenTheFirstPartIsNeverFoundAgain) {
 
   map::TsdfVolume anchored_only(c.tsdf);
   for (const Submap& s : system.submaps())
-    if (s.anchored) map::fuse_into(anchored_only, *s.volume, s.T_world_submap);
+    if (s.anchored) map::fuse_into(anchored_only, *s.volume->pin(), s.T_world_submap);
   EXPECT_EQ(system.fuse_global().num_blocks(), anchored_only.num_blocks());
   EXPECT_GT(anchored_only.num_blocks(), 0u);
 }

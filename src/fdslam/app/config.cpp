@@ -326,6 +326,12 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.section("tracker", [&](auto& s) { visit_tracker(s, c.tracker); });
   io.field("use_backend", c.use_backend);
   io.field("localise_only", c.localise_only);
+  io.section("map_memory", [&](auto& s) {
+    s.field("compact", c.map_memory.compact);
+    s.field("budget_mb", c.map_memory.budget_mb);
+    s.field("keep_recent", c.map_memory.keep_recent);
+    s.field("spill_folder", c.map_memory.spill_folder);
+  });
   io.section("backend", [&](auto& s) { visit_backend(s, c.backend); });
   io.section("loops", [&](auto& s) {
     s.field("enabled", c.loops.enabled);

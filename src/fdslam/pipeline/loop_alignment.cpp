@@ -20,9 +20,9 @@ void LoopAlignmentConfig::validate() const {
 }
 
 std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
-    int k, bool started_lost, const odometry::FramePyramid& keyframe,
-    const std::vector<const map::TsdfVolume*>& volumes, const std::vector<Pose>& T_world_keyframe,
-    const odometry::Tracker& tracker, const PinholeCamera& model_camera, const LoopAlignmentConfig& config) {
+    int k, bool started_lost, const odometry::FramePyramid& keyframe, const VolumeHandles& volumes,
+    const std::vector<Pose>& T_world_keyframe, const odometry::Tracker& tracker,
+    const PinholeCamera& model_camera, const LoopAlignmentConfig& config) {
   assert(static_cast<int>(volumes.size()) > k - 1 && static_cast<int>(T_world_keyframe.size()) > k);
   std::vector<backend::RelativePoseConstraint> out;
   if (!config.enabled) return out;
@@ -31,7 +31,7 @@ std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
   for (int j = 0; j < end; ++j) {
     const Pose T_j_guess = T_world_keyframe[j].inverse() * T_world_keyframe[k];
     if (!within(T_j_guess, config.max_distance, config.max_angle_deg)) continue;
-    volumes[j]->raycast(model_camera, T_j_guess, model);
+    volumes[j]->pin()->raycast(model_camera, T_j_guess, model);
     const odometry::TrackingResult r = tracker.track(model, keyframe, Pose::Identity());
     if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
     Pose T_j_k = T_j_guess * r.T_model_camera;

@@ -10,9 +10,9 @@
 #include "fdslam/backend/bundle_adjustment.hpp"
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
-#include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/odometry/pyramid.hpp"
 #include "fdslam/odometry/tracker.hpp"
+#include "fdslam/pipeline/submap.hpp"
 
 namespace fdslam::pipeline {
 
@@ -41,8 +41,8 @@ struct LoopAlignmentConfig {
 /// keyframe `started_lost`: then its link to k-1 is a guess, and aligning to k-1 relocalises it.
 /// Thread-safety: reads the volumes through const ray-casts only.
 std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
-    int k, bool started_lost, const odometry::FramePyramid& keyframe,
-    const std::vector<const map::TsdfVolume*>& volumes, const std::vector<Pose>& T_world_keyframe,
-    const odometry::Tracker& tracker, const PinholeCamera& model_camera, const LoopAlignmentConfig& config);
+    int k, bool started_lost, const odometry::FramePyramid& keyframe, const VolumeHandles& volumes,
+    const std::vector<Pose>& T_world_keyframe, const odometry::Tracker& tracker,
+    const PinholeCamera& model_camera, const LoopAlignmentConfig& config);
 
 }  // namespace fdslam::pipeline

@@ -70,7 +70,7 @@ json submap_json(const Submap& s, const std::string& folder, const map::VolumeCo
             {"anchored", s.anchored},
             {"started_lost", s.started_lost},
             {"keyframe", {{"frame_index", s.keyframe.frame_index}, {"timestamp", s.keyframe.timestamp}}}};
-  j["volume"] = write_entry(folder, "submap_" + id + ".tsdf", map::encode_volume(*s.volume, codec));
+  j["volume"] = write_entry(folder, "submap_" + id + ".tsdf", map::encode_volume(*s.volume->pin(), codec));
   const std::string colour = "keyframe_" + id + ".png", depth = "keyframe_" + id + ".depth.png";
   if (!s.keyframe.colour.empty())
     j["keyframe"]["colour"] =
@@ -94,9 +94,11 @@ Submap submap_of(const json& j, const std::string& folder, const map::TsdfConfig
   s.keyframe.frame_index = kf.at("frame_index").get<std::size_t>();
   s.keyframe.timestamp = kf.at("timestamp").get<double>();
   const json& volume = j.at("volume");
-  const std::vector<std::uint8_t> bytes = read_entry(folder, volume);
-  s.volume = std::make_unique<map::TsdfVolume>(map::decode_volume(
-      bytes.data(), bytes.size(), folder + "/" + volume.at("name").get<std::string>(), tsdf));
+  std::vector<std::uint8_t> bytes = read_entry(folder, volume);
+  // Decoded once to check it whole and learn its geometry, then kept compact (the saved bytes) until read.
+  const std::string name = folder + "/" + volume.at("name").get<std::string>();
+  const map::TsdfConfig stored = map::decode_volume(bytes.data(), bytes.size(), name, tsdf).config();
+  s.volume = std::make_shared<map::VolumeHandle>(std::move(bytes), name, stored);
   if (kf.contains("colour")) {
     const std::string path = folder + "/" + kf["colour"].at("name").get<std::string>();
     s.keyframe.colour = io::decode_colour(read_entry(folder, kf["colour"]), path);

@@ -107,7 +107,7 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
 void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const {
   const std::size_t j = std::size_t(c.candidate), k = std::size_t(c.submap);
   SurfaceImage model;
-  views.volumes[j]->raycast(views.model_camera, T_ransac, model);
+  views.volumes[j]->pin()->raycast(views.model_camera, T_ransac, model);
   const odometry::TrackingResult t = views.tracker.track(model, views.keyframe, Pose::Identity());
   c.tracked = t.ok();
   c.inlier_fraction = t.inlier_fraction;
@@ -125,7 +125,7 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
   c.reason = "small overlap";
   if (!views.older_keyframe) return;
   // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
-  views.volumes[k]->raycast(views.model_camera, T_j_k.inverse(), model);
+  views.volumes[k]->pin()->raycast(views.model_camera, T_j_k.inverse(), model);
   const odometry::TrackingResult back =
       views.tracker.track(model, views.older_keyframe(int(j)), Pose::Identity());
   Pose T_k_j = T_j_k.inverse() * back.T_model_camera;
@@ -146,7 +146,7 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, co
                                                                        LoopLog& loop_log) {
   PlaceTiming timing{k, 0.0, 0.0, 0.0};
   Stopwatch clock;
-  const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]);
+  const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]->pin());
   timing.describe_ms = clock.elapsed_ms();
   std::vector<backend::RelativePoseConstraint> out;
   if (query) {
@@ -171,7 +171,7 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, co
 std::vector<LoopCandidate> PlaceDatabase::relocalise_submap(int k, const SubmapViews& views,
                                                             const std::vector<bool>& anchored) const {
   PlaceTiming timing{k, 0.0, 0.0, 0.0};
-  const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]);
+  const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]->pin());
   if (!query) return {};
   const auto is_anchored = [&](int j) { return j < int(anchored.size()) && anchored[std::size_t(j)]; };
   return match(k, *query, is_anchored, views, timing);

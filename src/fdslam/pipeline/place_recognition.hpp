@@ -19,6 +19,7 @@
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/odometry/pyramid.hpp"
 #include "fdslam/odometry/tracker.hpp"
+#include "fdslam/pipeline/submap.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/place/global_index.hpp"
 #include "fdslam/place/keypoints.hpp"
@@ -86,8 +87,8 @@ class LoopLog {
 
 /// What verification sees of the sub-maps (borrowed for one call; the volumes are closed: const ray-casts).
 struct SubmapViews {
-  const std::vector<const map::TsdfVolume*>& volumes;  ///< by sub-map id, the query's included
-  const odometry::FramePyramid& keyframe;              ///< the query sub-map's keyframe
+  const VolumeHandles& volumes;            ///< by sub-map id, the query's included
+  const odometry::FramePyramid& keyframe;  ///< the query sub-map's keyframe
   /// Sub-map j's keyframe pyramid (empty: no verification the other way).
   std::function<odometry::FramePyramid(int)> older_keyframe;
   const odometry::Tracker& tracker;

@@ -42,7 +42,7 @@ std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_o
   SurfaceImage model;
   for (const Candidate& c : candidates) {
     const RelocalisationTarget& target = targets[c.target];
-    target.volume->raycast(model_camera, c.T_submap_camera, model);
+    target.volume->pin()->raycast(model_camera, c.T_submap_camera, model);
     const odometry::TrackingResult r = tracker.track(model, frame, Pose::Identity());
     if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
     if (best && best->inlier_fraction >= r.inlier_fraction) continue;

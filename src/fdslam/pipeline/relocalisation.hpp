@@ -10,7 +10,7 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
-#include "fdslam/map/tsdf_volume.hpp"
+#include "fdslam/map/volume_handle.hpp"
 #include "fdslam/odometry/pyramid.hpp"
 #include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
@@ -35,7 +35,7 @@ struct RelocalisationTarget {
   int submap = 0;
   const place::Keypoints3d* view_orb = nullptr;  ///< ORB of the view
   Pose T_submap_view = Pose::Identity();         ///< the view's pose in the sub-map (keyframe: identity)
-  const map::TsdfVolume* volume = nullptr;
+  const map::VolumeHandle* volume = nullptr;     ///< pinned only when verified
 };
 
 struct Relocalisation {

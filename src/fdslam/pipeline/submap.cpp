@@ -6,7 +6,8 @@ map::TsdfVolume fuse_and_release(std::vector<Submap>& submaps, const map::TsdfCo
                                  bool include_unanchored) {
   map::TsdfVolume global(tsdf);
   for (Submap& s : submaps) {
-    if (s.volume && (s.anchored || include_unanchored)) map::fuse_into(global, *s.volume, s.T_world_submap);
+    if (s.volume && (s.anchored || include_unanchored))
+      map::fuse_into(global, *s.volume->pin(), s.T_world_submap);
     s.volume.reset();
   }
   return global;

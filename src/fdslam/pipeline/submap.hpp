@@ -8,6 +8,7 @@
 
 #include "fdslam/core/types.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
+#include "fdslam/map/volume_handle.hpp"
 
 namespace fdslam::pipeline {
 
@@ -23,7 +24,8 @@ struct Submap {
   int id = 0;
   Pose T_world_submap = Pose::Identity();
   Keyframe keyframe;
-  std::unique_ptr<map::TsdfVolume> volume;
+  /// Resident, compact or on disk (map/volume_handle.hpp); shared with the back-end's jobs that read it.
+  std::shared_ptr<map::VolumeHandle> volume;
   std::size_t first_frame = 0;  ///< frame range [first_frame, last_frame]
   std::size_t last_frame = 0;
   bool started_lost = false;  ///< started because tracking was lost (its pose is a guess until relocalised)
@@ -34,9 +36,13 @@ struct Submap {
   bool loaded = false;  ///< came from a saved map (System::adopt_map), not from this run's frames
 };
 
+/// Sub-maps' volumes by sub-map id, for readers on other threads (each pins what it reads).
+using VolumeHandles = std::vector<std::shared_ptr<const map::VolumeHandle>>;
+
 /// The anchored sub-maps (all with `include_unanchored`: their poses are guesses) resampled into one TSDF
-/// in the world frame, each volume freed once fused so that memory peaks near the larger of the sub-maps
-/// and the fused map instead of their sum. Every sub-map's volume is released.
+/// in the world frame, each volume freed once fused (and decoded only then, when it is compact) so that
+/// memory peaks near the larger of the sub-maps and the fused map instead of their sum. Every sub-map's
+/// volume is released.
 map::TsdfVolume fuse_and_release(std::vector<Submap>& submaps, const map::TsdfConfig& tsdf,
                                  bool include_unanchored = false);
 

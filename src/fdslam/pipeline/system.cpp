@@ -38,6 +38,7 @@ void PipelineConfig::validate() const {
   wide_search.validate();
   relocalisation.validate();
   place_recognition.validate();
+  map_memory.validate();
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)
     throw InputError("pipeline.model_downscale must be 1, 2 or 4 (got " + std::to_string(model_downscale) +
                      ")");
@@ -49,7 +50,8 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
     : config_(config),
       camera_(camera),
       tracker_(config.tracker),
-      verifier_(verification_tracker(config.tracker)) {
+      verifier_(verification_tracker(config.tracker)),
+      map_memory_(config.map_memory) {
   config_.validate();
   camera_.validate("input camera");
   if (camera_.width % config_.model_downscale != 0 || camera_.height % config_.model_downscale != 0)
@@ -132,6 +134,7 @@ const FrameRecord& System::process(const RgbdFrame& frame) {
     try_relocalise(frame);
   if (record.lost_reason != odometry::LostReason::NoDepth) remember_previous(frame);
   current_keypoints_.reset();
+  manage_map_memory();
   return frames_.back();
 }
 
@@ -383,7 +386,7 @@ void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bo
   s.id = static_cast<int>(submaps_.size());
   s.T_world_submap = T_world_camera;
   s.keyframe = {frame.index, frame.timestamp, frame.colour.clone(), frame.depth.clone()};
-  s.volume = std::make_unique<map::TsdfVolume>(config_.tsdf);
+  s.volume = std::make_shared<map::VolumeHandle>(map::TsdfVolume(config_.tsdf));
   s.first_frame = s.last_frame = frame.index;
   s.started_lost = lost;
   s.anchored = submaps_.empty() || (!lost && submaps_.back().anchored);
@@ -412,11 +415,11 @@ void System::start_descriptor_relocalisation(std::size_t submap) {
     return;
   }
   reloc_next_.reset();
-  std::vector<const map::TsdfVolume*> volumes;
+  VolumeHandles volumes;
   std::vector<Keyframe> keyframes;  // shallow copies: the pixels are never modified
   std::vector<bool> anchored;
   for (std::size_t j = 0; j <= submap; ++j) {
-    volumes.push_back(submaps_[j].volume.get());
+    volumes.push_back(submaps_[j].volume);
     keyframes.push_back(submaps_[j].keyframe);
     anchored.push_back(submaps_[j].anchored);
   }
@@ -465,7 +468,7 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   // Fused in the model's exposure, so that the model's colour stays one exposure as the camera's drifts.
   cv::Mat colour = frame.colour;
   if (record.photometric_gain != 1.0) frame.colour.convertTo(colour, CV_8UC3, record.photometric_gain);
-  active.volume->integrate(frame.depth, colour, camera_, T_submap_camera);
+  active.volume->writable().integrate(frame.depth, colour, camera_, T_submap_camera);
   record.timing.integration = stage.elapsed_ms();
   stage.reset();
   const Pose T_world_camera = active.T_world_submap * T_submap_camera;
@@ -492,8 +495,8 @@ void System::submit_keyframe(std::size_t last, bool force) {
     job.colour = s.keyframe.colour;
     // The sub-map is closed: nothing integrates into it any more, so its const ray-cast may run on the
     // back-end's thread while tracking still ray-casts it during the hand-over.
-    job.points = [volume = s.volume.get(), camera = camera_] {
-      return volume->raycast(camera, Pose::Identity()).points;
+    job.points = [volume = std::shared_ptr<const map::VolumeHandle>(s.volume), camera = camera_] {
+      return volume->pin()->raycast(camera, Pose::Identity()).points;
     };
     job.loop_constraints = loop_constraints_of(index);
     if (pending_reloc_ && pending_reloc_->to == static_cast<int>(index)) {
@@ -579,10 +582,10 @@ System::loop_constraints_of(std::size_t index) const {
   const bool lost = submaps_[index].started_lost;
   const bool dense = config_.loops.enabled && (index >= 2 || (index == 1 && lost));
   if (!dense && !places_) return {};
-  std::vector<const map::TsdfVolume*> volumes;
+  VolumeHandles volumes;
   std::vector<Keyframe> keyframes;  // the images share their (never modified) pixels with the sub-maps'
   for (std::size_t j = 0; j <= index; ++j) {
-    volumes.push_back(submaps_[j].volume.get());
+    volumes.push_back(submaps_[j].volume);
     keyframes.push_back(submaps_[j].keyframe);
   }
   return [volumes, keyframes, k = static_cast<int>(index), lost, dense, places = places_, log = loop_log_,
@@ -642,6 +645,7 @@ void System::finish(Finish how) {
     apply_backend_poses();
     anchor_by_loops();
   }
+  map_memory_.wait();
   keep_the_largest_map();
 }
 
@@ -728,7 +732,9 @@ bool System::model_covers(const cv::Mat& depth) const {
 void System::raycast_model(std::size_t submap, const Pose& T_world_camera) {
   model_submap_ = submap;
   T_modelsubmap_model_ = submaps_[submap].T_world_submap.inverse() * T_world_camera;
-  submaps_[submap].volume->raycast(model_camera_, T_modelsubmap_model_, model_);
+  map::VolumeHandle& volume = *submaps_[submap].volume;
+  volume.keep_resident();  // tracked against from now on (manage_map_memory keeps it so)
+  volume.pin()->raycast(model_camera_, T_modelsubmap_model_, model_);
 }
 
 Pose System::T_world_model() const {
@@ -780,7 +786,7 @@ map::TsdfVolume System::fuse_global() const {
   assert(!released() && "System::fuse_global after release_into_global");
   map::TsdfVolume global(config_.tsdf);
   for (const auto& s : submaps_)
-    if (s.anchored) map::fuse_into(global, *s.volume, s.T_world_submap);
+    if (s.anchored) map::fuse_into(global, *s.volume->pin(), s.T_world_submap);
   return global;
 }
 
@@ -788,6 +794,29 @@ map::TsdfVolume System::release_into_global() {
   assert(finished_ && "System::release_into_global before finish()");
   assert(!released() && "System::release_into_global called twice");
   return fuse_and_release(submaps_, config_.tsdf);
+}
+
+std::vector<std::shared_ptr<map::VolumeHandle>> System::volumes() const {
+  std::vector<std::shared_ptr<map::VolumeHandle>> out;
+  for (const Submap& s : submaps_) out.push_back(s.volume);
+  return out;
+}
+
+void System::manage_map_memory() {
+  const std::pair<std::size_t, std::size_t> seen{submaps_.size(), model_submap_};
+  if (submaps_.empty() || seen == map_memory_seen_) return;
+  std::vector<bool> warm(submaps_.size(), false);
+  warm[model_submap_] = true;
+  if (!config_.localise_only) {  // the active sub-map, and the recent ones the hand-over and back-end read
+    const std::size_t active = submaps_.size() - 1;
+    const std::size_t recent = static_cast<std::size_t>(config_.map_memory.keep_recent);
+    for (std::size_t k = 0; k <= recent && k <= active; ++k) warm[active - k] = true;
+  }
+  if (map_memory_.update(volumes(), warm)) map_memory_seen_ = seen;
+}
+
+MapMemoryReport System::map_memory_report() const {
+  return map_memory_.report(volumes());
 }
 
 std::size_t System::map_memory_bytes() const {

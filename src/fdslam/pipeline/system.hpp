@@ -24,6 +24,7 @@
 #include "fdslam/pipeline/feature_guess.hpp"
 #include "fdslam/pipeline/loop_alignment.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
+#include "fdslam/pipeline/map_memory.hpp"
 #include "fdslam/pipeline/place_recognition.hpp"
 #include "fdslam/pipeline/relocalisation.hpp"
 #include "fdslam/pipeline/submap.hpp"
@@ -69,6 +70,8 @@ struct PipelineConfig {
   /// back-end. Each frame is tracked against the ray-cast of one loaded sub-map; a frame that tracking
   /// loses (and the first) is relocalised against the map's keyframes, and has no pose when that fails.
   bool localise_only = false;
+  /// Closed sub-maps kept compact while unread, and spilled to disk past a memory budget.
+  MapMemoryConfig map_memory;
 
   /// Throws InputError for values that cannot work.
   void validate() const;
@@ -182,8 +185,10 @@ class System {
   /// the volumes until then); afterwards the system holds no volumes, and process(), fuse_global() and this
   /// must not be called again (asserted). Poses, frames and keyframes stay.
   map::TsdfVolume release_into_global();
-  /// Bytes held by the sub-map volumes (0 after release_into_global).
+  /// Bytes held in memory by the sub-map volumes, resident and compact (0 after release_into_global).
   std::size_t map_memory_bytes() const;
+  /// Where the sub-maps' volumes are (MapMemoryConfig).
+  MapMemoryReport map_memory_report() const;
 
  private:
   /// localise_only: the frame tracked against the loaded map from the motion guess, else relocalised
@@ -250,6 +255,10 @@ class System {
   Pose predict_T_world_camera() const;
   bool needs_new_submap(const Pose& T_submap_camera) const;
   void integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_camera, FrameRecord& record);
+  /// Hands map_memory_ the sub-maps to keep resident (the active one, the model's and the recent closed
+  /// ones) when that set has changed since it last took it.
+  void manage_map_memory();
+  std::vector<std::shared_ptr<map::VolumeHandle>> volumes() const;
 
   PipelineConfig config_;
   PinholeCamera camera_, model_camera_;
@@ -297,6 +306,9 @@ class System {
   std::uint64_t backend_version_ = 0;
   std::shared_ptr<PlaceDatabase> places_;  ///< used by the back-end's worker only (and its timings)
   std::shared_ptr<LoopLog> loop_log_;      ///< with the back-end: every loop candidate
+  /// Where closed sub-maps' bytes are; destroyed after the tasks below, which read spilled volumes.
+  MapMemory map_memory_;
+  std::pair<std::size_t, std::size_t> map_memory_seen_{0, 0};  ///< (sub-maps, model sub-map) last handed over
   /// The running descriptor relocalisation of closed sub-map reloc_submap_ (reads closed volumes and
   /// places_; destroyed, i.e. waited for, before them).
   std::future<std::vector<LoopCandidate>> reloc_task_;

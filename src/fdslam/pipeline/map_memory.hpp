@@ -1,0 +1,70 @@
+#pragma once
+// Bounded memory: closed sub-maps that tracking no longer reads are kept compact (map/volume_handle.hpp)
+// and, when the process's memory passes a budget, the oldest of them go to disk. Readers (loop
+// verification, relocalisation, fusion, saving) pin a volume and get it back whole; a cold one is freed
+// again when they let go. The codec is lossless, so results do not change, only where the bytes live.
+#include <cstddef>
+#include <future>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fdslam/map/volume_handle.hpp"
+
+namespace fdslam::pipeline {
+
+struct MapMemoryConfig {
+  bool compact = true;  ///< closed sub-maps other than the recent ones are kept compact while unread
+  double budget_mb =
+      1024.0;           ///< process memory (MiB, resident set) past which compact sub-maps spill to disk
+  int keep_recent = 2;  ///< closed sub-maps before the active one that stay resident (hand-over, back-end)
+  /// Where spilled sub-maps go ("": the system's temporary directory), in a folder of the run's own that is
+  /// removed at the end.
+  std::string spill_folder;
+
+  /// Throws InputError naming the field for values that cannot work.
+  void validate() const;
+};
+
+/// Where the sub-maps' bytes are (map_memory_bytes counts resident and compact ones).
+struct MapMemoryReport {
+  std::size_t resident = 0, compact = 0, on_disk = 0;  ///< sub-maps in each state
+  std::size_t compactions = 0, spills = 0;             ///< done so far
+  std::string error;                                   ///< the first spill that failed ("" none)
+};
+
+/// The policy. Thread-safety: update(), wait() and report() from one thread (the system's); the work runs on
+/// one background task at a time, through the handles' own locks.
+class MapMemory {
+ public:
+  explicit MapMemory(MapMemoryConfig config);
+  /// Waits for the task and removes the run's spill folder: destroy it after the last reader of a volume.
+  ~MapMemory();
+  MapMemory(const MapMemory&) = delete;
+  MapMemory& operator=(const MapMemory&) = delete;
+
+  /// `volumes` by sub-map (oldest first); `warm[i]`: sub-map i stays resident. The others are made cold
+  /// and compacted, and spilled oldest first while the process is over the budget, on a background task.
+  /// Returns false, doing nothing, while the previous task runs (call again later).
+  bool update(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes, const std::vector<bool>& warm);
+  /// Blocks until the running task (if any) is done.
+  void wait();
+  MapMemoryReport report(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const;
+
+ private:
+  void run(std::vector<std::shared_ptr<map::VolumeHandle>> cold);
+  std::string spill_path(const map::VolumeHandle& volume);
+
+  MapMemoryConfig config_;
+  std::string folder_;           // this run's folder inside the spill folder ("" until the first spill)
+  std::size_t compactions_ = 0;  // written by the task, read after wait()/ready
+  std::size_t spills_ = 0;
+  std::size_t spill_counter_ = 0;
+  std::string error_;
+  std::future<void> task_;
+};
+
+/// The process's resident set now (bytes; 0 where /proc is missing).
+std::size_t current_rss_bytes();
+
+}  // namespace fdslam::pipeline
