@@ -144,6 +144,16 @@ synth:
     clearance: 0.6
     repeated_row: true
     texturing: mixed
+  building:
+    rooms_per_side: 2
+    room_width: 5
+    room_depth: 4
+    corridor_width: 2.4
+    height: 2.8
+    door_width: 1.4
+    wall_thickness: 0.12
+    revisit: true
+    max_step: 0.03
   frames: 600
   first_frames: 0
   blackout_begin: 0

@@ -193,6 +193,17 @@ void visit_synth(Io& io, sim::SynthConfig& c) {
         r, "texturing", c.random.texturing, [](sim::Texturing t) { return sim::to_string(t); },
         sim::parse_texturing);
   });
+  io.section("building", [&](auto& b) {
+    b.field("rooms_per_side", c.building.rooms_per_side);
+    b.field("room_width", c.building.room_width);
+    b.field("room_depth", c.building.room_depth);
+    b.field("corridor_width", c.building.corridor_width);
+    b.field("height", c.building.height);
+    b.field("door_width", c.building.door_width);
+    b.field("wall_thickness", c.building.wall_thickness);
+    b.field("revisit", c.building.revisit);
+    b.field("max_step", c.building.max_step);
+  });
   io.field("frames", c.frames);
   io.field("first_frames", c.first_frames);
   io.field("blackout_begin", c.blackout_begin);

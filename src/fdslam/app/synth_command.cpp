@@ -34,9 +34,12 @@ class SynthCommand : public Command {
     height_opt_ = sub_->add_option("--height", height_, "Image height in pixels (default 480)")
                       ->check(positive_number());
     scene_opt_ =
-        sub_->add_option("--scene", scene_,
-                         "default (the fixed room) or random (a room drawn from --seed; default default)")
-            ->check(CLI::IsMember({"default", "random"}));
+        sub_->add_option(
+                "--scene", scene_,
+                "default (the fixed room), random (a room drawn from --seed) or building (rooms along "
+                "a corridor, visited twice: give --frames so the camera moves at most 3 cm a frame; the "
+                "error names the number; default default)")
+            ->check(CLI::IsMember({"default", "random", "building"}));
     texturing_opt_ =
         sub_->add_option("--texturing", texturing_,
                          "Paint of a random room: textured, textureless or mixed (default mixed)")

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/sim/random_materials.hpp"
 #include "fdslam/sim/scene.hpp"
 
 namespace fdslam::sim {
@@ -16,59 +17,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 /// Room the small loops and the height wobble of LoopShape take beyond its base ellipse (m).
 constexpr double kLoopExcursion = 0.2;
-
-/// Uniform draws from std::mt19937_64's bits (its output is fixed by the standard; the distributions are
-/// not).
-class Draw {
- public:
-  explicit Draw(std::uint64_t seed) : rng_(seed) {}
-  double uniform(double a, double b) { return a + (b - a) * double(rng_() >> 11) * 0x1.0p-53; }
-  int integer(int a, int b) { return a + int(uniform(0.0, double(b - a + 1) - 1e-9)); }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
-  Vec3f colour() {
-    return Vec3f(float(uniform(0.1, 0.95)), float(uniform(0.1, 0.95)), float(uniform(0.1, 0.95)));
-  }
-  std::uint32_t seed() { return static_cast<std::uint32_t>(rng_() >> 32); }
-
- private:
-  std::mt19937_64 rng_;
-};
-
-Material textured(Draw& d) {
-  Material m;
-  m.colour_a = d.colour();
-  m.colour_b = d.colour();
-  m.frequency = float(d.uniform(1.5, 8.0));
-  m.seed = d.seed();
-  if (d.chance(0.6)) {
-    m.stripe_colour = d.colour();
-    m.stripe_direction =
-        Vec3f(float(d.uniform(-1, 1)), float(d.uniform(-1, 1)), float(d.uniform(-1, 1))).normalized();
-    m.stripe_frequency = float(d.uniform(1.0, 8.0));
-    m.stripe_width = float(d.uniform(0.05, 0.3));
-  }
-  if (d.chance(0.6)) {
-    m.blob_colour = d.colour();
-    m.blob_frequency = float(d.uniform(1.5, 7.0));
-    m.blob_threshold = float(d.uniform(0.66, 0.76));
-  }
-  return m;
-}
-
-/// One colour, its noise at most 3 % brighter or darker: too little for corners or photometric gradients.
-Material textureless(Draw& d, const Vec3f& colour) {
-  Material m;
-  m.colour_a = colour;
-  m.colour_b = colour * float(d.uniform(0.97, 1.03));
-  m.frequency = float(d.uniform(1.0, 3.0));
-  m.seed = d.seed();
-  return m;
-}
-
-Material material(Draw& d, Texturing t) {
-  const bool plain = t == Texturing::Textureless || (t == Texturing::Mixed && d.chance(0.5));
-  return plain ? textureless(d, d.colour()) : textured(d);
-}
 
 /// Footprints in the floor plane, as circles, so that objects do not intersect.
 struct Footprint {
@@ -228,18 +176,28 @@ SceneAndLoop make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
 }
 
 std::string to_string(SceneKind kind) {
-  return kind == SceneKind::Random ? "random" : "default";
+  return kind == SceneKind::Random ? "random" : kind == SceneKind::Building ? "building" : "default";
 }
 
 SceneKind parse_scene_kind(const std::string& name) {
   if (name == "default") return SceneKind::Default;
   if (name == "random") return SceneKind::Random;
-  throw InputError("scene '" + name + "' is neither default nor random");
+  if (name == "building") return SceneKind::Building;
+  throw InputError("scene '" + name + "' is none of default, random, building");
 }
 
 SceneAndLoop make_synth_scene(const SynthConfig& config) {
   if (config.scene == SceneKind::Random) return make_random_scene(config.seed, config.random);
+  if (config.scene == SceneKind::Building) {
+    Building b = make_building(config.seed, config.building);
+    return {std::move(b.scene), LoopShape{}, std::move(b.path)};
+  }
   return {make_default_scene(config.seed), LoopShape{}};
+}
+
+std::vector<Pose> synth_trajectory(const SynthConfig& config, const SceneAndLoop& scene) {
+  if (!scene.path.empty()) return path_trajectory(config.frames, scene.path, config.building);
+  return trajectory(config, scene.loop);
 }
 
 }  // namespace fdslam::sim

@@ -59,8 +59,16 @@ std::string scene_text(const SynthConfig& config) {
            "(value-noise fBm,\nwarped stripes, blobs) as functions of the 3-D surface point; Lambertian "
            "shading, "
            "one point light.\n";
-  const RandomSceneConfig& r = config.random;
   std::ostringstream s;
+  if (config.scene == SceneKind::Building) {
+    const BuildingConfig& b = config.building;
+    s << "Scene: a building of " << 2 * b.rooms_per_side << " rooms (" << b.room_width << " m x "
+      << b.room_depth << " m) in two rows on either side of a " << b.corridor_width << " m corridor, "
+      << b.height << " m high (x along the corridor, z up), each room entered through a " << b.door_width
+      << " m door and furnished along its walls; textured surfaces; Lambertian shading, one point light.\n";
+    return s.str();
+  }
+  const RandomSceneConfig& r = config.random;
   s << "Scene: a random room drawn from the seed (" << r.min_extent << "-" << r.max_extent << " m wide, "
     << r.min_height << "-" << r.max_height << " m high, z up), " << r.min_wall_objects << "-"
     << r.max_wall_objects
@@ -75,9 +83,14 @@ std::string source_text(const SynthConfig& config, const io::TriangleMesh& mesh)
   std::ostringstream s;
   s << "fdslam synthetic RGB-D sequence (fdslam::sim), deterministic.\n"
     << scene_text(config) << "Rendering: ray casting of the analytic primitives; depth is z-depth.\n"
-    << "Trajectory: closed loop around the room centre with 3 small loops, constant speed; the last pose "
-       "equals\n"
-    << "the first. groundtruth.txt holds T_world_camera (camera x right, y down, z forward).\n"
+    << (config.scene == SceneKind::Building
+            ? std::string(
+                  "Trajectory: along the corridor and once round each room, then (revisit) back through "
+                  "the rooms\nin reverse order, constant speed. groundtruth.txt holds")
+            : std::string(
+                  "Trajectory: closed loop around the room centre with 3 small loops, constant speed; the "
+                  "last pose equals\nthe first. groundtruth.txt holds"))
+    << " T_world_camera (camera x right, y down, z forward).\n"
     << "Frames: " << config.written_frames() << " of a " << config.frames << "-frame loop at " << config.fps
     << " Hz, " << config.width << "x" << config.height << ", intrinsics fx fy cx cy"
     << (config.distortion.none() ? "" : " k1 k2 p1 p2 k3") << " = "
@@ -136,7 +149,7 @@ void write_sequence(const std::string& out_dir, const SynthConfig& config, const
   io::make_folder((out / "depth").string());
   const SceneAndLoop scene_and_loop = make_synth_scene(config);
   const Scene& scene = scene_and_loop.scene;
-  std::vector<Pose> poses = trajectory(config, scene_and_loop.loop);
+  std::vector<Pose> poses = synth_trajectory(config, scene_and_loop);
   poses.resize(config.written_frames());
   const io::TriangleMesh mesh = scene_mesh(scene);
   io::write_ply((out / "scene_mesh.ply").string(), mesh);

@@ -36,6 +36,7 @@ void SynthConfig::validate() const {
     throw InputError("synth: depth_scale must be positive");
   if (!std::isfinite(start_time) || start_time < 0.0) throw InputError("synth: start_time must be >= 0");
   if (scene == SceneKind::Random) random.validate("synth.random");
+  if (scene == SceneKind::Building) building.validate("synth.building");
   if (blackout_end < blackout_begin || blackout_end > frames)
     throw InputError("synth: the blackout [" + std::to_string(blackout_begin) + ", " +
                      std::to_string(blackout_end) + ") must be a range within the " + std::to_string(frames) +

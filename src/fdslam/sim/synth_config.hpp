@@ -12,11 +12,12 @@
 namespace fdslam::sim {
 
 enum class SceneKind {
-  Default,  ///< the fixed 6 x 5 x 3 m room (make_default_scene)
-  Random,   ///< a random room drawn from the seed (make_random_scene)
+  Default,   ///< the fixed 6 x 5 x 3 m room (make_default_scene)
+  Random,    ///< a random room drawn from the seed (make_random_scene)
+  Building,  ///< rooms on both sides of a corridor, visited twice (make_building)
 };
 std::string to_string(SceneKind kind);
-/// "default", "random"; throws InputError otherwise.
+/// "default", "random", "building"; throws InputError otherwise.
 SceneKind parse_scene_kind(const std::string& name);
 
 /// How the surfaces are painted.
@@ -45,10 +46,27 @@ struct RandomSceneConfig {
   void validate(const std::string& what) const;
 };
 
+/// The building (sim/building.hpp): two rows of rooms along a corridor.
+struct BuildingConfig {
+  int rooms_per_side = 2;        ///< rooms along each side of the corridor
+  double room_width = 5.0;       ///< m, along the corridor
+  double room_depth = 4.0;       ///< m, away from the corridor
+  double corridor_width = 2.4;   ///< m
+  double height = 2.8;           ///< m, floor to ceiling
+  double door_width = 1.4;       ///< m
+  double wall_thickness = 0.12;  ///< m
+  bool revisit = true;           ///< a second pass through the rooms in reverse order
+  double max_step = 0.03;        ///< m; more camera travel per frame than this is refused (tracking fails)
+
+  /// Throws InputError naming `what` and the field for values that cannot make the building.
+  void validate(const std::string& what) const;
+};
+
 struct SynthConfig {
   SceneKind scene = SceneKind::Default;
   RandomSceneConfig random;  ///< the random room's settings (scene: random)
-  std::size_t frames = 600;  ///< frames over the whole (closed) loop; the last pose equals the first
+  BuildingConfig building;   ///< the building's settings (scene: building)
+  std::size_t frames = 600;  ///< frames over the whole (closed) loop or the building's path
   /// Write only the first this-many frames of the loop (0 = all): a short sequence at the full loop's speed,
   /// for tests and quick looks.
   std::size_t first_frames = 0;
