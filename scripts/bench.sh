@@ -12,6 +12,9 @@
 #     kidnapped one (--frames 0:400,650:1000), the synthetic loop with a blackout of frames 200-299, and a
 #     random synthetic room with loops on and off: tracked fraction, ATE over the written trajectory,
 #     relocalisations (and false ones), loops (and false ones).
+#  6. Bounded memory (pipeline.map_memory) on the building-scale synthetic sequence: all sub-maps in memory
+#     against the default budget and a small one; fps, peak RSS against frames, trajectory differences
+#     (scripts/bench_memory.sh).
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -108,3 +111,6 @@ echo "== saved volumes: codec size and speed (RedKitchen, 200 frames in one volu
 
 echo "== place: sub-map cloud + descriptor network per point budget (RedKitchen, 200 frames)"
 "$build/bench/bench_descriptors" "$data/7scenes_redkitchen"
+
+echo "== bounded memory: the building (scripts/bench_memory.sh)"
+bash "$(dirname "$0")/bench_memory.sh" "$build"

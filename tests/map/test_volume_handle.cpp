@@ -33,6 +33,8 @@ TEST(VolumeHandle, ACompactOrSpilledVolumeComesBackBitForBit) {
   // The analytic scene's smooth voxels hardly repeat byte for byte (lz4: ~1.0x of the payload); RedKitchen
   // sub-maps compact to ~0.28x (docs/map_storage.md). Here only the unused pool capacity goes.
   EXPECT_LT(handle.memory_bytes(), resident);
+  // What it holds is the encoded bytes, not the compressor's worst-case buffer.
+  EXPECT_EQ(handle.memory_bytes(), encode_volume(reference, VolumeHandle::default_codec()).size());
   expect_same_volume(reference, *handle.pin());
 
   fdslam::testing::TempDir tmp;

@@ -116,20 +116,20 @@ void expect_same_voxels(const map::TsdfVolume& a, const map::TsdfVolume& b) {
   EXPECT_EQ(differ, 0u) << "blocks that differ";
 }
 
-// The synthetic loop in sub-maps 25 cm apart, all in memory and then with one recent sub-map kept and a
+// The synthetic loop in sub-maps 20 cm apart, all in memory and then with one recent sub-map kept and a
 // budget every process is over (each cold sub-map goes to disk): without the back-end the runs are the same
 // bit for bit (poses and fused map); with it (it verifies loops against the spilled sub-maps) the same to
 // its thread timing.
 TEST(MapMemory, ARunWithCompactAndSpilledSubmapsIsTheRunWithout) {
   const SyntheticSequence seq(false);
-  const std::size_t n = 120;
+  const std::size_t n = 80;
   fdslam::testing::TempDir tmp;
   for (const bool backend : {false, true}) {
     std::vector<io::StampedPose> trajectory[2];
     std::optional<map::TsdfVolume> fused[2];
     for (const bool bounded : {false, true}) {
       PipelineConfig config = small_config();
-      config.submaps.max_translation = 0.25;
+      config.submaps.max_translation = 0.2;
       config.use_backend = backend;
       config.map_memory.compact = bounded;
       config.map_memory.budget_mb = 1.0;

@@ -205,6 +205,8 @@ class RunCommand : public Command {
     write_progress_files(system);
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
     nlohmann::json stats = summary(system);
+    if (const std::string e = stats["map_memory"]["spill_error"]; !e.empty())
+      spdlog::warn("sub-maps could not be spilled to disk, they stayed compact in memory: {}", e);
     if (!saved.is_null()) stats["saved_map"] = saved;
     if (!loaded.is_null()) {
       stats["loaded_map"] = loaded;
@@ -444,7 +446,19 @@ class RunCommand : public Command {
               {"total", median_total},
               {"total_first_100", eval::median(first)},
               {"total_last_100", eval::median(last)}}},
-            {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)}};
+            {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)},
+            {"map_memory", map_memory_json(system)}};
+  }
+
+  /// Where the sub-maps' volumes ended up (pipeline.map_memory: resident, compact in memory, on disk).
+  static nlohmann::json map_memory_json(const pipeline::System& system) {
+    const pipeline::MapMemoryConfig& c = system.config().map_memory;
+    const pipeline::MapMemoryReport r = system.map_memory_report();
+    return {{"compact", c.compact},     {"budget_mb", c.budget_mb},
+            {"keep_recent", c.keep_recent}, {"resident_submaps", r.resident},
+            {"compact_submaps", r.compact}, {"on_disk_submaps", r.on_disk},
+            {"compactions", r.compactions}, {"spills", r.spills},
+            {"spill_error", r.error}};
   }
 
   /// How often the fast-camera check ran and which retry tracked the frame (frames.csv has them per frame).

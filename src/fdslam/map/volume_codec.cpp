@@ -279,6 +279,7 @@ std::vector<std::uint8_t> encode_volume(const TsdfVolume& volume, const VolumeCo
   write_header(h, out.data());
   h.checksum = checksum_of(out.data(), out.data() + kHeaderBytes, h.payload_bytes);
   std::memcpy(out.data() + kChecksumOffset, &h.checksum, sizeof(h.checksum));
+  out.shrink_to_fit();  // the compressor's bound is near the raw size: kept bytes (compact volumes) need less
   return out;
 }
 

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Bounded memory on the building-scale synthetic sequence (docs/map_storage.md): the same run with every
+# sub-map kept in memory (map_memory.compact: false), with the default budget, and with a small budget that
+# makes sub-maps go to disk. Prints, for each: median fps, peak RSS, sub-map memory at the end, ATE, the
+# sub-maps' final states, then the largest difference between each bounded run's trajectory and the
+# all-in-memory one's, and peak RSS against frames processed (from timing.csv). Several minutes per run.
+#   scripts/bench_memory.sh [BUILD] [FRAMES]
+set -euo pipefail
+build=${1:-build}
+frames=${2:-5000}
+fdslam=$build/src/fdslam/app/fdslam
+# shellcheck source=scripts/lib.sh
+source "$(dirname "$0")/lib.sh"
+out=out/bench/memory
+[[ -x "$fdslam" ]] || { echo "bench_memory: $fdslam not found (make build first)" >&2; exit 1; }
+mkdir -p "$out"
+seq=$out/building_$frames
+if [[ ! -f $seq/groundtruth.txt ]]; then
+  echo "== fdslam synth --scene building --frames $frames (rendering takes ~1/7 s a frame)"
+  "$fdslam" synth "$seq" --scene building --frames "$frames" > /dev/null
+fi
+printf 'pipeline:\n  map_memory:\n    compact: false\n' > "$out/all_in_memory.yaml"
+printf 'pipeline:\n  map_memory:\n    budget_mb: 512\n' > "$out/budget_512.yaml"
+
+runs=(all_in_memory default budget_512)
+for r in "${runs[@]}"; do
+  config=()
+  [[ -f $out/$r.yaml ]] && config=(-c "$out/$r.yaml")
+  echo "== $r"
+  # --max-map-memory 20: all sub-maps in memory may pass the default limit (a quarter of the memory).
+  run_fdslam "${config[@]}" run "$seq" --out "$out/$r" --no-mesh --max-map-memory 20 > /dev/null 2>&1
+done
+
+echo "| run | frames | median fps | peak RSS (MB) | sub-maps | in memory at the end (MB) | resident / compact / on disk | spills | ATE (m) |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for r in "${runs[@]}"; do
+  s=$out/$r/stats.json
+  printf '| %s | %s | %.1f | %.0f | %s | %.0f | %s / %s / %s | %s | %.4f |\n' "$r" "$(stats_field frames "$s")" \
+    "$(stats_field fps "$s")" "$(stats_field peak_rss_mb_before_evaluation "$s")" "$(stats_field submaps "$s")" \
+    "$(stats_field map_memory_mb "$s")" "$(stats_field resident_submaps "$s")" "$(stats_field compact_submaps "$s")" \
+    "$(stats_field on_disk_submaps "$s")" "$(stats_field spills "$s")" "$(stats_field ate_rmse "$s")"
+done
+
+echo
+echo "largest position difference to the all-in-memory trajectory (same timestamps):"
+for r in default budget_512; do
+  awk -v name="$r" 'NR == FNR { if ($1 !~ /^#/) p[$1] = $2 " " $3 " " $4; next }
+    $1 !~ /^#/ && ($1 in p) { split(p[$1], a, " "); d = sqrt(($2-a[1])^2 + ($3-a[2])^2 + ($4-a[3])^2); n++;
+      if (d > m) m = d }
+    END { printf "  %s: %.3g m over %d frames\n", name, m, n }' \
+    "$out/all_in_memory/trajectory.txt" "$out/$r/trajectory.txt"
+done
+
+echo
+echo "peak RSS (MB) against frames processed:"
+printf '  %-8s' frames; for r in "${runs[@]}"; do printf ' %14s' "$r"; done; echo
+step=$(( frames / 10 ))
+for ((f = step; f <= frames; f += step)); do
+  printf '  %-8s' "$f"
+  for r in "${runs[@]}"; do
+    # timing.csv: a header, then one row per frame; peak_rss_mb is the second-to-last column.
+    v=$(awk -F, -v row="$f" 'NR == row + 1 { print $(NF-1) }' "$out/$r/timing.csv")
+    printf ' %14s' "${v:--}"
+  done
+  echo
+done
