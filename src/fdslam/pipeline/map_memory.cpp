@@ -5,6 +5,7 @@
 #include <malloc.h>
 #endif
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -82,12 +83,16 @@ bool MapMemory::update(const std::vector<std::shared_ptr<map::VolumeHandle>>& vo
 void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
   for (const auto& v : cold) {
     const bool resident = v->state() == map::VolumeHandle::State::Resident;
+    if (resident) largest_volume_ = std::max(largest_volume_, v->memory_bytes());
     if (v->compact() && resident) ++compactions_;  // a pinned one is freed when its readers let go
   }
   release_free_memory();
   if (config_.budget_mb <= 0.0 || !error_.empty()) return;
   const double budget = config_.budget_mb * 1024.0 * 1024.0;
-  double over = static_cast<double>(current_rss_bytes()) - budget;
+  // Room for a reader to decode a sub-map (its volume and its raw payload at once) without passing the
+  // budget: two of the largest sub-maps seen.
+  const double headroom = 2.0 * static_cast<double>(largest_volume_);
+  double over = static_cast<double>(current_rss_bytes()) + headroom - budget;
   for (const auto& v : cold) {  // oldest first
     if (over <= 0.0) break;
     if (v->state() != map::VolumeHandle::State::Compact) continue;

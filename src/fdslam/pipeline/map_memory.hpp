@@ -15,8 +15,9 @@ namespace fdslam::pipeline {
 
 struct MapMemoryConfig {
   bool compact = true;  ///< closed sub-maps other than the recent ones are kept compact while unread
-  double budget_mb =
-      1024.0;           ///< process memory (MiB, resident set) past which compact sub-maps spill to disk
+  /// Process memory (MiB, resident set) that compact sub-maps spill to disk to stay under, with room left
+  /// for a reader to decode one (twice the largest sub-map); 0: never spill.
+  double budget_mb = 1024.0;
   int keep_recent = 2;  ///< closed sub-maps before the active one that stay resident (hand-over, back-end)
   /// Where spilled sub-maps go ("": the system's temporary directory), in a folder of the run's own that is
   /// removed at the end.
@@ -60,6 +61,7 @@ class MapMemory {
   std::size_t compactions_ = 0;  // written by the task, read after wait()/ready
   std::size_t spills_ = 0;
   std::size_t spill_counter_ = 0;
+  std::size_t largest_volume_ = 0;  // bytes of the largest resident volume compacted so far
   std::string error_;
   std::future<void> task_;
 };
