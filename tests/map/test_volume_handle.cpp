@@ -120,7 +120,9 @@ TEST(VolumeHandle, TheSpillFileGoesWithTheHandle) {
 }
 
 // Readers on four threads pin, ray-cast and let go while another thread compacts over and over: each
-// ray-cast sees the whole volume (the same valid pixels as the reference's).
+// ray-cast sees the whole volume (the same valid pixels as the reference's), and once the last reader has
+// let go the cold volume is freed (whether or not a compact() call found it unpinned: under load the
+// readers may hold it every time).
 TEST(VolumeHandle, ConcurrentReadersAndCompactionAgree) {
   const TsdfVolume reference = fused_scene();
   const PinholeCamera camera = testing::small_camera(80, 60);
@@ -129,9 +131,11 @@ TEST(VolumeHandle, ConcurrentReadersAndCompactionAgree) {
   ASSERT_GT(valid, 100u);
   VolumeHandle handle(fused_scene());
   std::atomic<bool> stop{false};
-  std::atomic<int> compactions{0}, mismatches{0};
+  std::atomic<int> mismatches{0};
   std::thread compactor([&] {
-    while (!stop) compactions += handle.compact() ? 1 : 0;
+    do {
+      handle.compact();
+    } while (!stop);
   });
   std::vector<std::thread> readers;
   for (int r = 0; r < 4; ++r)
@@ -142,7 +146,8 @@ TEST(VolumeHandle, ConcurrentReadersAndCompactionAgree) {
   stop = true;
   compactor.join();
   EXPECT_EQ(mismatches, 0);
-  EXPECT_GT(compactions, 0);
+  EXPECT_TRUE(handle.cold());
+  EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);
 }
 
 }  // namespace

@@ -143,8 +143,9 @@ TEST(MapMemory, ARunWithCompactAndSpilledSubmapsIsTheRunWithout) {
           system.process(seq.frame(i));
           most_on_disk = std::max(most_on_disk, system.map_memory_report().on_disk);
         }
-        system.finish();
+        system.finish();  // waits for the policy's last task
         report = system.map_memory_report();
+        most_on_disk = std::max(most_on_disk, report.on_disk);
         ASSERT_GE(system.submaps().size(), 5u);
         if (bounded) {
           EXPECT_GE(most_on_disk, system.submaps().size() - 3) << "all but the active and recent ones";
