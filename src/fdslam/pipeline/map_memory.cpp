@@ -62,19 +62,17 @@ void MapMemory::wait() {
 bool MapMemory::update(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes,
                        const std::vector<bool>& warm) {
   if (!config_.compact) return true;
-  if (!ready(task_)) return false;
-  wait();
+  // Warm at once, even while the task runs: a sub-map the tracker now reads is decoded once and kept.
   std::vector<std::shared_ptr<map::VolumeHandle>> cold;
   for (std::size_t i = 0; i < volumes.size(); ++i) {
     if (!volumes[i]) continue;
-    if (i < warm.size() && warm[i]) {
+    if (i < warm.size() && warm[i])
       volumes[i]->keep_resident();
-    } else if (volumes[i]->state() == map::VolumeHandle::State::Resident || !volumes[i]->cold()) {
+    else
       cold.push_back(volumes[i]);
-    } else if (config_.budget_mb > 0.0 && volumes[i]->state() == map::VolumeHandle::State::Compact) {
-      cold.push_back(volumes[i]);  // may have to spill
-    }
   }
+  if (!ready(task_)) return false;
+  wait();
   if (cold.empty()) return true;
   task_ = std::async(std::launch::async, [this, cold = std::move(cold)]() mutable { run(std::move(cold)); });
   return true;
@@ -98,7 +96,7 @@ void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
     if (v->state() != map::VolumeHandle::State::Compact) continue;
     const double bytes = static_cast<double>(v->memory_bytes());
     try {
-      if (v->spill(spill_path(*v))) ++spills_, over -= bytes;
+      if (v->spill(spill_path())) ++spills_, over -= bytes;
     } catch (const InputError& e) {
       error_ = e.what();  // the others stay compact in memory
       break;
@@ -107,7 +105,7 @@ void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
   release_free_memory();
 }
 
-std::string MapMemory::spill_path(const map::VolumeHandle&) {
+std::string MapMemory::spill_path() {
   if (folder_.empty()) {
     namespace fs = std::filesystem;
     std::error_code ec;

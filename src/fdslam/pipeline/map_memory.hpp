@@ -44,9 +44,9 @@ class MapMemory {
   MapMemory(const MapMemory&) = delete;
   MapMemory& operator=(const MapMemory&) = delete;
 
-  /// `volumes` by sub-map (oldest first); `warm[i]`: sub-map i stays resident. The others are made cold
-  /// and compacted, and spilled oldest first while the process is over the budget, on a background task.
-  /// Returns false, doing nothing, while the previous task runs (call again later).
+  /// `volumes` by sub-map (oldest first); `warm[i]`: sub-map i stays resident (at once). The others are
+  /// made cold and compacted, and spilled oldest first while the process is over the budget, on a
+  /// background task. Returns false, starting no task, while the previous one runs (call again later).
   bool update(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes, const std::vector<bool>& warm);
   /// Blocks until the running task (if any) is done.
   void wait();
@@ -54,7 +54,7 @@ class MapMemory {
 
  private:
   void run(std::vector<std::shared_ptr<map::VolumeHandle>> cold);
-  std::string spill_path(const map::VolumeHandle& volume);
+  std::string spill_path();  // a new file in the run's spill folder (made when first needed)
 
   MapMemoryConfig config_;
   std::string folder_;           // this run's folder inside the spill folder ("" until the first spill)

@@ -732,9 +732,7 @@ bool System::model_covers(const cv::Mat& depth) const {
 void System::raycast_model(std::size_t submap, const Pose& T_world_camera) {
   model_submap_ = submap;
   T_modelsubmap_model_ = submaps_[submap].T_world_submap.inverse() * T_world_camera;
-  map::VolumeHandle& volume = *submaps_[submap].volume;
-  volume.keep_resident();  // tracked against from now on (manage_map_memory keeps it so)
-  volume.pin()->raycast(model_camera_, T_modelsubmap_model_, model_);
+  submaps_[submap].volume->pin()->raycast(model_camera_, T_modelsubmap_model_, model_);
 }
 
 Pose System::T_world_model() const {
