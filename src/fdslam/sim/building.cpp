@@ -201,19 +201,8 @@ Vec3 PathTrajectory::curve(double u) const {
                 (3.0 * p1 - p0 - 3.0 * p2 + p3) * t * t * t);
 }
 
-double PathTrajectory::parameter_at(double s) const {
-  const double target = std::clamp(s, 0.0, 1.0) * length();
-  const auto it = std::lower_bound(cumulative_.begin(), cumulative_.end(), target);
-  if (it == cumulative_.begin()) return 0.0;
-  if (it == cumulative_.end()) return 1.0;
-  const auto i = static_cast<double>(it - cumulative_.begin());
-  const double before = *(it - 1), after = *it;
-  const double fraction = after > before ? (target - before) / (after - before) : 0.0;
-  return (i - 1.0 + fraction) / static_cast<double>(cumulative_.size() - 1);
-}
-
 Pose PathTrajectory::pose(double s) const {
-  const Vec3 p = curve(parameter_at(s));
+  const Vec3 p = curve(parameter_at_arc_length(cumulative_, s));
   const double d = std::clamp(s, 0.0, 1.0) * length();  // m along the path: the wobbles' phase
   const double z = height_ + 0.08 * std::sin(0.9 * d);
   const double pitch = pitch_ + 0.06 * std::sin(0.7 * d + 0.5);
@@ -233,10 +222,7 @@ std::vector<Pose> path_trajectory(std::size_t frames, const std::vector<PathPoin
         " cm a frame, more than synth.building.max_step; give --frames " +
         std::to_string(static_cast<std::size_t>(std::ceil(trajectory.length() / config.max_step)) + 1) +
         " or more");
-  std::vector<Pose> poses(frames);
-  const double last = frames > 1 ? static_cast<double>(frames - 1) : 1.0;
-  for (std::size_t i = 0; i < frames; ++i) poses[i] = trajectory.pose(static_cast<double>(i) / last);
-  return poses;
+  return sample_frames(frames, [&](double s) { return trajectory.pose(s); });
 }
 
 }  // namespace fdslam::sim

@@ -41,7 +41,6 @@ class PathTrajectory {
 
  private:
   Vec3 curve(double u) const;  ///< (x, y, yaw) at curve parameter u in [0, 1]
-  double parameter_at(double s) const;
 
   std::vector<Vec3> points_;  ///< (x, y, unwrapped yaw)
   double height_, pitch_;

@@ -67,15 +67,27 @@ Vec3 LoopTrajectory::curve(double u) const {
   return {p.x(), p.y(), z};
 }
 
-double LoopTrajectory::parameter_at(double s) const {
-  const double target = std::clamp(s, 0.0, 1.0) * length();
-  const auto it = std::lower_bound(cumulative_.begin(), cumulative_.end(), target);
-  if (it == cumulative_.begin()) return 0.0;
-  if (it == cumulative_.end()) return 1.0;
-  const auto i = static_cast<double>(it - cumulative_.begin());
+double parameter_at_arc_length(const std::vector<double>& cumulative, double s) {
+  const double target = std::clamp(s, 0.0, 1.0) * cumulative.back();
+  const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), target);
+  if (it == cumulative.begin()) return 0.0;
+  if (it == cumulative.end()) return 1.0;
+  const auto i = static_cast<double>(it - cumulative.begin());
   const double before = *(it - 1), after = *it;
   const double fraction = after > before ? (target - before) / (after - before) : 0.0;
-  return (i - 1.0 + fraction) / kArcSamples;
+  return (i - 1.0 + fraction) / static_cast<double>(cumulative.size() - 1);
+}
+
+std::vector<Pose> sample_frames(std::size_t frames, const std::function<Pose(double)>& pose) {
+  if (frames == 0) throw InputError("synth: frames must be at least 1");
+  std::vector<Pose> poses(frames);
+  const double last = frames > 1 ? static_cast<double>(frames - 1) : 1.0;
+  for (std::size_t i = 0; i < frames; ++i) poses[i] = pose(static_cast<double>(i) / last);
+  return poses;
+}
+
+double LoopTrajectory::parameter_at(double s) const {
+  return parameter_at_arc_length(cumulative_, s);
 }
 
 Vec3 LoopTrajectory::position(double s) const {
@@ -91,12 +103,8 @@ Pose LoopTrajectory::pose(double s) const {
 }
 
 std::vector<Pose> trajectory(const SynthConfig& config, const LoopShape& shape) {
-  if (config.frames == 0) throw InputError("synth: frames must be at least 1");
   const LoopTrajectory loop(shape);
-  std::vector<Pose> poses(config.frames);
-  const double last = config.frames > 1 ? static_cast<double>(config.frames - 1) : 1.0;
-  for (std::size_t i = 0; i < config.frames; ++i) poses[i] = loop.pose(static_cast<double>(i) / last);
-  return poses;
+  return sample_frames(config.frames, [&](double s) { return loop.pose(s); });
 }
 
 }  // namespace fdslam::sim

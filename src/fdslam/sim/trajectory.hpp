@@ -2,6 +2,8 @@
 // The camera path of the synthetic sequence: a closed, smooth loop around the room's centre with a few small
 // loops along the way, moving at constant speed, with smooth yaw / pitch / roll. Parameterised by
 // normalised time s in [0, 1]; pose(0) == pose(1).
+#include <cstddef>
+#include <functional>
 #include <numbers>
 #include <vector>
 
@@ -52,6 +54,14 @@ class LoopTrajectory {
 Pose camera_pose(const Vec3& position, double yaw, double pitch, double roll = 0.0);
 /// A camera at `position` looking at `target`, with the image's up as close to world +z as possible.
 Pose look_at(const Vec3& position, const Vec3& target);
+
+/// Constant speed along a sampled curve: `cumulative` holds the arc length at u = i / (size - 1) (from 0);
+/// returns the curve parameter u in [0, 1] at the fraction s (clamped) of the whole length.
+double parameter_at_arc_length(const std::vector<double>& cumulative, double s);
+
+/// pose(s) of `frames` frames at s = i / (frames - 1) (a single frame at s = 0). Throws InputError when
+/// frames is 0.
+std::vector<Pose> sample_frames(std::size_t frames, const std::function<Pose(double)>& pose);
 
 /// T_world_camera of each of config.frames frames along the loop of `shape`: frame i at s = i / (frames - 1),
 /// so the last pose is the first (a closed loop). Throws InputError when config.frames is 0.
