@@ -30,4 +30,15 @@ inline PinholeCamera odd_camera() {
   return c;
 }
 
+/// The synthetic camera (525 px at 640x480) at an eighth of its size, 80x60: quick renders of whole views.
+inline PinholeCamera eighth_camera() {
+  PinholeCamera c;
+  c.width = 80;
+  c.height = 60;
+  c.fx = c.fy = 525.0 / 8;
+  c.cx = 39.5;
+  c.cy = 29.5;
+  return c;
+}
+
 }  // namespace fdslam::sim::testing

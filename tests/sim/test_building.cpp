@@ -10,6 +10,7 @@
 #include "fdslam/sim/building.hpp"
 #include "fdslam/sim/random_scene.hpp"
 #include "fdslam/sim/render.hpp"
+#include "sim_test_util.hpp"
 
 namespace fdslam::sim {
 namespace {
@@ -54,12 +55,7 @@ TEST(Building, TheCameraMovesAndTurnsSmoothlyAndSeesSurfacesInRange) {
   std::printf("largest step %.2f cm, largest turn %.2f deg a frame\n", 100 * most_step, most_turn);
   EXPECT_LT(most_step, 0.03);
   EXPECT_LT(most_turn, 3.0);
-  PinholeCamera camera;
-  camera.width = 80;
-  camera.height = 60;
-  camera.fx = camera.fy = 525.0 / 8;
-  camera.cx = 39.5;
-  camera.cy = 29.5;
+  const PinholeCamera camera = testing::eighth_camera();
   for (std::size_t i = 0; i < poses.size(); i += 400) {
     const RgbdFrame f = render_frame(s.scene, camera, poses[i], false, 0);
     std::size_t near = 0;

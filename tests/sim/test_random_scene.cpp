@@ -6,6 +6,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/sim/random_scene.hpp"
 #include "fdslam/sim/render.hpp"
+#include "sim_test_util.hpp"
 
 namespace fdslam::sim {
 namespace {
@@ -53,12 +54,7 @@ TEST(RandomScene, TheLoopKeepsClearOfEverySurfaceAndObjectsDoNotOverlap) {
 TEST(RandomScene, TheLoopSeesTheRoomFromEveryPose) {
   const SceneAndLoop r = make_random_scene(3);
   const LoopTrajectory loop(r.loop);
-  PinholeCamera camera;
-  camera.width = 80;
-  camera.height = 60;
-  camera.fx = camera.fy = 525.0 / 8;
-  camera.cx = 39.5;
-  camera.cy = 29.5;
+  const PinholeCamera camera = testing::eighth_camera();
   for (int i = 0; i < 10; ++i) {
     const RgbdFrame f = render_frame(r.scene, camera, loop.pose(i / 10.0), false, 0);
     EXPECT_EQ(count_valid_depth(f.depth), f.depth.total()) << "pose " << i;  // inside a closed room
