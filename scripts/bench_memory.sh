@@ -58,8 +58,9 @@ step=$(( frames / 10 ))
 for ((f = step; f <= frames; f += step)); do
   printf '  %-8s' "$f"
   for r in "${runs[@]}"; do
-    # timing.csv: a header, then one row per frame; peak_rss_mb is the second-to-last column.
-    v=$(awk -F, -v row="$f" 'NR == row + 1 { print $(NF-1) }' "$out/$r/timing.csv")
+    # timing.csv: a header, then one row per frame.
+    v=$(awk -F, -v row="$f" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "peak_rss_mb") c = i }
+      NR == row + 1 && c { print $c }' "$out/$r/timing.csv")
     printf ' %14s' "${v:--}"
   done
   echo

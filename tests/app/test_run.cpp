@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -56,10 +57,14 @@ TEST(RunCommand, WritesEveryOutputOnASyntheticSequence) {
     std::string field;
     for (int k = 0; k < 4; ++k) std::getline(row, field, ',');
     EXPECT_EQ(field, "0") << "lost: " << line;
-    // The last two fields: peak RSS so far and the sub-maps' memory (MB), both after the frame.
-    const std::size_t map_at = line.rfind(',') + 1, rss_at = line.rfind(',', map_at - 2) + 1;
-    EXPECT_GT(std::stod(line.substr(rss_at)), 10.0) << line;
-    EXPECT_GT(std::stod(line.substr(map_at)), 0.0) << line;
+    // The last three fields: RSS now, peak RSS so far and the sub-maps' memory (MB), all after the frame.
+    std::vector<double> tail;
+    while (std::getline(row, field, ',')) tail.push_back(std::stod(field));
+    ASSERT_GE(tail.size(), 3u) << line;
+    const double rss = tail[tail.size() - 3], peak = tail[tail.size() - 2], map = tail.back();
+    EXPECT_GT(rss, 10.0) << line;
+    EXPECT_LE(rss, peak + 0.1) << line;  // printed to 0.1 MB
+    EXPECT_GT(map, 0.0) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 40);

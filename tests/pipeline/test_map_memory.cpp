@@ -73,6 +73,34 @@ TEST(MapMemory, TheColdSubmapsAreCompactedAndSpilledOnlyPastTheBudget) {
   }
 }
 
+// Between sub-map changes the process grows; the system asks should_spill() each frame and hands the same
+// set over again when a compact sub-map could still go to disk.
+TEST(MapMemory, ShouldSpillOnlyOverTheBudgetWithACompactSubmapLeft) {
+  const SyntheticSequence seq(false);
+  const auto volumes = some_volumes(seq, 3);
+  const std::vector<bool> warm = {false, true, true};
+  fdslam::testing::TempDir tmp;
+  MapMemoryConfig config;
+  config.spill_folder = tmp / "spill";
+  config.budget_mb = 1e6;  // never reached
+  {
+    MapMemory memory(config);
+    ASSERT_TRUE(memory.update(volumes, warm));
+    memory.wait();
+    ASSERT_EQ(volumes[0]->state(), State::Compact);
+    EXPECT_FALSE(memory.should_spill(volumes)) << "under the budget";
+  }
+  config.budget_mb = 0.0;  // never spill
+  EXPECT_FALSE(MapMemory(config).should_spill(volumes));
+  config.budget_mb = 1.0;  // under any process's resident set
+  MapMemory memory(config);
+  EXPECT_TRUE(memory.should_spill(volumes)) << "over the budget, sub-map 0 compact";
+  ASSERT_TRUE(memory.update(volumes, warm));
+  memory.wait();
+  EXPECT_EQ(volumes[0]->state(), State::OnDisk);
+  EXPECT_FALSE(memory.should_spill(volumes)) << "nothing compact left to spill";
+}
+
 TEST(MapMemory, ASpillFolderThatCannotBeMadeIsReportedAndTheSubmapsStayCompact) {
   const SyntheticSequence seq(false);
   const auto volumes = some_volumes(seq, 2);

@@ -28,6 +28,7 @@
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/io/trajectory_io.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
+#include "fdslam/pipeline/map_memory.hpp"
 #include "fdslam/pipeline/system.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/report/run_report.hpp"
@@ -366,7 +367,8 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       const double bytes = double(system.map_memory_bytes());
-      memory_.push_back({peak_rss_mb(), bytes / (1024.0 * 1024.0)});  // before timing.csv is written
+      memory_.push_back({double(pipeline::current_rss_bytes()) / (1024.0 * 1024.0), peak_rss_mb(),
+                         bytes / (1024.0 * 1024.0)});  // before timing.csv is written
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
       if (bytes > memory_limit) {
         outcome.stop = fmt::format(
@@ -454,11 +456,9 @@ class RunCommand : public Command {
   static nlohmann::json map_memory_json(const pipeline::System& system) {
     const pipeline::MapMemoryConfig& c = system.config().map_memory;
     const pipeline::MapMemoryReport r = system.map_memory_report();
-    return {{"compact", c.compact},     {"budget_mb", c.budget_mb},
-            {"keep_recent", c.keep_recent}, {"resident_submaps", r.resident},
-            {"compact_submaps", r.compact}, {"on_disk_submaps", r.on_disk},
-            {"compactions", r.compactions}, {"spills", r.spills},
-            {"spill_error", r.error}};
+    return {{"compact", c.compact},           {"budget_mb", c.budget_mb},     {"keep_recent", c.keep_recent},
+            {"resident_submaps", r.resident}, {"compact_submaps", r.compact}, {"on_disk_submaps", r.on_disk},
+            {"compactions", r.compactions},   {"spills", r.spills},           {"spill_error", r.error}};
   }
 
   /// How often the fast-camera check ran and which retry tracked the frame (frames.csv has them per frame).

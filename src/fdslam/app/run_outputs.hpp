@@ -26,9 +26,9 @@ void check_mesh_output(const std::string& path);
 void write_mesh_output(const std::string& path, const io::TriangleMesh& mesh);
 
 /// timing.csv: one line per processed frame.
-/// Memory after a frame: the process's peak RSS so far and the sub-maps' bytes (MB).
+/// Memory after a frame (MB): the process's resident set now and its peak so far, and the sub-maps' bytes.
 struct FrameMemory {
-  double peak_rss_mb = 0.0, map_mb = 0.0;
+  double rss_mb = 0.0, peak_rss_mb = 0.0, map_mb = 0.0;
 };
 /// `memory`: one per frame, in the same order.
 std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,

@@ -87,10 +87,7 @@ void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
   release_free_memory();
   if (config_.budget_mb <= 0.0 || !error_.empty()) return;
   const double budget = config_.budget_mb * 1024.0 * 1024.0;
-  // Room for a reader to decode a sub-map (its volume and its raw payload at once) without passing the
-  // budget: two of the largest sub-maps seen.
-  const double headroom = 2.0 * static_cast<double>(largest_volume_);
-  double over = static_cast<double>(current_rss_bytes()) + headroom - budget;
+  double over = static_cast<double>(current_rss_bytes()) + headroom_bytes() - budget;
   for (const auto& v : cold) {  // oldest first
     if (over <= 0.0) break;
     if (v->state() != map::VolumeHandle::State::Compact) continue;
@@ -103,6 +100,19 @@ void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
     }
   }
   release_free_memory();
+}
+
+double MapMemory::headroom_bytes() const {
+  // A reader decodes a sub-map into its volume from its raw payload, both in memory at once.
+  return 2.0 * static_cast<double>(largest_volume_);
+}
+
+bool MapMemory::should_spill(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const {
+  if (!config_.compact || config_.budget_mb <= 0.0 || !ready(task_) || !error_.empty()) return false;
+  const double budget = config_.budget_mb * 1024.0 * 1024.0;
+  if (static_cast<double>(current_rss_bytes()) + headroom_bytes() <= budget) return false;
+  return std::any_of(volumes.begin(), volumes.end(),
+                     [](const auto& v) { return v && v->state() == map::VolumeHandle::State::Compact; });
 }
 
 std::string MapMemory::spill_path() {

@@ -48,13 +48,18 @@ class MapMemory {
   /// made cold and compacted, and spilled oldest first while the process is over the budget, on a
   /// background task. Returns false, starting no task, while the previous one runs (call again later).
   bool update(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes, const std::vector<bool>& warm);
+  /// Whether the process is over the budget (with the decode headroom) while a compact sub-map could still
+  /// go to disk and no task runs: then update() should be called again even if no sub-map changed, since
+  /// the map and the rest of the process grow between sub-map changes. Reads /proc (a few microseconds).
+  bool should_spill(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const;
   /// Blocks until the running task (if any) is done.
   void wait();
   MapMemoryReport report(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const;
 
  private:
   void run(std::vector<std::shared_ptr<map::VolumeHandle>> cold);
-  std::string spill_path();  // a new file in the run's spill folder (made when first needed)
+  double headroom_bytes() const;  // room for a reader to decode a sub-map: twice the largest one
+  std::string spill_path();       // a new file in the run's spill folder (made when first needed)
 
   MapMemoryConfig config_;
   std::string folder_;           // this run's folder inside the spill folder ("" until the first spill)

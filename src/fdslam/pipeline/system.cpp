@@ -802,7 +802,9 @@ std::vector<std::shared_ptr<map::VolumeHandle>> System::volumes() const {
 
 void System::manage_map_memory() {
   const std::pair<std::size_t, std::size_t> seen{submaps_.size(), model_submap_};
-  if (submaps_.empty() || seen == map_memory_seen_) return;
+  if (submaps_.empty()) return;
+  // Also between sub-map changes when the process has grown past the budget (the active sub-map grows).
+  if (seen == map_memory_seen_ && !map_memory_.should_spill(volumes())) return;
   std::vector<bool> warm(submaps_.size(), false);
   warm[model_submap_] = true;
   if (!config_.localise_only) {  // the active sub-map, and the recent ones the hand-over and back-end read

@@ -256,7 +256,8 @@ class System {
   bool needs_new_submap(const Pose& T_submap_camera) const;
   void integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_camera, FrameRecord& record);
   /// Hands map_memory_ the sub-maps to keep resident (the active one, the model's and the recent closed
-  /// ones) when that set has changed since it last took it.
+  /// ones) when that set has changed since it last took it, or when the process is over the memory budget
+  /// while a compact sub-map could go to disk.
   void manage_map_memory();
   std::vector<std::shared_ptr<map::VolumeHandle>> volumes() const;
 

@@ -186,7 +186,7 @@ ReportSummary write_report(const std::string& run_dir, const ReportConfig& confi
     if (!columns.count(c)) throw InputError(timing_path + ": no column '" + std::string(c) + "'");
     frames[c] = columns.at(c);
   }
-  for (const char* c : {"peak_rss_mb", "map_mb"})  // absent from the timing.csv of older builds
+  for (const char* c : {"rss_mb", "peak_rss_mb", "map_mb"})  // absent from the timing.csv of older builds
     if (columns.count(c)) frames[c] = columns.at(c);
   summary.frames = columns.at("frame").size();
 
