@@ -32,7 +32,8 @@ std::vector<Submap> two_submaps(const SyntheticSequence& seq) {
     s.volume = std::make_shared<map::VolumeHandle>(map::TsdfVolume(tsdf));
     for (std::size_t i = s.first_frame; i <= s.last_frame; ++i) {
       const RgbdFrame f = seq.frame(i);
-      if (i == s.first_frame) s.keyframe = {i, f.timestamp, f.colour, f.depth};
+      if (i == s.first_frame)
+        s.keyframe = {i, f.timestamp, std::make_shared<KeyframeImages>(f.colour, f.depth)};
       s.volume->writable().integrate(f, seq.camera(), s.T_world_submap.inverse() * seq.poses[i]);
     }
     submaps.push_back(std::move(s));
@@ -73,9 +74,10 @@ TEST(MapArchive, ASavedMapComesBackWhole) {
     EXPECT_EQ(a.keyframe.frame_index, b.keyframe.frame_index);
     EXPECT_EQ(a.keyframe.timestamp, b.keyframe.timestamp);
     EXPECT_TRUE(same_voxels(*a.volume->pin(), *b.volume->pin()));
-    EXPECT_EQ(cv::norm(a.keyframe.colour, b.keyframe.colour, cv::NORM_INF), 0.0);
-    ASSERT_EQ(b.keyframe.depth.type(), CV_32FC1);
-    EXPECT_LE(cv::norm(a.keyframe.depth, b.keyframe.depth, cv::NORM_INF), 1.01e-4) << "0.1 mm rounding";
+    const KeyframeImages::Images ka = a.keyframe.images->get(), kb = b.keyframe.images->get();
+    EXPECT_EQ(cv::norm(ka.colour, kb.colour, cv::NORM_INF), 0.0);
+    ASSERT_EQ(kb.depth.type(), CV_32FC1);
+    EXPECT_LE(cv::norm(ka.depth, kb.depth, cv::NORM_INF), 1.01e-4) << "0.1 mm rounding";
   }
   // A second save into the same folder replaces the first.
   save_map({}, seq.camera(), folder);

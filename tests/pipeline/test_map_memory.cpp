@@ -18,34 +18,38 @@ namespace {
 
 using State = map::VolumeHandle::State;
 
-std::vector<std::shared_ptr<map::VolumeHandle>> some_volumes(const SyntheticSequence& seq, std::size_t n) {
-  std::vector<std::shared_ptr<map::VolumeHandle>> volumes;
+/// n sub-maps of the sequence's frames 0, 10, ...: each a volume of its frame and its keyframe images.
+std::vector<SubmapStorage> some_submaps(const SyntheticSequence& seq, std::size_t n) {
+  std::vector<SubmapStorage> submaps;
   for (std::size_t k = 0; k < n; ++k) {
     map::TsdfVolume v(small_config().tsdf);
     const RgbdFrame f = seq.frame(10 * k);
     v.integrate(f.depth, f.colour, seq.camera(), Pose::Identity());
-    volumes.push_back(std::make_shared<map::VolumeHandle>(std::move(v)));
+    submaps.push_back({std::make_shared<map::VolumeHandle>(std::move(v)),
+                       std::make_shared<KeyframeImages>(f.colour.clone(), f.depth.clone())});
   }
-  return volumes;
+  return submaps;
 }
 
 TEST(MapMemory, TheColdSubmapsAreCompactedAndSpilledOnlyPastTheBudget) {
   const SyntheticSequence seq(false);
-  const auto volumes = some_volumes(seq, 4);
+  const auto submaps = some_submaps(seq, 4);
   const std::vector<bool> warm = {false, false, true, true};
   {
     MapMemoryConfig config;
     config.budget_mb = 1e6;  // never reached
     MapMemory memory(config);
-    ASSERT_TRUE(memory.update(volumes, warm));
+    ASSERT_TRUE(memory.update(submaps, warm));
     memory.wait();
-    const MapMemoryReport r = memory.report(volumes);
+    const MapMemoryReport r = memory.report(submaps);
     EXPECT_EQ(r.resident, 2u);
     EXPECT_EQ(r.compact, 2u);
     EXPECT_EQ(r.on_disk, 0u);
     EXPECT_EQ(r.compactions, 2u);
-    EXPECT_EQ(volumes[0]->state(), State::Compact);
-    EXPECT_EQ(volumes[3]->state(), State::Resident);
+    EXPECT_EQ(submaps[0].volume->state(), State::Compact);
+    EXPECT_EQ(submaps[3].volume->state(), State::Resident);
+    EXPECT_EQ(submaps[0].keyframe->state(), KeyframeImages::State::Compact) << "with its volume";
+    EXPECT_EQ(submaps[3].keyframe->state(), KeyframeImages::State::Resident);
   }
   fdslam::testing::TempDir tmp;
   MapMemoryConfig config;
@@ -53,23 +57,28 @@ TEST(MapMemory, TheColdSubmapsAreCompactedAndSpilledOnlyPastTheBudget) {
   config.spill_folder = tmp / "spill";
   {
     MapMemory memory(config);
-    ASSERT_TRUE(memory.update(volumes, warm));
+    ASSERT_TRUE(memory.update(submaps, warm));
     memory.wait();
-    const MapMemoryReport r = memory.report(volumes);
+    const MapMemoryReport r = memory.report(submaps);
     EXPECT_EQ(r.on_disk, 2u);
     EXPECT_EQ(r.spills, 2u);
     EXPECT_TRUE(r.error.empty()) << r.error;
     std::size_t files = 0;
     for (const auto& e : std::filesystem::recursive_directory_iterator(tmp / "spill"))
       files += e.is_regular_file();
-    EXPECT_EQ(files, 2u);
-    EXPECT_EQ(volumes[0]->memory_bytes(), 0u);
-    EXPECT_GT(volumes[1]->pin()->num_blocks(), 100u) << "back from disk";
+    EXPECT_EQ(files, 4u) << "two volumes and their keyframes";
+    EXPECT_EQ(submaps[1].keyframe->state(), KeyframeImages::State::OnDisk);
+    const RgbdFrame f = seq.frame(10);
+    const KeyframeImages::Images back = submaps[1].keyframe->get();
+    EXPECT_EQ(cv::norm(back.colour, f.colour, cv::NORM_INF), 0.0) << "lossless";
+    EXPECT_EQ(cv::norm(back.depth, f.depth, cv::NORM_INF), 0.0) << "lossless";
+    EXPECT_EQ(submaps[0].volume->memory_bytes(), 0u);
+    EXPECT_GT(submaps[1].volume->pin()->num_blocks(), 100u) << "back from disk";
     // A sub-map that becomes warm again (tracked against) stays resident once read.
-    ASSERT_TRUE(memory.update(volumes, {true, false, true, true}));
+    ASSERT_TRUE(memory.update(submaps, {true, false, true, true}));
     memory.wait();
-    (void)volumes[0]->pin();
-    EXPECT_EQ(volumes[0]->state(), State::Resident);
+    (void)submaps[0].volume->pin();
+    EXPECT_EQ(submaps[0].volume->state(), State::Resident);
   }
 }
 
@@ -77,7 +86,7 @@ TEST(MapMemory, TheColdSubmapsAreCompactedAndSpilledOnlyPastTheBudget) {
 // set over again when a compact sub-map could still go to disk.
 TEST(MapMemory, ShouldSpillOnlyOverTheBudgetWithACompactSubmapLeft) {
   const SyntheticSequence seq(false);
-  const auto volumes = some_volumes(seq, 3);
+  const auto submaps = some_submaps(seq, 3);
   const std::vector<bool> warm = {false, true, true};
   fdslam::testing::TempDir tmp;
   MapMemoryConfig config;
@@ -85,37 +94,37 @@ TEST(MapMemory, ShouldSpillOnlyOverTheBudgetWithACompactSubmapLeft) {
   config.budget_mb = 1e6;  // never reached
   {
     MapMemory memory(config);
-    ASSERT_TRUE(memory.update(volumes, warm));
+    ASSERT_TRUE(memory.update(submaps, warm));
     memory.wait();
-    ASSERT_EQ(volumes[0]->state(), State::Compact);
-    EXPECT_FALSE(memory.should_spill(volumes)) << "under the budget";
+    ASSERT_EQ(submaps[0].volume->state(), State::Compact);
+    EXPECT_FALSE(memory.should_spill(submaps)) << "under the budget";
   }
   config.budget_mb = 0.0;  // never spill
-  EXPECT_FALSE(MapMemory(config).should_spill(volumes));
+  EXPECT_FALSE(MapMemory(config).should_spill(submaps));
   config.budget_mb = 1.0;  // under any process's resident set
   MapMemory memory(config);
-  EXPECT_TRUE(memory.should_spill(volumes)) << "over the budget, sub-map 0 compact";
-  ASSERT_TRUE(memory.update(volumes, warm));
+  EXPECT_TRUE(memory.should_spill(submaps)) << "over the budget, sub-map 0 compact";
+  ASSERT_TRUE(memory.update(submaps, warm));
   memory.wait();
-  EXPECT_EQ(volumes[0]->state(), State::OnDisk);
-  EXPECT_FALSE(memory.should_spill(volumes)) << "nothing compact left to spill";
+  EXPECT_EQ(submaps[0].volume->state(), State::OnDisk);
+  EXPECT_FALSE(memory.should_spill(submaps)) << "nothing compact left to spill";
 }
 
 TEST(MapMemory, ASpillFolderThatCannotBeMadeIsReportedAndTheSubmapsStayCompact) {
   const SyntheticSequence seq(false);
-  const auto volumes = some_volumes(seq, 2);
+  const auto submaps = some_submaps(seq, 2);
   fdslam::testing::TempDir tmp;
   std::ofstream(tmp / "file") << "x";
   MapMemoryConfig config;
   config.budget_mb = 1.0;
   config.spill_folder = tmp / "file/spill";
   MapMemory memory(config);
-  ASSERT_TRUE(memory.update(volumes, {false, true}));
+  ASSERT_TRUE(memory.update(submaps, {false, true}));
   memory.wait();
-  const MapMemoryReport r = memory.report(volumes);
+  const MapMemoryReport r = memory.report(submaps);
   EXPECT_NE(r.error.find(tmp / "file/spill"), std::string::npos) << r.error;
-  EXPECT_EQ(volumes[0]->state(), State::Compact);
-  EXPECT_GT(volumes[0]->pin()->num_blocks(), 100u);
+  EXPECT_EQ(submaps[0].volume->state(), State::Compact);
+  EXPECT_GT(submaps[0].volume->pin()->num_blocks(), 100u);
 }
 
 TEST(MapMemory, BadConfigIsAnInputError) {

@@ -387,8 +387,12 @@ TEST(System, ReleaseIntoGlobalFusesAsFuseGlobalAndFreesTheSubmaps) {
   const map::TsdfVolume expected = system.fuse_global();
   const std::size_t poses = system.trajectory().size();
   const map::TsdfVolume global = system.release_into_global();
-  EXPECT_EQ(system.map_memory_bytes(), 0u);
-  for (const auto& s : system.submaps()) EXPECT_EQ(s.volume, nullptr);
+  std::size_t keyframe_bytes = 0;  // the keyframes stay
+  for (const auto& s : system.submaps()) {
+    EXPECT_EQ(s.volume, nullptr);
+    keyframe_bytes += s.keyframe.images->memory_bytes();
+  }
+  EXPECT_EQ(system.map_memory_bytes(), keyframe_bytes);
   EXPECT_EQ(system.trajectory().size(), poses);
   ASSERT_EQ(global.num_blocks(), expected.num_blocks());
   ASSERT_GT(global.num_blocks(), 100u);

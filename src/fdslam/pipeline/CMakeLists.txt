@@ -1,2 +1,2 @@
 fdslam_module(pipeline PUBLIC fdslam::core fdslam::io fdslam::map fdslam::odometry fdslam::backend fdslam::place
-              PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+              PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::ZSTD)

@@ -72,12 +72,14 @@ json submap_json(const Submap& s, const std::string& folder, const map::VolumeCo
             {"keyframe", {{"frame_index", s.keyframe.frame_index}, {"timestamp", s.keyframe.timestamp}}}};
   j["volume"] = write_entry(folder, "submap_" + id + ".tsdf", map::encode_volume(*s.volume->pin(), codec));
   const std::string colour = "keyframe_" + id + ".png", depth = "keyframe_" + id + ".depth.png";
-  if (!s.keyframe.colour.empty())
+  const KeyframeImages::Images images =
+      s.keyframe.images ? s.keyframe.images->get() : KeyframeImages::Images{};
+  if (!images.colour.empty())
     j["keyframe"]["colour"] =
-        write_entry(folder, colour, io::encode_colour_png(s.keyframe.colour, folder + "/" + colour));
-  if (!s.keyframe.depth.empty())
+        write_entry(folder, colour, io::encode_colour_png(images.colour, folder + "/" + colour));
+  if (!images.depth.empty())
     j["keyframe"]["depth"] =
-        write_entry(folder, depth, io::encode_depth_png(s.keyframe.depth, kDepthScale, folder + "/" + depth));
+        write_entry(folder, depth, io::encode_depth_png(images.depth, kDepthScale, folder + "/" + depth));
   return j;
 }
 
@@ -99,14 +101,16 @@ Submap submap_of(const json& j, const std::string& folder, const map::TsdfConfig
   const std::string name = folder + "/" + volume.at("name").get<std::string>();
   const map::TsdfConfig stored = map::decode_volume(bytes.data(), bytes.size(), name, tsdf).config();
   s.volume = std::make_shared<map::VolumeHandle>(std::move(bytes), name, stored);
+  KeyframeImages::Images images;
   if (kf.contains("colour")) {
     const std::string path = folder + "/" + kf["colour"].at("name").get<std::string>();
-    s.keyframe.colour = io::decode_colour(read_entry(folder, kf["colour"]), path);
+    images.colour = io::decode_colour(read_entry(folder, kf["colour"]), path);
   }
   if (kf.contains("depth")) {
     const std::string path = folder + "/" + kf["depth"].at("name").get<std::string>();
-    s.keyframe.depth = io::decode_depth(read_entry(folder, kf["depth"]), kDepthScale, path);
+    images.depth = io::decode_depth(read_entry(folder, kf["depth"]), kDepthScale, path);
   }
+  s.keyframe.images = std::make_shared<KeyframeImages>(std::move(images.colour), std::move(images.depth));
   return s;
 }
 

@@ -59,17 +59,16 @@ void MapMemory::wait() {
   if (task_.valid()) task_.get();
 }
 
-bool MapMemory::update(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes,
-                       const std::vector<bool>& warm) {
+bool MapMemory::update(const std::vector<SubmapStorage>& submaps, const std::vector<bool>& warm) {
   if (!config_.compact) return true;
   // Warm at once, even while the task runs: a sub-map the tracker now reads is decoded once and kept.
-  std::vector<std::shared_ptr<map::VolumeHandle>> cold;
-  for (std::size_t i = 0; i < volumes.size(); ++i) {
-    if (!volumes[i]) continue;
-    if (i < warm.size() && warm[i])
-      volumes[i]->keep_resident();
-    else
-      cold.push_back(volumes[i]);
+  std::vector<SubmapStorage> cold;
+  for (std::size_t i = 0; i < submaps.size(); ++i) {
+    if (i < warm.size() && warm[i]) {
+      if (submaps[i].volume) submaps[i].volume->keep_resident();
+    } else {
+      cold.push_back(submaps[i]);
+    }
   }
   if (!ready(task_)) return false;
   wait();
@@ -78,22 +77,29 @@ bool MapMemory::update(const std::vector<std::shared_ptr<map::VolumeHandle>>& vo
   return true;
 }
 
-void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
-  for (const auto& v : cold) {
-    const bool resident = v->state() == map::VolumeHandle::State::Resident;
-    if (resident) largest_volume_ = std::max(largest_volume_, v->memory_bytes());
-    if (v->compact() && resident) ++compactions_;  // a pinned one is freed when its readers let go
+void MapMemory::run(std::vector<SubmapStorage> cold) {
+  for (const SubmapStorage& s : cold) {
+    if (s.keyframe) s.keyframe->compact();
+    if (!s.volume) continue;
+    const bool resident = s.volume->state() == map::VolumeHandle::State::Resident;
+    if (resident) largest_volume_ = std::max(largest_volume_, s.volume->memory_bytes());
+    if (s.volume->compact() && resident) ++compactions_;  // a pinned one is freed when its readers let go
   }
   release_free_memory();
   if (config_.budget_mb <= 0.0 || !error_.empty()) return;
   const double budget = config_.budget_mb * 1024.0 * 1024.0;
   double over = static_cast<double>(current_rss_bytes()) + headroom_bytes() - budget;
-  for (const auto& v : cold) {  // oldest first
+  for (const SubmapStorage& s : cold) {  // oldest first
     if (over <= 0.0) break;
-    if (v->state() != map::VolumeHandle::State::Compact) continue;
-    const double bytes = static_cast<double>(v->memory_bytes());
     try {
-      if (v->spill(spill_path())) ++spills_, over -= bytes;
+      if (s.volume && s.volume->state() == map::VolumeHandle::State::Compact) {
+        const double bytes = static_cast<double>(s.volume->memory_bytes());
+        if (s.volume->spill(spill_path("submap"))) ++spills_, over -= bytes;
+      }
+      if (s.keyframe && s.keyframe->state() == KeyframeImages::State::Compact) {
+        over -= static_cast<double>(s.keyframe->memory_bytes());
+        s.keyframe->spill(spill_path("keyframe"));
+      }
     } catch (const InputError& e) {
       error_ = e.what();  // the others stay compact in memory
       break;
@@ -103,19 +109,25 @@ void MapMemory::run(std::vector<std::shared_ptr<map::VolumeHandle>> cold) {
 }
 
 double MapMemory::headroom_bytes() const {
-  // A reader decodes a sub-map into its volume from its raw payload, both in memory at once.
-  return 2.0 * static_cast<double>(largest_volume_);
+  // Room for what may run at once around a sub-map change, each holding up to twice the largest volume:
+  // the back-end decoding a sub-map for a loop check and the relocalisation task decoding another (the
+  // volume and its raw payload), and this task encoding one (the raw payload and the compressed bytes).
+  // Measured on the building: RSS rose by up to ~3 volumes within a frame at sub-map changes
+  // (docs/map_storage.md).
+  return 6.0 * static_cast<double>(largest_volume_);
 }
 
-bool MapMemory::should_spill(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const {
+bool MapMemory::should_spill(const std::vector<SubmapStorage>& submaps) const {
   if (!config_.compact || config_.budget_mb <= 0.0 || !ready(task_) || !error_.empty()) return false;
   const double budget = config_.budget_mb * 1024.0 * 1024.0;
   if (static_cast<double>(current_rss_bytes()) + headroom_bytes() <= budget) return false;
-  return std::any_of(volumes.begin(), volumes.end(),
-                     [](const auto& v) { return v && v->state() == map::VolumeHandle::State::Compact; });
+  return std::any_of(submaps.begin(), submaps.end(), [](const SubmapStorage& s) {
+    return (s.volume && s.volume->state() == map::VolumeHandle::State::Compact) ||
+           (s.keyframe && s.keyframe->state() == KeyframeImages::State::Compact);
+  });
 }
 
-std::string MapMemory::spill_path() {
+std::string MapMemory::spill_path(const std::string& name) {
   if (folder_.empty()) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -130,14 +142,14 @@ std::string MapMemory::spill_path() {
                        "; map_memory.spill_folder)");
     folder_ = folder.string();
   }
-  return folder_ + "/submap_" + std::to_string(spill_counter_++) + ".tsdf";
+  return folder_ + "/" + name + "_" + std::to_string(spill_counter_++) + ".bin";
 }
 
-MapMemoryReport MapMemory::report(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const {
+MapMemoryReport MapMemory::report(const std::vector<SubmapStorage>& submaps) const {
   MapMemoryReport r;
-  for (const auto& v : volumes) {
-    if (!v) continue;
-    switch (v->state()) {
+  for (const SubmapStorage& s : submaps) {
+    if (!s.volume) continue;
+    switch (s.volume->state()) {
       case map::VolumeHandle::State::Resident:
         ++r.resident;
         break;

@@ -10,13 +10,14 @@
 #include <vector>
 
 #include "fdslam/map/volume_handle.hpp"
+#include "fdslam/pipeline/keyframe_images.hpp"
 
 namespace fdslam::pipeline {
 
 struct MapMemoryConfig {
   bool compact = true;  ///< closed sub-maps other than the recent ones are kept compact while unread
   /// Process memory (MiB, resident set) that compact sub-maps spill to disk to stay under, with room left
-  /// for a reader to decode one (twice the largest sub-map); 0: never spill.
+  /// for the decodes and encodes that may run at once (six times the largest sub-map); 0: never spill.
   double budget_mb = 1024.0;
   int keep_recent = 2;  ///< closed sub-maps before the active one that stay resident (hand-over, back-end)
   /// Where spilled sub-maps go ("": the system's temporary directory), in a folder of the run's own that is
@@ -27,7 +28,13 @@ struct MapMemoryConfig {
   void validate() const;
 };
 
-/// Where the sub-maps' bytes are (map_memory_bytes counts resident and compact ones).
+/// What the policy moves of one sub-map: its volume and its keyframe's images (either may be null).
+struct SubmapStorage {
+  std::shared_ptr<map::VolumeHandle> volume;
+  std::shared_ptr<KeyframeImages> keyframe;
+};
+
+/// Where the sub-maps' volumes are (map_memory_bytes counts resident and compact ones).
 struct MapMemoryReport {
   std::size_t resident = 0, compact = 0, on_disk = 0;  ///< sub-maps in each state
   std::size_t compactions = 0, spills = 0;             ///< done so far
@@ -44,22 +51,23 @@ class MapMemory {
   MapMemory(const MapMemory&) = delete;
   MapMemory& operator=(const MapMemory&) = delete;
 
-  /// `volumes` by sub-map (oldest first); `warm[i]`: sub-map i stays resident (at once). The others are
-  /// made cold and compacted, and spilled oldest first while the process is over the budget, on a
-  /// background task. Returns false, starting no task, while the previous one runs (call again later).
-  bool update(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes, const std::vector<bool>& warm);
+  /// `submaps` oldest first; `warm[i]`: sub-map i's volume stays resident (at once). The others are made
+  /// cold and compacted with their keyframes, and spilled oldest first while the process is over the
+  /// budget, on a background task. Returns false, starting no task, while the previous one runs (call
+  /// again later).
+  bool update(const std::vector<SubmapStorage>& submaps, const std::vector<bool>& warm);
   /// Whether the process is over the budget (with the decode headroom) while a compact sub-map could still
   /// go to disk and no task runs: then update() should be called again even if no sub-map changed, since
   /// the map and the rest of the process grow between sub-map changes. Reads /proc (a few microseconds).
-  bool should_spill(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const;
+  bool should_spill(const std::vector<SubmapStorage>& submaps) const;
   /// Blocks until the running task (if any) is done.
   void wait();
-  MapMemoryReport report(const std::vector<std::shared_ptr<map::VolumeHandle>>& volumes) const;
+  MapMemoryReport report(const std::vector<SubmapStorage>& submaps) const;
 
  private:
-  void run(std::vector<std::shared_ptr<map::VolumeHandle>> cold);
-  double headroom_bytes() const;  // room for a reader to decode a sub-map: twice the largest one
-  std::string spill_path();       // a new file in the run's spill folder (made when first needed)
+  void run(std::vector<SubmapStorage> cold);
+  double headroom_bytes() const;  // room for concurrent decodes and an encode (map_memory.cpp)
+  std::string spill_path(const std::string& name);  // a new file in the run's spill folder (made when needed)
 
   MapMemoryConfig config_;
   std::string folder_;           // this run's folder inside the spill folder ("" until the first spill)

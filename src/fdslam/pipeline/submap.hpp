@@ -4,11 +4,10 @@
 #include <memory>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "fdslam/core/types.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/map/volume_handle.hpp"
+#include "fdslam/pipeline/keyframe_images.hpp"
 
 namespace fdslam::pipeline {
 
@@ -16,8 +15,8 @@ namespace fdslam::pipeline {
 struct Keyframe {
   std::size_t frame_index = 0;
   double timestamp = 0.0;
-  cv::Mat colour;  ///< CV_8UC3 RGB
-  cv::Mat depth;   ///< CV_32FC1 metres
+  /// Its colour and depth: resident, compact or on disk like the volume; shared with the back-end's jobs.
+  std::shared_ptr<KeyframeImages> images;
 };
 
 struct Submap {

@@ -20,7 +20,8 @@ namespace {
 /// A keyframe's pyramid at the model camera's resolution, for the tracker (loop and relocalisation checks).
 odometry::FramePyramid keyframe_pyramid(const Keyframe& kf, const PinholeCamera& camera,
                                         const PinholeCamera& model_camera, const odometry::Tracker& tracker) {
-  return odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+  const KeyframeImages::Images images = kf.images->get();
+  return odometry::build_pyramid(images.depth, images.colour, camera, tracker.config().levels,
                                  cv::Size(model_camera.width, model_camera.height));
 }
 
@@ -385,7 +386,8 @@ void System::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, bo
   Submap s;
   s.id = static_cast<int>(submaps_.size());
   s.T_world_submap = T_world_camera;
-  s.keyframe = {frame.index, frame.timestamp, frame.colour.clone(), frame.depth.clone()};
+  s.keyframe = {frame.index, frame.timestamp,
+                std::make_shared<KeyframeImages>(frame.colour.clone(), frame.depth.clone())};
   s.volume = std::make_shared<map::VolumeHandle>(map::TsdfVolume(config_.tsdf));
   s.first_frame = s.last_frame = frame.index;
   s.started_lost = lost;
@@ -416,7 +418,7 @@ void System::start_descriptor_relocalisation(std::size_t submap) {
   }
   reloc_next_.reset();
   VolumeHandles volumes;
-  std::vector<Keyframe> keyframes;  // shallow copies: the pixels are never modified
+  std::vector<Keyframe> keyframes;  // the images are shared, never modified
   std::vector<bool> anchored;
   for (std::size_t j = 0; j <= submap; ++j) {
     volumes.push_back(submaps_[j].volume);
@@ -492,7 +494,7 @@ void System::submit_keyframe(std::size_t last, bool force) {
     job.T_previous_keyframe =
         index > 0 ? submaps_[index - 1].T_world_submap.inverse() * s.T_world_submap : s.T_world_submap;
     job.odometry_lost = s.started_lost;
-    job.colour = s.keyframe.colour;
+    job.colour = s.keyframe.images->get().colour;
     // The sub-map is closed: nothing integrates into it any more, so its const ray-cast may run on the
     // back-end's thread while tracking still ray-casts it during the hand-over.
     job.points = [volume = std::shared_ptr<const map::VolumeHandle>(s.volume), camera = camera_] {
@@ -517,7 +519,7 @@ const place::Keypoints3d& System::keyframe_orb(std::size_t submap) {
   if (keyframe_orb_.size() < submaps_.size()) keyframe_orb_.resize(submaps_.size());
   std::optional<place::Keypoints3d>& k = keyframe_orb_[submap];
   if (!k) {
-    const Keyframe& kf = submaps_[submap].keyframe;
+    const KeyframeImages::Images kf = submaps_[submap].keyframe.images->get();
     k = orb_of(kf.colour, kf.depth);
   }
   return *k;
@@ -583,7 +585,7 @@ System::loop_constraints_of(std::size_t index) const {
   const bool dense = config_.loops.enabled && (index >= 2 || (index == 1 && lost));
   if (!dense && !places_) return {};
   VolumeHandles volumes;
-  std::vector<Keyframe> keyframes;  // the images share their (never modified) pixels with the sub-maps'
+  std::vector<Keyframe> keyframes;  // the images are shared, never modified
   for (std::size_t j = 0; j <= index; ++j) {
     volumes.push_back(submaps_[j].volume);
     keyframes.push_back(submaps_[j].keyframe);
@@ -794,9 +796,9 @@ map::TsdfVolume System::release_into_global() {
   return fuse_and_release(submaps_, config_.tsdf);
 }
 
-std::vector<std::shared_ptr<map::VolumeHandle>> System::volumes() const {
-  std::vector<std::shared_ptr<map::VolumeHandle>> out;
-  for (const Submap& s : submaps_) out.push_back(s.volume);
+std::vector<SubmapStorage> System::storage() const {
+  std::vector<SubmapStorage> out;
+  for (const Submap& s : submaps_) out.push_back({s.volume, s.keyframe.images});
   return out;
 }
 
@@ -804,7 +806,7 @@ void System::manage_map_memory() {
   const std::pair<std::size_t, std::size_t> seen{submaps_.size(), model_submap_};
   if (submaps_.empty()) return;
   // Also between sub-map changes when the process has grown past the budget (the active sub-map grows).
-  if (seen == map_memory_seen_ && !map_memory_.should_spill(volumes())) return;
+  if (seen == map_memory_seen_ && !map_memory_.should_spill(storage())) return;
   std::vector<bool> warm(submaps_.size(), false);
   warm[model_submap_] = true;
   if (!config_.localise_only) {  // the active sub-map, and the recent ones the hand-over and back-end read
@@ -812,17 +814,19 @@ void System::manage_map_memory() {
     const std::size_t recent = static_cast<std::size_t>(config_.map_memory.keep_recent);
     for (std::size_t k = 0; k <= recent && k <= active; ++k) warm[active - k] = true;
   }
-  if (map_memory_.update(volumes(), warm)) map_memory_seen_ = seen;
+  if (map_memory_.update(storage(), warm)) map_memory_seen_ = seen;
 }
 
 MapMemoryReport System::map_memory_report() const {
-  return map_memory_.report(volumes());
+  return map_memory_.report(storage());
 }
 
 std::size_t System::map_memory_bytes() const {
   std::size_t bytes = 0;
-  for (const auto& s : submaps_)
+  for (const auto& s : submaps_) {
     if (s.volume) bytes += s.volume->memory_bytes();
+    if (s.keyframe.images) bytes += s.keyframe.images->memory_bytes();
+  }
   return bytes;
 }
 

@@ -185,7 +185,8 @@ class System {
   /// the volumes until then); afterwards the system holds no volumes, and process(), fuse_global() and this
   /// must not be called again (asserted). Poses, frames and keyframes stay.
   map::TsdfVolume release_into_global();
-  /// Bytes held in memory by the sub-map volumes, resident and compact (0 after release_into_global).
+  /// Bytes held in memory by the sub-maps' volumes and keyframe images, resident and compact (only the
+  /// keyframes' after release_into_global).
   std::size_t map_memory_bytes() const;
   /// Where the sub-maps' volumes are (MapMemoryConfig).
   MapMemoryReport map_memory_report() const;
@@ -259,7 +260,7 @@ class System {
   /// ones) when that set has changed since it last took it, or when the process is over the memory budget
   /// while a compact sub-map could go to disk.
   void manage_map_memory();
-  std::vector<std::shared_ptr<map::VolumeHandle>> volumes() const;
+  std::vector<SubmapStorage> storage() const;  // what map_memory_ moves, by sub-map
 
   PipelineConfig config_;
   PinholeCamera camera_, model_camera_;
