@@ -188,6 +188,8 @@ TEST(MapMemory, ARunWithCompactAndSpilledSubmapsIsTheRunWithout) {
           EXPECT_GE(most_on_disk, system.submaps().size() - 3) << "all but the active and recent ones";
           EXPECT_GT(report.spills, 0u);
           EXPECT_TRUE(report.error.empty()) << report.error;
+          EXPECT_EQ(system.submaps()[0].keyframe.images->state(), KeyframeImages::State::OnDisk)
+              << "the keyframe goes with its volume";
         } else {
           EXPECT_EQ(report.resident, system.submaps().size());
         }
