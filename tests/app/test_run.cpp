@@ -234,6 +234,32 @@ TEST(RunCommand, ABadFrameStopsTheRunWithItsOutputsOrIsSkipped) {
   EXPECT_NE(err.find("skipping frame 6"), std::string::npos) << err;
 }
 
+// A budget below what the process needs (1 MiB): every closed sub-map but the warm ones goes to disk, the
+// run goes on, and stats.json and a warning say that the budget could not be kept.
+TEST(RunCommand, AMemoryBudgetThatCannotBeKeptIsReported) {
+  fdslam::testing::TempDir tmp;
+  const std::string seq = tmp / "seq", out = tmp / "out";
+  ASSERT_EQ(cli({"synth", seq, "--first", "30", "--width", "160", "--height", "120", "--noise", "off"}), 0);
+  {
+    std::ofstream(tmp / "c.yaml") << "pipeline:\n  submaps:\n    max_translation: 0.1\n  map_memory:\n"
+                                  << "    budget_mb: 1\n    keep_recent: 0\n    spill_folder: "
+                                  << tmp / "spill"
+                                  << "\n";
+  }
+  std::string text, err;
+  ASSERT_EQ(cli({"-c", tmp / "c.yaml", "run", seq, "--out", out, "--no-mesh", "--no-backend"}, &text, &err),
+            0)
+      << err;
+  const auto stats = read_json(out + "/stats.json");
+  ASSERT_GE(stats["submaps"].get<int>(), 3) << "sub-maps 10 cm apart";
+  const auto& m = stats["map_memory"];
+  EXPECT_GT(m["spills"].get<int>(), 0);
+  EXPECT_GT(m["short_of_budget"].get<int>(), 0);
+  EXPECT_EQ(m["spill_error"], "");
+  EXPECT_NE(err.find("a budget that low cannot be kept"), std::string::npos) << err;
+  EXPECT_TRUE(!std::filesystem::exists(tmp / "spill") || std::filesystem::is_empty(tmp / "spill"));
+}
+
 // A map that grows past --max-map-memory stops the run after the frame that took it there, with the outputs
 // of the frames so far (exit 4); a first frame whose map alone would take half the limit is refused before
 // any work (exit 2).

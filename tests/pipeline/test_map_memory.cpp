@@ -98,6 +98,7 @@ TEST(MapMemory, ShouldSpillOnlyOverTheBudgetWithACompactSubmapLeft) {
     memory.wait();
     ASSERT_EQ(submaps[0].volume->state(), State::Compact);
     EXPECT_FALSE(memory.should_spill(submaps)) << "under the budget";
+    EXPECT_EQ(memory.report(submaps).short_of_budget, 0u);
   }
   config.budget_mb = 0.0;  // never spill
   EXPECT_FALSE(MapMemory(config).should_spill(submaps));
@@ -108,6 +109,7 @@ TEST(MapMemory, ShouldSpillOnlyOverTheBudgetWithACompactSubmapLeft) {
   memory.wait();
   EXPECT_EQ(submaps[0].volume->state(), State::OnDisk);
   EXPECT_FALSE(memory.should_spill(submaps)) << "nothing compact left to spill";
+  EXPECT_EQ(memory.report(submaps).short_of_budget, 1u) << "1 MB cannot be kept";
 }
 
 TEST(MapMemory, ASpillFolderThatCannotBeMadeIsReportedAndTheSubmapsStayCompact) {

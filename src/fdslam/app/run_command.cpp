@@ -36,10 +36,13 @@
 namespace fdslam::app {
 namespace {
 
+/// The process's peak RSS so far (MB). The kernel's high-water mark lags the resident set between its
+/// updates, so it is at least the resident set now.
 double peak_rss_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports kilobytes
+  const double now = static_cast<double>(pipeline::current_rss_bytes()) / (1024.0 * 1024.0);
+  return std::max(now, static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux reports kilobytes
 }
 
 std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
@@ -208,6 +211,12 @@ class RunCommand : public Command {
     nlohmann::json stats = summary(system);
     if (const std::string e = stats["map_memory"]["spill_error"]; !e.empty())
       spdlog::warn("sub-maps could not be spilled to disk, they stayed compact in memory: {}", e);
+    if (stats["map_memory"]["short_of_budget"].get<std::size_t>() > 0)
+      spdlog::warn(
+          "the process needed more than pipeline.map_memory.budget_mb ({} MiB, with room to decode sub-maps) "
+          "with every closed sub-map on disk ({} times): a budget that low cannot be kept (smaller sub-maps "
+          "or a coarser voxel_size need less)",
+          system.config().map_memory.budget_mb, stats["map_memory"]["short_of_budget"].get<std::size_t>());
     if (!saved.is_null()) stats["saved_map"] = saved;
     if (!loaded.is_null()) {
       stats["loaded_map"] = loaded;
@@ -367,8 +376,9 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       const double bytes = double(system.map_memory_bytes());
-      memory_.push_back({double(pipeline::current_rss_bytes()) / (1024.0 * 1024.0), peak_rss_mb(),
-                         bytes / (1024.0 * 1024.0)});  // before timing.csv is written
+      const double rss_mb = double(pipeline::current_rss_bytes()) / (1024.0 * 1024.0);
+      // Before timing.csv is written; one reading of the resident set for both columns.
+      memory_.push_back({rss_mb, std::max(rss_mb, peak_rss_mb()), bytes / (1024.0 * 1024.0)});
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
       if (bytes > memory_limit) {
         outcome.stop = fmt::format(
@@ -456,9 +466,11 @@ class RunCommand : public Command {
   static nlohmann::json map_memory_json(const pipeline::System& system) {
     const pipeline::MapMemoryConfig& c = system.config().map_memory;
     const pipeline::MapMemoryReport r = system.map_memory_report();
-    return {{"compact", c.compact},           {"budget_mb", c.budget_mb},     {"keep_recent", c.keep_recent},
-            {"resident_submaps", r.resident}, {"compact_submaps", r.compact}, {"on_disk_submaps", r.on_disk},
-            {"compactions", r.compactions},   {"spills", r.spills},           {"spill_error", r.error}};
+    return {{"compact", c.compact},         {"budget_mb", c.budget_mb},
+            {"keep_recent", c.keep_recent}, {"resident_submaps", r.resident},
+            {"compact_submaps", r.compact}, {"on_disk_submaps", r.on_disk},
+            {"compactions", r.compactions}, {"spills", r.spills},
+            {"spill_error", r.error},       {"short_of_budget", r.short_of_budget}};
   }
 
   /// How often the fast-camera check ran and which retry tracked the frame (frames.csv has them per frame).

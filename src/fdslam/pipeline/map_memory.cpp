@@ -25,6 +25,13 @@ void release_free_memory() {
 #endif
 }
 
+bool has_compact(const std::vector<SubmapStorage>& submaps) {
+  return std::any_of(submaps.begin(), submaps.end(), [](const SubmapStorage& s) {
+    return (s.volume && s.volume->state() == map::VolumeHandle::State::Compact) ||
+           (s.keyframe && s.keyframe->state() == KeyframeImages::State::Compact);
+  });
+}
+
 bool ready(const std::future<void>& f) {
   return !f.valid() || f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
 }
@@ -106,6 +113,9 @@ void MapMemory::run(std::vector<SubmapStorage> cold) {
     }
   }
   release_free_memory();
+  if (error_.empty() && !has_compact(cold) &&
+      static_cast<double>(current_rss_bytes()) + headroom_bytes() > budget)
+    ++short_of_budget_;
 }
 
 double MapMemory::headroom_bytes() const {
@@ -121,10 +131,7 @@ bool MapMemory::should_spill(const std::vector<SubmapStorage>& submaps) const {
   if (!config_.compact || config_.budget_mb <= 0.0 || !ready(task_) || !error_.empty()) return false;
   const double budget = config_.budget_mb * 1024.0 * 1024.0;
   if (static_cast<double>(current_rss_bytes()) + headroom_bytes() <= budget) return false;
-  return std::any_of(submaps.begin(), submaps.end(), [](const SubmapStorage& s) {
-    return (s.volume && s.volume->state() == map::VolumeHandle::State::Compact) ||
-           (s.keyframe && s.keyframe->state() == KeyframeImages::State::Compact);
-  });
+  return has_compact(submaps);
 }
 
 std::string MapMemory::spill_path(const std::string& name) {
@@ -164,6 +171,7 @@ MapMemoryReport MapMemory::report(const std::vector<SubmapStorage>& submaps) con
   if (ready(task_)) {  // the task's counters are its own while it runs
     r.compactions = compactions_;
     r.spills = spills_;
+    r.short_of_budget = short_of_budget_;
     r.error = error_;
   }
   return r;

@@ -38,7 +38,10 @@ struct SubmapStorage {
 struct MapMemoryReport {
   std::size_t resident = 0, compact = 0, on_disk = 0;  ///< sub-maps in each state
   std::size_t compactions = 0, spills = 0;             ///< done so far
-  std::string error;                                   ///< the first spill that failed ("" none)
+  /// Tasks that ended with the process over the budget (with the headroom) and nothing left to spill: the
+  /// budget is below what the process needs with every closed sub-map on disk.
+  std::size_t short_of_budget = 0;
+  std::string error;  ///< the first spill that failed ("" none)
 };
 
 /// The policy. Thread-safety: update(), wait() and report() from one thread (the system's); the work runs on
@@ -73,6 +76,7 @@ class MapMemory {
   std::string folder_;           // this run's folder inside the spill folder ("" until the first spill)
   std::size_t compactions_ = 0;  // written by the task, read after wait()/ready
   std::size_t spills_ = 0;
+  std::size_t short_of_budget_ = 0;
   std::size_t spill_counter_ = 0;
   std::size_t largest_volume_ = 0;  // bytes of the largest resident volume compacted so far
   std::string error_;
