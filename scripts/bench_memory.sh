@@ -3,7 +3,8 @@
 # sub-map kept in memory (map_memory.compact: false), with the default budget, and with a small budget that
 # makes sub-maps go to disk. Prints, for each: median fps, peak RSS, sub-map memory at the end, ATE, the
 # sub-maps' final states, then the largest difference between each bounded run's trajectory and the
-# all-in-memory one's, and peak RSS against frames processed (from timing.csv). Several minutes per run.
+# all-in-memory one's, peak RSS against frames processed and the resident set's range after the first tenth
+# (from timing.csv). Several minutes per run.
 #   scripts/bench_memory.sh [BUILD] [FRAMES]
 set -euo pipefail
 build=${1:-build}
@@ -64,4 +65,13 @@ for ((f = step; f <= frames; f += step)); do
     printf ' %14s' "${v:--}"
   done
   echo
+done
+
+echo
+echo "resident set after each frame (MB; timing.csv rss_mb) from frame $step on: the spikes over it are transient"
+for r in "${runs[@]}"; do
+  awk -F, -v name="$r" -v from="$step" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "rss_mb") c = i; next }
+    c && $1 >= from { v = $c; if (n == 0 || v < lo) lo = v; if (v > hi) hi = v; s += v; ++n }
+    END { if (n) printf "  %-14s min %.0f  mean %.0f  max %.0f\n", name, lo, s / n, hi;
+          else printf "  %-14s - (no rss_mb column)\n", name }' "$out/$r/timing.csv"
 done
