@@ -94,8 +94,7 @@ void MapMemory::run(std::vector<SubmapStorage> cold) {
   }
   release_free_memory();
   if (config_.budget_mb <= 0.0 || !error_.empty()) return;
-  const double budget = config_.budget_mb * 1024.0 * 1024.0;
-  double over = static_cast<double>(current_rss_bytes()) + headroom_bytes() - budget;
+  double over = over_budget_bytes();
   for (const SubmapStorage& s : cold) {  // oldest first
     if (over <= 0.0) break;
     try {
@@ -113,25 +112,21 @@ void MapMemory::run(std::vector<SubmapStorage> cold) {
     }
   }
   release_free_memory();
-  if (error_.empty() && !has_compact(cold) &&
-      static_cast<double>(current_rss_bytes()) + headroom_bytes() > budget)
-    ++short_of_budget_;
+  if (error_.empty() && !has_compact(cold) && over_budget_bytes() > 0.0) ++short_of_budget_;
 }
 
-double MapMemory::headroom_bytes() const {
+double MapMemory::over_budget_bytes() const {
   // Room for what may run at once around a sub-map change, each holding up to twice the largest volume:
   // the back-end decoding a sub-map for a loop check and the relocalisation task decoding another (the
   // volume and its raw payload), and this task encoding one (the raw payload and the compressed bytes).
-  // Measured on the building: RSS rose by up to ~3 volumes within a frame at sub-map changes
-  // (docs/map_storage.md).
-  return 6.0 * static_cast<double>(largest_volume_);
+  // The measurements behind it: docs/map_storage.md, "Bounded memory".
+  const double headroom = 6.0 * static_cast<double>(largest_volume_);
+  return static_cast<double>(current_rss_bytes()) + headroom - config_.budget_mb * 1024.0 * 1024.0;
 }
 
 bool MapMemory::should_spill(const std::vector<SubmapStorage>& submaps) const {
   if (!config_.compact || config_.budget_mb <= 0.0 || !ready(task_) || !error_.empty()) return false;
-  const double budget = config_.budget_mb * 1024.0 * 1024.0;
-  if (static_cast<double>(current_rss_bytes()) + headroom_bytes() <= budget) return false;
-  return has_compact(submaps);
+  return over_budget_bytes() > 0.0 && has_compact(submaps);
 }
 
 std::string MapMemory::spill_path(const std::string& name) {

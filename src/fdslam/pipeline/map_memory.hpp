@@ -69,7 +69,8 @@ class MapMemory {
 
  private:
   void run(std::vector<SubmapStorage> cold);
-  double headroom_bytes() const;  // room for concurrent decodes and an encode (map_memory.cpp)
+  /// The resident set plus room for concurrent decodes and an encode, less the budget (bytes; > 0: over).
+  double over_budget_bytes() const;
   std::string spill_path(const std::string& name);  // a new file in the run's spill folder (made when needed)
 
   MapMemoryConfig config_;
