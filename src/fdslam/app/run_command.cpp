@@ -36,13 +36,17 @@
 namespace fdslam::app {
 namespace {
 
-/// The process's peak RSS so far (MB). The kernel's high-water mark lags the resident set between its
-/// updates, so it is at least the resident set now.
-double peak_rss_mb() {
+/// The process's resident set now (MB).
+double rss_mb() {
+  return static_cast<double>(pipeline::current_rss_bytes()) / (1024.0 * 1024.0);
+}
+
+/// The process's peak RSS so far (MB), given its resident set now: the kernel's high-water mark lags the
+/// resident set between its updates, so the peak is at least `now_mb`.
+double peak_rss_mb(double now_mb = rss_mb()) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const double now = static_cast<double>(pipeline::current_rss_bytes()) / (1024.0 * 1024.0);
-  return std::max(now, static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux reports kilobytes
+  return std::max(now_mb, static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux reports kilobytes
 }
 
 std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
@@ -376,9 +380,8 @@ class RunCommand : public Command {
                     system.lost_frames());
       bar.update(i + 1, extra);
       const double bytes = double(system.map_memory_bytes());
-      const double rss_mb = double(pipeline::current_rss_bytes()) / (1024.0 * 1024.0);
-      // Before timing.csv is written; one reading of the resident set for both columns.
-      memory_.push_back({rss_mb, std::max(rss_mb, peak_rss_mb()), bytes / (1024.0 * 1024.0)});
+      const double now_mb = rss_mb();  // one reading for both columns, before timing.csv is written
+      memory_.push_back({now_mb, peak_rss_mb(now_mb), bytes / (1024.0 * 1024.0)});
       if ((i + 1) % kWriteEvery == 0) write_progress_files(system);
       if (bytes > memory_limit) {
         outcome.stop = fmt::format(
