@@ -1,5 +1,5 @@
 #pragma once
-// Helpers for the io tests: synthetic images, text files and InputError checks.
+// Helpers for the io tests: synthetic images and text files (InputError checks: input_error.hpp).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fdslam/core/error.hpp"
+#include "input_error.hpp"
 
 namespace fdslam::testing {
 
@@ -43,27 +44,4 @@ inline void write_raw_depth(const std::string& path, const cv::Mat& raw16) {
   ASSERT_TRUE(cv::imwrite(path, raw16)) << path;
 }
 
-/// The message of the fdslam::InputError `f` throws; records a failure when it throws nothing or another
-/// type.
-inline std::string input_error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const fdslam::InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected fdslam::InputError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected fdslam::InputError, nothing was thrown";
-  return {};
-}
-
 }  // namespace fdslam::testing
-
-/// Expects `statement` to throw fdslam::InputError whose message contains `text`.
-#define EXPECT_INPUT_ERROR(statement, text)                                                    \
-  do {                                                                                         \
-    const std::string fdslam_message_ = ::fdslam::testing::input_error_of([&] { statement; }); \
-    EXPECT_NE(fdslam_message_.find(text), std::string::npos)                                   \
-        << "message '" << fdslam_message_ << "' does not contain '" << (text) << "'";          \
-  } while (0)

@@ -7,8 +7,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/pipeline/keyframe_images.hpp"
+#include "input_error.hpp"
 #include "test_data.hpp"
 
 namespace fdslam::pipeline {
@@ -28,15 +28,6 @@ bool same_bytes(const cv::Mat& a, const cv::Mat& b) {
          std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;  // NaN == NaN here
 }
 
-std::string error_of(const std::vector<std::uint8_t>& bytes) {
-  try {
-    decode_keyframe_images(bytes.data(), bytes.size(), "kf.bin");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(KeyframeImages, TheCompactFormIsLossless) {
   const KeyframeImages::Images in = some_images();
   const std::vector<std::uint8_t> bytes = encode_keyframe_images(in);
@@ -53,22 +44,25 @@ TEST(KeyframeImages, TheCompactFormIsLossless) {
 
 TEST(KeyframeImages, DamagedBytesAreNamedNeverDecodedWrongly) {
   const std::vector<std::uint8_t> good = encode_keyframe_images(some_images());
-  std::vector<std::uint8_t> bad = good;
+  std::vector<std::uint8_t> bad;
+  const auto decode = [&] { decode_keyframe_images(bad.data(), bad.size(), "kf.bin"); };
+  bad = good;
   bad[bad.size() / 2] ^= 0x5a;  // inside the zstd frame: its checksum or its structure fails
-  EXPECT_NE(error_of(bad).find("kf.bin: corrupted"), std::string::npos) << error_of(bad);
+  EXPECT_INPUT_ERROR(decode(), "kf.bin: corrupted");
   bad = good;
   bad.resize(bad.size() - 10);
-  EXPECT_NE(error_of(bad).find("kf.bin: corrupted"), std::string::npos) << error_of(bad);
+  EXPECT_INPUT_ERROR(decode(), "kf.bin: corrupted");
   bad = good;
   bad[0] = 'X';
-  EXPECT_NE(error_of(bad).find("kf.bin: not keyframe images"), std::string::npos) << error_of(bad);
+  EXPECT_INPUT_ERROR(decode(), "kf.bin: not keyframe images");
   bad = good;
   bad[4] = 9;  // the format version
-  EXPECT_NE(error_of(bad).find("format version 9"), std::string::npos) << error_of(bad);
+  EXPECT_INPUT_ERROR(decode(), "format version 9");
   bad = good;
   bad[8] = 0x7f;  // the colour image's rows
-  EXPECT_NE(error_of(bad).find("sizes do not add up"), std::string::npos) << error_of(bad);
-  EXPECT_NE(error_of({1, 2, 3}).find("not keyframe images"), std::string::npos);
+  EXPECT_INPUT_ERROR(decode(), "sizes do not add up");
+  bad = {1, 2, 3};
+  EXPECT_INPUT_ERROR(decode(), "not keyframe images");
 }
 
 TEST(KeyframeImages, CompactAndOnDiskGiveTheImagesBackAndTheFileGoesWithTheHandle) {
@@ -99,22 +93,12 @@ TEST(KeyframeImages, ASpillThatCannotBeWrittenOrReadBackIsNamed) {
   fdslam::testing::TempDir tmp;
   KeyframeImages k(in.colour, in.depth);
   const std::string nowhere = tmp / "missing/folder/kf.bin";
-  try {
-    k.spill(nowhere);
-    FAIL() << "spilled into a missing folder";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(nowhere), std::string::npos) << e.what();
-  }
+  EXPECT_INPUT_ERROR(k.spill(nowhere), nowhere);
   EXPECT_EQ(k.state(), KeyframeImages::State::Compact) << "stays compact in memory";
   const std::string path = tmp / "kf.bin";
   k.spill(path);
   std::filesystem::remove(path);
-  try {
-    k.get();
-    FAIL() << "read a removed file";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
+  EXPECT_INPUT_ERROR(k.get(), path);
 }
 
 }  // namespace
