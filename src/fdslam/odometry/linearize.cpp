@@ -7,6 +7,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "fdslam/core/kernel_conversions.hpp"
+#include "fdslam/odometry/internal/row_sums.hpp"
 #include "fdslam/odometry/kernels.hpp"
 
 namespace fdslam::odometry {
@@ -33,9 +34,12 @@ struct Context {
   int width = 0;  ///< frame width
 };
 
+using internal::RowSums;
+
 /// Adds the photometric residual (Eq. 2) of match m for the frame pixel of intensity i_f, when the model
 /// intensity and gradients exist at the projection.
-void add_photometric(const Context& c, const kernels::Match& m, float i_f, float w_z, NormalEquations& ne) {
+void add_photometric(const Context& c, const kernels::Match& m, float i_f, float w_z, NormalEquations& ne,
+                     RowSums& sums) {
   if (!kernels::inside_bilinear(c.K, m.u, m.v)) return;
   const float i_m = kernels::bilinear(c.model_intensity.data, c.model_intensity.stride, m.u, m.v);
   const float gu = kernels::bilinear(c.grad_u.data, c.grad_u.stride, m.u, m.v);
@@ -47,7 +51,7 @@ void add_photometric(const Context& c, const kernels::Match& m, float i_f, float
   for (float& j : J) j *= s;
   const float w = c.p.weight_photometric * w_z;
   const float w_huber = kernels::huber_weight(e);
-  ne.add(J, e, w * w_huber);
+  sums.add(J, e, w * w_huber);
   if (c.p.residual_histograms) ne.photometric_residuals.add(std::fabs(r), w_z);
   if (c.p.gain_sums) ne.brightness.add(w_huber, i_f, i_m);
   ne.cost += w * kernels::huber_loss(e);
@@ -56,7 +60,8 @@ void add_photometric(const Context& c, const kernels::Match& m, float i_f, float
 }
 
 /// Association and both residuals of one frame pixel.
-void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f, NormalEquations& ne) {
+void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f, NormalEquations& ne,
+               RowSums& sums) {
   kernels::Match m;
   const bool inlier = kernels::associate(c.T, p_c, n_c, c.K, c.model_points, c.model_normals, c.gates, m);
   ne.on_model += m.on_model;
@@ -72,25 +77,27 @@ void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f
     for (float& j : J) j *= s;
     const float w_z = kernels::depth_weight(p_c.z, c.p.inverse_depth_power);
     const float w = c.p.weight_geometric * w_z;
-    ne.add(J, e, w * kernels::huber_weight(e));
+    sums.add(J, e, w * kernels::huber_weight(e));
     if (c.p.residual_histograms) ne.geometric_residuals.add(std::fabs(r), w_z);
     ne.cost += w * kernels::huber_loss(e);
   }
   if (c.photometric)
-    add_photometric(c, m, i_f, kernels::depth_weight(p_c.z, c.p.photometric_inverse_depth_power), ne);
+    add_photometric(c, m, i_f, kernels::depth_weight(p_c.z, c.p.photometric_inverse_depth_power), ne, sums);
 }
 
 void add_row(const Context& c, int v, NormalEquations& ne) {
   const float* pts = c.frame_points.data + v * c.frame_points.stride;
   const float* nrm = c.frame_normals.data + v * c.frame_normals.stride;
   const float* ity = c.photometric ? c.frame_intensity.data + v * c.frame_intensity.stride : nullptr;
+  RowSums sums;
   for (int u = 0; u < c.width; ++u) {
     const float* p = pts + 3 * u;
     if (std::isnan(p[0])) continue;
     ++ne.valid;
     const float* n = nrm + 3 * u;
-    add_pixel(c, {p[0], p[1], p[2]}, {n[0], n[1], n[2]}, ity ? ity[u] : 0.0f, ne);
+    add_pixel(c, {p[0], p[1], p[2]}, {n[0], n[1], n[2]}, ity ? ity[u] : 0.0f, ne, sums);
   }
+  sums.flush(ne);
 }
 
 Context make_context(const ModelLevel& model, const SurfaceImage& frame, const Pose& T,
@@ -124,18 +131,6 @@ cv::Mat central_difference(const cv::Mat& intensity, int du, int dv) {
 }
 
 }  // namespace
-
-void NormalEquations::add(const float Jf[6], float e, float w) {
-  double J[6];
-  for (int i = 0; i < 6; ++i) J[i] = Jf[i];
-  const double we = static_cast<double>(w) * e;
-  int k = 0;
-  for (int r = 0; r < 6; ++r) {
-    const double wj = w * J[r];
-    for (int c = r; c < 6; ++c) H[k++] += wj * J[c];
-    g[r] += we * J[r];
-  }
-}
 
 void NormalEquations::merge(const NormalEquations& o) {
   for (int i = 0; i < 21; ++i) H[i] += o.H[i];

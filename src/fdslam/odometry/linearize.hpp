@@ -52,7 +52,8 @@ struct BrightnessSums {
 };
 
 /// Normal equations H xi = -g of the IRLS-weighted, normalised residuals, plus statistics. H is stored as
-/// its upper triangle (21 values, row-major), accumulated in double.
+/// its upper triangle (21 values, row-major), summed in double over image rows (each row's sums in float,
+/// internal/row_sums.hpp).
 struct NormalEquations {
   std::array<double, 21> H{};
   std::array<double, 6> g{};
@@ -69,8 +70,6 @@ struct NormalEquations {
   /// |r| of each term's residuals (range: the level's distance gate, 0.25 intensity), residual_scale.hpp
   ResidualHistogram geometric_residuals, photometric_residuals;
 
-  /// Adds w * J^T J and w * J^T e (J, e already normalised).
-  void add(const float J[6], float e, float w);
   void merge(const NormalEquations& other);
   Eigen::Matrix<double, 6, 6> hessian() const;
   Eigen::Matrix<double, 6, 1> gradient() const;
