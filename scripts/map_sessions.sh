@@ -13,12 +13,12 @@ data=${FDSLAM_DATA_DIR:-../shared/data}
 fdslam=$build/src/fdslam/app/fdslam
 # shellcheck source=scripts/lib.sh
 source "$(dirname "$0")/lib.sh"
-out=out/map_sessions
-[[ $split == 500 ]] || out=out/map_sessions_$split
 if ! [[ $split =~ ^[0-9]+$ ]] || ((10#$split < 1 || 10#$split > 999)); then
   echo "map_sessions: SPLIT must be a frame between 1 and 999, not '$split'" >&2
   exit 2
 fi
+out=out/map_sessions
+[[ $split == 500 ]] || out=out/map_sessions_$split
 rk=$data/7scenes_redkitchen
 [[ -x "$fdslam" ]] || { echo "map_sessions: $fdslam not found (make build first)" >&2; exit 1; }
 [[ -d "$rk" ]] || { echo "map_sessions: $rk not found (set FDSLAM_DATA_DIR)" >&2; exit 1; }

@@ -215,12 +215,12 @@ class RunCommand : public Command {
     nlohmann::json stats = summary(system);
     if (const std::string e = stats["map_memory"]["spill_error"]; !e.empty())
       spdlog::warn("sub-maps could not be spilled to disk, they stayed compact in memory: {}", e);
-    if (stats["map_memory"]["short_of_budget"].get<std::size_t>() > 0)
+    if (const auto short_of_budget = stats["map_memory"]["short_of_budget"].get<std::size_t>())
       spdlog::warn(
           "the process needed more than pipeline.map_memory.budget_mb ({} MiB, with room to decode sub-maps) "
           "with every closed sub-map on disk ({} times): a budget that low cannot be kept (smaller sub-maps "
           "or a coarser voxel_size need less)",
-          system.config().map_memory.budget_mb, stats["map_memory"]["short_of_budget"].get<std::size_t>());
+          system.config().map_memory.budget_mb, short_of_budget);
     if (!saved.is_null()) stats["saved_map"] = saved;
     if (!loaded.is_null()) {
       stats["loaded_map"] = loaded;
