@@ -13,3 +13,10 @@ add_executable(bench_volume_codec EXCLUDE_FROM_ALL map/bench_volume_codec.cpp)
 target_link_libraries(bench_volume_codec PRIVATE fdslam::map fdslam::io CLI11::CLI11)
 target_compile_definitions(bench_volume_codec PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
 fdslam_warnings(bench_volume_codec)
+
+# Integration and ray-casting on the real 7-Scenes RedKitchen frames (not in `make bench`):
+#   cmake --build build --target bench_tsdf && build/bench/bench_tsdf [data folder] [frames]
+add_executable(bench_tsdf EXCLUDE_FROM_ALL map/bench_tsdf.cpp)
+target_link_libraries(bench_tsdf PRIVATE fdslam::map fdslam::io CLI11::CLI11)
+target_compile_definitions(bench_tsdf PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
+fdslam_warnings(bench_tsdf)

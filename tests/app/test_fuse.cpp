@@ -48,9 +48,9 @@ TEST_F(FuseCommand, FusesTheGroundTruthPosesIntoAMeshOnTheScene) {
   EXPECT_LT(on_scene, 0.01) << "within half a voxel of the scene";
 
   ASSERT_EQ(cli({"-c", tmp_ / "c.yaml", "fuse", seq_, "--out", tmp_ / "first.ply"}, &text, &err), 0) << err;
-  const io::TriangleMesh first = io::read_ply(tmp_ / "first.ply");
+  const TriangleMesh first = io::read_ply(tmp_ / "first.ply");
   const Pose T_world_first = io::read_tum_trajectory(seq_ + "/groundtruth.txt").front().T_world_camera;
-  io::TriangleMesh moved = first;
+  TriangleMesh moved = first;
   for (auto& v : moved.vertices) v = (T_world_first * v.cast<double>()).cast<float>();
   io::write_ply(tmp_ / "moved.ply", moved);
   ASSERT_EQ(

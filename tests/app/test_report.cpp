@@ -178,7 +178,7 @@ TEST(Report, ARunFolderWithoutStatsIsNamed) {
 
 // Vertex clustering keeps the surface where it was and the triangle count under the cap.
 TEST(Report, DecimationKeepsTheSurfaceUnderTheTriangleCap) {
-  io::TriangleMesh grid;  // a 1 m x 1 m plane at z = 2, 201 x 201 vertices
+  TriangleMesh grid;  // a 1 m x 1 m plane at z = 2, 201 x 201 vertices
   const int n = 201;
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
@@ -191,7 +191,7 @@ TEST(Report, DecimationKeepsTheSurfaceUnderTheTriangleCap) {
       grid.triangles.emplace_back(i, i + 1, i + n);
       grid.triangles.emplace_back(i + 1, i + n + 1, i + n);
     }
-  const io::TriangleMesh small = report::decimate(grid, 5000);
+  const TriangleMesh small = report::decimate(grid, 5000);
   EXPECT_LE(small.triangles.size(), 5000u);
   EXPECT_GT(small.triangles.size(), 1000u);
   ASSERT_EQ(small.colours.size(), small.vertices.size());

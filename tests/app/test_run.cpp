@@ -315,7 +315,7 @@ TEST(RunCommand, SaveMapWritesAMapThatLoads) {
   ASSERT_EQ(cli({"mesh", saved, "--out", tmp / "meshes/saved.ply"}, &text, &err), 0) << err;
   EXPECT_NE(text.find("loaded " + std::to_string(map.submaps.size()) + " sub-maps"), std::string::npos)
       << text;
-  const io::TriangleMesh mesh = io::read_ply(tmp / "meshes/saved.ply");
+  const TriangleMesh mesh = io::read_ply(tmp / "meshes/saved.ply");
   EXPECT_GT(mesh.triangles.size(), 1000u);
   EXPECT_EQ(cli({"mesh", seq}, nullptr, &err), 2);
   EXPECT_NE(err.find(seq + ": no manifest.json"), std::string::npos) << err;

@@ -46,7 +46,7 @@ TEST(FragmentDataset, FusesFragmentsWithTheirPosesCloudsAndOverlaps) {
     EXPECT_EQ(f.last_frame, 10 * k + 9);
     EXPECT_EQ(f.middle_frame, 10 * k + 5);
     EXPECT_TRUE(f.T_world_fragment.isApprox(*dataset->ground_truth(f.first_frame)));
-    const io::TriangleMesh cloud = io::read_ply((std::filesystem::path(tmp / "out") / f.cloud_file).string());
+    const TriangleMesh cloud = io::read_ply((std::filesystem::path(tmp / "out") / f.cloud_file).string());
     EXPECT_EQ(cloud.vertices.size(), f.points);
     EXPECT_LE(f.points, 1000u);
     EXPECT_GT(f.points, 800u);

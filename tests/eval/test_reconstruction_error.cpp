@@ -11,8 +11,8 @@ namespace fdslam::eval {
 namespace {
 
 // A square [0, size]^2 in the plane z = height, split into n x n cells of two triangles.
-io::TriangleMesh grid_plane(double size, int n, double height) {
-  io::TriangleMesh m;
+TriangleMesh grid_plane(double size, int n, double height) {
+  TriangleMesh m;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i)
       m.vertices.emplace_back(static_cast<float>(size * i / n), static_cast<float>(size * j / n),
@@ -56,7 +56,7 @@ TEST(SurfaceDistance, ExactForPointsAboveAndBesideAPlane) {
 TEST(SurfaceDistance, TreeSearchEqualsBruteForceOnRandomTriangles) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  io::TriangleMesh soup;
+  TriangleMesh soup;
   for (int t = 0; t < 500; ++t) {
     const Eigen::Vector3f centre(u(rng), u(rng), u(rng));
     for (int k = 0; k < 3; ++k)
@@ -99,14 +99,14 @@ TEST(Reconstruction, ShiftedCopyHasKnownAccuracyAndCompleteness) {
 
 TEST(Reconstruction, PointCloudReconstructionAndEmptyInputs) {
   const auto gt = grid_plane(1.0, 2, 0.0);
-  io::TriangleMesh cloud;
+  TriangleMesh cloud;
   for (int i = 0; i < 100; ++i) cloud.vertices.emplace_back(0.01f * i, 0.5f, 0.01f);
   ReconstructionConfig config;
   config.samples = 5000;
   const auto r = evaluate_reconstruction(cloud, gt, config);
   EXPECT_NEAR(r.accuracy.mean, 0.01, 1e-6);
   EXPECT_LT(r.completeness, 0.1);
-  EXPECT_THROW(evaluate_reconstruction(io::TriangleMesh{}, gt, config), InputError);
+  EXPECT_THROW(evaluate_reconstruction(TriangleMesh{}, gt, config), InputError);
   EXPECT_THROW(evaluate_reconstruction(gt, cloud, config), InputError);
 }
 

@@ -42,7 +42,7 @@ TEST(Mesh, VerticesLieOnTheSurfaceAndTrianglesFaceOutward) {
   const AnalyticScene scene;
   TsdfVolume volume;
   integrate_views(scene, volume);
-  const io::TriangleMesh mesh = volume.extract_mesh();
+  const TriangleMesh mesh = volume.extract_mesh();
   ASSERT_GT(mesh.triangles.size(), 1000u);
   ASSERT_EQ(mesh.colours.size(), mesh.vertices.size());
   ASSERT_EQ(mesh.normals.size(), mesh.vertices.size());
@@ -74,10 +74,10 @@ TEST(Mesh, WritesAsPly) {
   const AnalyticScene scene;
   TsdfVolume volume;
   integrate_views(scene, volume);
-  const io::TriangleMesh mesh = volume.extract_mesh();
+  const TriangleMesh mesh = volume.extract_mesh();
   fdslam::testing::TempDir dir;
   io::write_ply(dir / "mesh.ply", mesh);
-  const io::TriangleMesh back = io::read_ply(dir / "mesh.ply");
+  const TriangleMesh back = io::read_ply(dir / "mesh.ply");
   EXPECT_EQ(back.vertices.size(), mesh.vertices.size());
   EXPECT_EQ(back.triangles.size(), mesh.triangles.size());
 }
@@ -86,7 +86,7 @@ TEST(PointCloud, ZeroCrossingsWithNormalsAndColours) {
   const AnalyticScene scene;
   TsdfVolume volume;
   integrate_views(scene, volume);
-  const io::TriangleMesh cloud = volume.extract_point_cloud();
+  const TriangleMesh cloud = volume.extract_point_cloud();
   ASSERT_TRUE(cloud.is_point_cloud());
   ASSERT_GT(cloud.vertices.size(), 1000u);
   int good = 0;

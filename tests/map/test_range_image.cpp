@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fdslam/map/integrate_kernels.hpp"
 #include "fdslam/map/range_image.hpp"
 #include "fdslam/map/sample_kernels.hpp"
 #include "fdslam/map/tsdf_volume.hpp"

@@ -75,7 +75,7 @@ TEST(PointCloud, IsDeterministicAndOrderedByLeaf) {
   }
   // The input order does not matter: a reversed dense cloud gives the same leaves.
   ColouredCloud dense;
-  const io::TriangleMesh crossings = fused_scene(scene).extract_point_cloud();
+  const TriangleMesh crossings = fused_scene(scene).extract_point_cloud();
   for (std::size_t i = crossings.vertices.size(); i-- > 0;) {
     dense.points.push_back(crossings.vertices[i]);
     dense.colours.push_back(crossings.colours[i].cast<float>() / 255.0f);

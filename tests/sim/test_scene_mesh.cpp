@@ -11,13 +11,13 @@
 namespace fdslam::sim {
 namespace {
 
-const io::TriangleMesh& default_mesh() {
-  static const io::TriangleMesh mesh = scene_mesh(make_default_scene(1));
+const TriangleMesh& default_mesh() {
+  static const TriangleMesh mesh = scene_mesh(make_default_scene(1));
   return mesh;
 }
 
 TEST(SceneMesh, WellFormed) {
-  const io::TriangleMesh& m = default_mesh();
+  const TriangleMesh& m = default_mesh();
   ASSERT_GT(m.triangles.size(), 10000u);
   ASSERT_EQ(m.colours.size(), m.vertices.size());
   ASSERT_EQ(m.normals.size(), m.vertices.size());
@@ -36,7 +36,7 @@ TEST(SceneMesh, WellFormed) {
 
 TEST(SceneMesh, WithinHalfAMillimetreOfTheAnalyticSurface) {
   const Scene scene = make_default_scene(1);
-  const io::TriangleMesh& m = default_mesh();
+  const TriangleMesh& m = default_mesh();
   for (const auto& v : m.vertices) ASSERT_LT(scene.distance(v.cast<double>()), 1e-6);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -55,7 +55,7 @@ TEST(SceneMesh, WithinHalfAMillimetreOfTheAnalyticSurface) {
 }
 
 /// Exact distance from p to the mesh, over the triangles with a vertex within `radius` of p.
-double local_mesh_distance(const io::TriangleMesh& m, const Vec3& p, double radius) {
+double local_mesh_distance(const TriangleMesh& m, const Vec3& p, double radius) {
   double best = 1e9;
   for (const auto& t : m.triangles) {
     const Vec3 a = m.vertices[t[0]].cast<double>(), b = m.vertices[t[1]].cast<double>(),
@@ -70,7 +70,7 @@ TEST(SceneMesh, CoversTheCurvedSurfaces) {
   // The other direction: points of the analytic spheres and cylinders (sides and cap rims) are within
   // 0.5 mm of the mesh.
   const Scene scene = make_default_scene(1);
-  const io::TriangleMesh& m = default_mesh();
+  const TriangleMesh& m = default_mesh();
   std::mt19937 rng(5);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -93,7 +93,7 @@ TEST(SceneMesh, CoversTheCurvedSurfaces) {
 }
 
 TEST(SceneMesh, SameGeometryForEverySeed) {
-  const io::TriangleMesh other = scene_mesh(make_default_scene(9));
+  const TriangleMesh other = scene_mesh(make_default_scene(9));
   ASSERT_EQ(other.vertices.size(), default_mesh().vertices.size());
   for (std::size_t i = 0; i < other.vertices.size(); i += 97)
     EXPECT_EQ(other.vertices[i], default_mesh().vertices[i]);
@@ -102,7 +102,7 @@ TEST(SceneMesh, SameGeometryForEverySeed) {
 TEST(SceneMesh, PlyRoundTrip) {
   fdslam::testing::TempDir dir;
   io::write_ply(dir / "scene.ply", default_mesh());
-  const io::TriangleMesh back = io::read_ply(dir / "scene.ply");
+  const TriangleMesh back = io::read_ply(dir / "scene.ply");
   ASSERT_EQ(back.vertices.size(), default_mesh().vertices.size());
   ASSERT_EQ(back.triangles.size(), default_mesh().triangles.size());
   ASSERT_EQ(back.colours.size(), default_mesh().colours.size());

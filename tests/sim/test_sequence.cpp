@@ -117,7 +117,7 @@ TEST(Sequence, WritesAReadableTumFolder) {
   const cv::Mat rgb_read = io::read_colour(out + "/rgb/1.100000.png");
   EXPECT_EQ(cv::norm(rgb_read, f.colour, cv::NORM_INF), 0.0);
 
-  const io::TriangleMesh mesh = io::read_ply(out + "/scene_mesh.ply");
+  const TriangleMesh mesh = io::read_ply(out + "/scene_mesh.ply");
   EXPECT_GT(mesh.triangles.size(), 10000u);
   const std::string source = io::read_text_file(out + "/SOURCE.txt");
   EXPECT_NE(source.find("Seed: 1"), std::string::npos);

@@ -65,7 +65,7 @@ class FuseCommand : public Command {
     }
     bar.finish();
     if (fused == 0) throw InputError(folder_ + ": none of the selected frames has a ground-truth pose");
-    const io::TriangleMesh mesh = volume.extract_mesh();
+    const TriangleMesh mesh = volume.extract_mesh();
     write_mesh_output(out_, mesh);
     out << "fused " << fused << " frames at their ground-truth poses"
         << (without_pose ? " (" + std::to_string(without_pose) + " without one skipped)" : std::string())

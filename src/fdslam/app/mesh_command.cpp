@@ -38,7 +38,7 @@ class MeshCommand : public Command {
     for (const pipeline::Submap& s : map.submaps) fused += s.anchored || include_unanchored_ ? 1 : 0;
     const map::TsdfVolume global =
         pipeline::fuse_and_release(map.submaps, config.pipeline.tsdf, include_unanchored_);
-    const io::TriangleMesh mesh = global.extract_mesh();
+    const TriangleMesh mesh = global.extract_mesh();
     write_mesh_output(out_, mesh);
     out << "loaded " << map.submaps.size() << " sub-maps from " << folder_ << " in " << load_s << " s; fused "
         << fused << (fused < map.submaps.size() ? " (the others are unanchored)" : "") << " and meshed in "

@@ -229,7 +229,7 @@ class RunCommand : public Command {
     const RunVerdict verdict = judge(system, frames.size(), outcome, trajectory.size(), stats);
     if (resolved.pipeline.use_backend) stats["backend"] = backend_json(system, backend_wait_s);
     const bool mesh_wanted = !no_mesh_ && verdict.status != RunStatus::Interrupted;
-    const io::TriangleMesh mesh = mesh_wanted ? export_mesh(system, stats) : io::TriangleMesh{};
+    const TriangleMesh mesh = mesh_wanted ? export_mesh(system, stats) : TriangleMesh{};
     stats["peak_rss_mb_before_evaluation"] = peak_rss_mb();
     owned.reset();  // the system's frames and keyframes go back to the heap before the evaluation's trees
     evaluate(*dataset, frames, trajectory, mesh, resolved, stats);
@@ -627,7 +627,7 @@ class RunCommand : public Command {
             {"per_keyframe", per_keyframe}};
   }
 
-  io::TriangleMesh export_mesh(pipeline::System& system, nlohmann::json& stats) const {
+  TriangleMesh export_mesh(pipeline::System& system, nlohmann::json& stats) const {
     const Stopwatch clock;
     const map::TsdfVolume global = system.release_into_global();  // the sub-maps are not needed after it
     stats["global_map_memory_mb"] = static_cast<double>(global.memory_bytes()) / (1024.0 * 1024.0);
@@ -639,7 +639,7 @@ class RunCommand : public Command {
   }
 
   void evaluate(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
-                const std::vector<io::StampedPose>& trajectory, const io::TriangleMesh& mesh,
+                const std::vector<io::StampedPose>& trajectory, const TriangleMesh& mesh,
                 const AppConfig& config, nlohmann::json& stats) const {
     std::vector<io::StampedPose> groundtruth;
     for (const std::size_t i : frames)
@@ -679,7 +679,7 @@ class RunCommand : public Command {
     add_drift(groundtruth, trajectory, stats);
     const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
-      io::TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
+      TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
       for (auto& v : aligned.vertices) v = ate.T_groundtruth_estimate.apply(v.cast<double>()).cast<float>();
       const auto recon = eval::evaluate_reconstruction(aligned, io::read_ply(gt_mesh), config.recon);
       stats["reconstruction"] = to_json(recon);

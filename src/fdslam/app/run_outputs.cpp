@@ -90,7 +90,7 @@ void check_mesh_output(const std::string& path) {
   if (fs::is_directory(path)) throw InputError("--out " + path + " is a folder: give a .ply file");
 }
 
-void write_mesh_output(const std::string& path, const io::TriangleMesh& mesh) {
+void write_mesh_output(const std::string& path, const TriangleMesh& mesh) {
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) io::make_folder(parent.string());
   io::write_ply(path, mesh);

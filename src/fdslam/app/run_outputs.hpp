@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "fdslam/io/mesh.hpp"
+#include "fdslam/core/triangle_mesh.hpp"
 #include "fdslam/pipeline/system.hpp"
 
 namespace fdslam::app {
@@ -23,7 +23,7 @@ std::string prepare_map_folder(const std::string& folder);
 /// --out of a command that writes one mesh (mesh, fuse): refused (InputError) when it is a folder.
 void check_mesh_output(const std::string& path);
 /// The mesh as PLY into `path`, its folder created first.
-void write_mesh_output(const std::string& path, const io::TriangleMesh& mesh);
+void write_mesh_output(const std::string& path, const TriangleMesh& mesh);
 
 /// timing.csv: one line per processed frame.
 /// Memory after a frame (MB): the process's resident set now and its peak so far, and the sub-maps' bytes.

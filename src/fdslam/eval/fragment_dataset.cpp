@@ -14,8 +14,8 @@ namespace fdslam::eval {
 
 namespace {
 
-io::TriangleMesh as_mesh(const place::ColouredCloud& cloud) {
-  io::TriangleMesh m;
+TriangleMesh as_mesh(const place::ColouredCloud& cloud) {
+  TriangleMesh m;
   m.vertices = cloud.points;
   m.normals = cloud.normals;
   for (const Vec3f& c : cloud.colours)
@@ -141,7 +141,7 @@ Pose pose_from_json(const nlohmann::json& rows, const std::string& what) {
 }
 
 place::ColouredCloud cloud_from_ply(const std::string& path) {
-  const io::TriangleMesh mesh = io::read_ply(path);
+  const TriangleMesh mesh = io::read_ply(path);
   if (mesh.colours.size() != mesh.vertices.size())
     throw InputError(path + ": a training cloud needs a colour per point");
   place::ColouredCloud c;

@@ -7,8 +7,8 @@
 
 namespace fdslam::eval {
 
-ReconstructionResult evaluate_reconstruction(const io::TriangleMesh& reconstruction,
-                                             const io::TriangleMesh& groundtruth,
+ReconstructionResult evaluate_reconstruction(const TriangleMesh& reconstruction,
+                                             const TriangleMesh& groundtruth,
                                              const ReconstructionConfig& config) {
   if (reconstruction.vertices.empty()) throw InputError("reconstruction error: the reconstruction is empty");
   if (groundtruth.vertices.empty() || groundtruth.triangles.empty())

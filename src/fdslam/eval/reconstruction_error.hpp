@@ -3,8 +3,8 @@
 // reconstructed surface, their distance to the ground-truth surface; plus completeness.
 #include <cstdint>
 
+#include "fdslam/core/triangle_mesh.hpp"
 #include "fdslam/eval/stats.hpp"
-#include "fdslam/io/mesh.hpp"
 
 namespace fdslam::eval {
 
@@ -23,8 +23,8 @@ struct ReconstructionResult {
 
 /// Throws InputError when either mesh is empty. A reconstruction without triangles is treated as a
 /// point cloud.
-ReconstructionResult evaluate_reconstruction(const io::TriangleMesh& reconstruction,
-                                             const io::TriangleMesh& groundtruth,
+ReconstructionResult evaluate_reconstruction(const TriangleMesh& reconstruction,
+                                             const TriangleMesh& groundtruth,
                                              const ReconstructionConfig& config = {});
 
 }  // namespace fdslam::eval

@@ -12,15 +12,15 @@
 namespace fdslam::eval {
 namespace {
 
-const Eigen::Vector3f& vertex_f(const io::TriangleMesh& mesh, int i) {
+const Eigen::Vector3f& vertex_f(const TriangleMesh& mesh, int i) {
   return mesh.vertices[static_cast<std::size_t>(i)];
 }
 
-Vec3 vertex(const io::TriangleMesh& mesh, int i) {
+Vec3 vertex(const TriangleMesh& mesh, int i) {
   return vertex_f(mesh, i).cast<double>();
 }
 
-double triangle_area(const io::TriangleMesh& mesh, const Eigen::Vector3i& t) {
+double triangle_area(const TriangleMesh& mesh, const Eigen::Vector3i& t) {
   return 0.5 *
          (vertex(mesh, t[1]) - vertex(mesh, t[0])).cross(vertex(mesh, t[2]) - vertex(mesh, t[0])).norm();
 }
@@ -31,7 +31,7 @@ Vec3 point_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double r1, d
   return (1.0 - s) * a + s * (1.0 - r2) * b + s * r2 * c;
 }
 
-SurfaceSamples cloud_samples(const io::TriangleMesh& mesh) {
+SurfaceSamples cloud_samples(const TriangleMesh& mesh) {
   SurfaceSamples out;
   for (const auto& v : mesh.vertices) {
     out.points.push_back(v.cast<double>());
@@ -73,7 +73,7 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-SurfaceSamples sample_surface(const io::TriangleMesh& mesh, std::size_t count, std::uint32_t seed) {
+SurfaceSamples sample_surface(const TriangleMesh& mesh, std::size_t count, std::uint32_t seed) {
   if (mesh.triangles.empty()) return cloud_samples(mesh);
   std::vector<double> cumulative;
   cumulative.reserve(mesh.triangles.size());
@@ -111,7 +111,7 @@ struct SurfaceDistance::TriangleTree {
   std::vector<Eigen::Vector3f> a, b, c;  // triangle corners, in tree order
   std::vector<Node> nodes;
 
-  explicit TriangleTree(const io::TriangleMesh& mesh) {
+  explicit TriangleTree(const TriangleMesh& mesh) {
     const std::size_t n = mesh.triangles.size();
     std::vector<std::uint32_t> order(n);
     {
@@ -139,7 +139,7 @@ struct SurfaceDistance::TriangleTree {
     return node.box.cast<double>().squaredExteriorDistance(p);
   }
 
-  std::uint32_t build(const io::TriangleMesh& mesh, std::vector<std::uint32_t>& order,
+  std::uint32_t build(const TriangleMesh& mesh, std::vector<std::uint32_t>& order,
                       const std::vector<Vec3>& centroid, std::size_t first, std::size_t last) {
     const auto id = static_cast<std::uint32_t>(nodes.size());
     nodes.emplace_back();
@@ -201,7 +201,7 @@ struct SurfaceDistance::PointTree {
   }
 };
 
-SurfaceDistance::SurfaceDistance(const io::TriangleMesh& mesh) {
+SurfaceDistance::SurfaceDistance(const TriangleMesh& mesh) {
   assert(!mesh.vertices.empty());
   if (mesh.triangles.empty())
     points_ = std::make_unique<PointTree>(cloud_samples(mesh).points);

@@ -4,8 +4,8 @@
 #include <memory>
 #include <vector>
 
+#include "fdslam/core/triangle_mesh.hpp"
 #include "fdslam/core/types.hpp"
-#include "fdslam/io/mesh.hpp"
 
 namespace fdslam::eval {
 
@@ -18,14 +18,14 @@ struct SurfaceSamples {
   std::vector<Vec3> points;
   std::vector<std::int32_t> triangle;  ///< -1 for point-cloud vertices
 };
-SurfaceSamples sample_surface(const io::TriangleMesh& mesh, std::size_t count, std::uint32_t seed);
+SurfaceSamples sample_surface(const TriangleMesh& mesh, std::size_t count, std::uint32_t seed);
 
 /// Exact point-to-surface distance: an axis-aligned bounding-box tree over the triangles, searched
 /// branch-and-bound with exact point-triangle distances (a kd-tree over the vertices for a point cloud).
 /// Thread-safety: `distance` is const and may be called concurrently. The mesh must outlive this object.
 class SurfaceDistance {
  public:
-  explicit SurfaceDistance(const io::TriangleMesh& mesh);
+  explicit SurfaceDistance(const TriangleMesh& mesh);
   ~SurfaceDistance();
   SurfaceDistance(const SurfaceDistance&) = delete;
   SurfaceDistance& operator=(const SurfaceDistance&) = delete;

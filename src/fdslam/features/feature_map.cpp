@@ -44,11 +44,6 @@ FeatureMap::FeatureMap(const PinholeCamera& camera, const FeatureMapConfig& conf
         "neighbours >= 0");
 }
 
-std::size_t FeatureMap::live_points() const {
-  return static_cast<std::size_t>(
-      std::count_if(points_.begin(), points_.end(), [](const MapPoint& p) { return !p.culled; }));
-}
-
 KeyframeStats FeatureMap::add_keyframe(const Pose& T_world_keyframe, KeyframeFeatures features) {
   if (!is_finite(T_world_keyframe)) throw InputError("FeatureMap::add_keyframe: the pose is not finite");
   check_features(features);

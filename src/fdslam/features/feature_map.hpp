@@ -135,7 +135,6 @@ class FeatureMap {
 
   const std::vector<FeatureKeyframe>& keyframes() const { return keyframes_; }
   const std::vector<MapPoint>& points() const { return points_; }
-  std::size_t live_points() const;
   const PinholeCamera& camera() const { return camera_; }
 
  private:

@@ -2,7 +2,7 @@
 // PLY (Stanford polygon file format) reading and writing for meshes and point clouds.
 #include <string>
 
-#include "fdslam/io/mesh.hpp"
+#include "fdslam/core/triangle_mesh.hpp"
 
 namespace fdslam::io {
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "fdslam/map/crossing_mask.hpp"
 #include "fdslam/map/kernel_types.hpp"
 
 namespace fdslam::map {
@@ -129,16 +130,6 @@ inline BlockSigns block_signs(const VoxelBlock& block) {
     }
   return s;
 }
-
-/// Where in a block a + to - zero crossing of the trilinear TSDF can be: bit x of rows[y + 8 z] marks
-/// voxel (x, y, z). A crossing cell (its 8 corners observed, of both signs) has a corner n with tsdf <= 0
-/// next to a corner with tsdf > 0, so the crossing lies within one voxel of n on every axis. Marked are
-/// the voxels that can be such an n: observed with tsdf <= 0 and either an observed tsdf > 0 voxel among
-/// their 26 neighbours in the block, or on a face of the block (their neighbours beyond it are not
-/// looked at). Ray-casting splats the marked voxels to bound where rays can meet the surface.
-struct CrossingMask {
-  std::uint8_t rows[kBlockSize * kBlockSize] = {};
-};
 
 inline CrossingMask crossing_mask_of(const BlockSigns& s) {
   constexpr int n = kBlockSize;

@@ -110,14 +110,14 @@ void block_triangles(const TsdfVolume& volume, const Pass1& p, std::int32_t self
       }
 }
 
-void reserve_vertices(std::size_t n, io::TriangleMesh& mesh) {
+void reserve_vertices(std::size_t n, TriangleMesh& mesh) {
   mesh.vertices.reserve(n);
   mesh.colours.reserve(n);
   mesh.normals.reserve(n);
 }
 
 /// Appends vertex v (block-local voxel units) of block b to the mesh in metres.
-void append_vertex(const EdgeVertex& v, const Eigen::Vector3i& b, float s, io::TriangleMesh& mesh) {
+void append_vertex(const EdgeVertex& v, const Eigen::Vector3i& b, float s, TriangleMesh& mesh) {
   const Eigen::Vector3f origin = (b * kBlockSize).cast<float>();
   mesh.vertices.push_back((origin + Eigen::Vector3f(v.q.x, v.q.y, v.q.z)) * s);
   mesh.colours.push_back({to_u8(std::clamp(v.colour.x, 0.0f, 255.0f)),
@@ -130,9 +130,9 @@ void append_vertex(const EdgeVertex& v, const Eigen::Vector3i& b, float s, io::T
 
 }  // namespace
 
-io::TriangleMesh TsdfVolume::extract_point_cloud() const {
+TriangleMesh TsdfVolume::extract_point_cloud() const {
   const Pass1 p = compute_vertices(*this);
-  io::TriangleMesh cloud;
+  TriangleMesh cloud;
   reserve_vertices(p.offset.back(), cloud);
   for (std::size_t i = 0; i < p.vertices.size(); ++i)
     for (const EdgeVertex& v : p.vertices[i].vertex)
@@ -140,7 +140,7 @@ io::TriangleMesh TsdfVolume::extract_point_cloud() const {
   return cloud;
 }
 
-io::TriangleMesh TsdfVolume::extract_mesh() const {
+TriangleMesh TsdfVolume::extract_mesh() const {
   const Pass1 p = compute_vertices(*this);
   std::vector<std::vector<Eigen::Vector3i>> triangles(num_blocks());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, num_blocks(), 4), [&](const auto& r) {
@@ -163,7 +163,7 @@ io::TriangleMesh TsdfVolume::extract_mesh() const {
         r = 0;
       }
   }
-  io::TriangleMesh mesh;  // sized up front: no growth copies of a multi-million-triangle mesh
+  TriangleMesh mesh;  // sized up front: no growth copies of a multi-million-triangle mesh
   reserve_vertices(used, mesh);
   mesh.triangles.reserve(num_triangles);
   for (std::size_t i = 0; i < p.vertices.size(); ++i)

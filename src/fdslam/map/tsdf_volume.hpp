@@ -21,11 +21,11 @@
 #include "fdslam/core/kernel_conversions.hpp"
 #include "fdslam/core/rgbd_frame.hpp"
 #include "fdslam/core/surface_image.hpp"
+#include "fdslam/core/triangle_mesh.hpp"
 #include "fdslam/core/types.hpp"
-#include "fdslam/io/mesh.hpp"
 #include "fdslam/map/block_hash.hpp"
 #include "fdslam/map/block_pool.hpp"
-#include "fdslam/map/integrate_kernels.hpp"
+#include "fdslam/map/crossing_mask.hpp"
 #include "fdslam/map/kernel_types.hpp"
 #include "fdslam/map/tsdf_config.hpp"
 
@@ -70,9 +70,9 @@ class TsdfVolume {
 
   /// Marching-cubes mesh of the zero level set (Lorensen & Cline 1987) with vertex colours and normals,
   /// continuous across blocks; vertices are shared between triangles (one per crossed voxel edge).
-  io::TriangleMesh extract_mesh() const;
+  TriangleMesh extract_mesh() const;
   /// The zero-crossings on voxel edges (the mesh's vertices) with interpolated colour and normal.
-  io::TriangleMesh extract_point_cloud() const;
+  TriangleMesh extract_point_cloud() const;
 
   std::size_t num_blocks() const { return pool_.size(); }
   /// Bytes held by blocks, table, coordinates and chunk index.

@@ -144,7 +144,7 @@ CloudExtraction downsample(const ColouredCloud& dense, const CloudConfig& config
 }
 
 CloudExtraction extract_cloud(const map::TsdfVolume& volume, const CloudConfig& config) {
-  const io::TriangleMesh crossings = volume.extract_point_cloud();
+  const TriangleMesh crossings = volume.extract_point_cloud();
   ColouredCloud dense;
   dense.points = crossings.vertices;
   dense.normals = crossings.normals;

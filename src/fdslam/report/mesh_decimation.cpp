@@ -31,7 +31,7 @@ std::array<int, 3> canonical(int a, int b, int c) {
 
 }  // namespace
 
-io::TriangleMesh cluster_vertices(const io::TriangleMesh& mesh, double cell) {
+TriangleMesh cluster_vertices(const TriangleMesh& mesh, double cell) {
   assert(cell > 0.0);
   const bool colours = mesh.has_colours();
   std::unordered_map<Eigen::Vector3i, int, CellHash> index_of;
@@ -52,7 +52,7 @@ io::TriangleMesh cluster_vertices(const io::TriangleMesh& mesh, double cell) {
     if (colours) colour_sum[std::size_t(it->second)] += mesh.colours[i].cast<double>();
     ++count[std::size_t(it->second)];
   }
-  io::TriangleMesh out;
+  TriangleMesh out;
   out.vertices.reserve(sum.size());
   for (std::size_t k = 0; k < sum.size(); ++k) {
     out.vertices.push_back((sum[k] / count[k]).cast<float>());
@@ -69,7 +69,7 @@ io::TriangleMesh cluster_vertices(const io::TriangleMesh& mesh, double cell) {
   return out;
 }
 
-io::TriangleMesh decimate(const io::TriangleMesh& mesh, std::size_t max_triangles) {
+TriangleMesh decimate(const TriangleMesh& mesh, std::size_t max_triangles) {
   if (mesh.triangles.size() <= max_triangles) return mesh;
   std::vector<float> edges;
   edges.reserve(mesh.triangles.size());
@@ -78,7 +78,7 @@ io::TriangleMesh decimate(const io::TriangleMesh& mesh, std::size_t max_triangle
   std::nth_element(edges.begin(), edges.begin() + std::ptrdiff_t(edges.size() / 2), edges.end());
   double cell = std::max(1e-6, double(edges[edges.size() / 2]) / 3.0);
   for (;;) {
-    io::TriangleMesh out = cluster_vertices(mesh, cell);
+    TriangleMesh out = cluster_vertices(mesh, cell);
     if (out.triangles.size() <= max_triangles) return out;
     cell *= 1.25;
   }

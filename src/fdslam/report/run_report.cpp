@@ -103,8 +103,8 @@ json positions(const std::vector<io::StampedPose>& poses, const eval::Alignment*
   return out;
 }
 
-json mesh_json(const io::TriangleMesh& source, const ReportConfig& config, ReportSummary& summary) {
-  const io::TriangleMesh mesh = decimate(source, config.max_mesh_triangles);
+json mesh_json(const TriangleMesh& source, const ReportConfig& config, ReportSummary& summary) {
+  const TriangleMesh mesh = decimate(source, config.max_mesh_triangles);
   std::vector<float> xyz;
   std::vector<std::uint8_t> rgb;
   std::vector<std::uint32_t> indices;

@@ -11,7 +11,7 @@ constexpr double kPi = std::numbers::pi;
 
 class MeshBuilder {
  public:
-  MeshBuilder(const Scene& scene, io::TriangleMesh& mesh) : scene_(scene), mesh_(mesh) {}
+  MeshBuilder(const Scene& scene, TriangleMesh& mesh) : scene_(scene), mesh_(mesh) {}
 
   int vertex(const Vec3& p, const Vec3& n, int material) {
     mesh_.vertices.push_back(p.cast<float>());
@@ -50,7 +50,7 @@ class MeshBuilder {
 
  private:
   const Scene& scene_;
-  io::TriangleMesh& mesh_;
+  TriangleMesh& mesh_;
 };
 
 int cells(double length, double max_edge) {
@@ -157,7 +157,7 @@ void add_cylinder(MeshBuilder& mb, const Placed<VerticalCylinder>& placed, doubl
 }
 
 /// Removes triangles with a repeated vertex position (the poles and cap centres of the grids).
-void drop_degenerate(io::TriangleMesh& mesh) {
+void drop_degenerate(TriangleMesh& mesh) {
   std::erase_if(mesh.triangles, [&](const Eigen::Vector3i& t) {
     const auto& a = mesh.vertices[t[0]];
     const auto& b = mesh.vertices[t[1]];
@@ -168,8 +168,8 @@ void drop_degenerate(io::TriangleMesh& mesh) {
 
 }  // namespace
 
-io::TriangleMesh scene_mesh(const Scene& scene, const SceneMeshOptions& options) {
-  io::TriangleMesh mesh;
+TriangleMesh scene_mesh(const Scene& scene, const SceneMeshOptions& options) {
+  TriangleMesh mesh;
   MeshBuilder mb(scene, mesh);
   add_room(mb, scene, options.max_edge);
   for (const auto& b : scene.boxes()) add_box(mb, scene, b, options.max_edge);

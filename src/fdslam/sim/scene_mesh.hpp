@@ -1,6 +1,6 @@
 #pragma once
 // The ground-truth surface of a Scene as a triangle mesh (for reconstruction evaluation and viewing).
-#include "fdslam/io/mesh.hpp"
+#include "fdslam/core/triangle_mesh.hpp"
 #include "fdslam/sim/scene.hpp"
 
 namespace fdslam::sim {
@@ -17,6 +17,6 @@ struct SceneMeshOptions {
 /// All surfaces of the scene: the room's walls, floor and ceiling (normals into the room), boxes, spheres and
 /// cylinders (normals outward), with per-vertex normals and shaded colours. Box faces lying on a room wall,
 /// floor or ceiling (never visible) are left out.
-io::TriangleMesh scene_mesh(const Scene& scene, const SceneMeshOptions& options = {});
+TriangleMesh scene_mesh(const Scene& scene, const SceneMeshOptions& options = {});
 
 }  // namespace fdslam::sim

@@ -78,7 +78,7 @@ std::string scene_text(const SynthConfig& config) {
   return s.str();
 }
 
-std::string source_text(const SynthConfig& config, const io::TriangleMesh& mesh) {
+std::string source_text(const SynthConfig& config, const TriangleMesh& mesh) {
   const NoiseModel& m = config.noise_model;
   std::ostringstream s;
   s << "fdslam synthetic RGB-D sequence (fdslam::sim), deterministic.\n"
@@ -151,7 +151,7 @@ void write_sequence(const std::string& out_dir, const SynthConfig& config, const
   const Scene& scene = scene_and_loop.scene;
   std::vector<Pose> poses = synth_trajectory(config, scene_and_loop);
   poses.resize(config.written_frames());
-  const io::TriangleMesh mesh = scene_mesh(scene);
+  const TriangleMesh mesh = scene_mesh(scene);
   io::write_ply((out / "scene_mesh.ply").string(), mesh);
   io::write_text_file((out / "camera.txt").string(), camera_line(config.camera(), config.distortion));
   io::write_text_file((out / "SOURCE.txt").string(), source_text(config, mesh));

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace fdslam::io {
+namespace fdslam {
 
 struct TriangleMesh {
   using Colour = Eigen::Matrix<std::uint8_t, 3, 1>;  ///< RGB, 0..255
@@ -20,4 +20,4 @@ struct TriangleMesh {
   bool is_point_cloud() const { return triangles.empty(); }
 };
 
-}  // namespace fdslam::io
+}  // namespace fdslam
