@@ -9,6 +9,10 @@ dataset:
   colour_registered: ~
 pipeline:
   model_downscale: 2
+  model_refresh:
+    max_frames: 3
+    max_translation: 0.05
+    max_rotation_deg: 3
   submaps:
     max_translation: 1
     max_rotation_deg: 60

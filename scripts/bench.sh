@@ -25,7 +25,7 @@ out=out/bench
 mkdir -p "$out"
 
 report() {  # prints the figures of a stats.json without needing python or jq
-  grep -E '"(frames|submaps|lost_frames|fps|peak_rss_mb|peak_rss_mb_before_evaluation|ate_rmse|rpe_trans_rmse|map_memory_mb|global_map_memory_mb)"|"(pyramid|tracking|integration|raycast|total|total_first_100|total_last_100)"' "$1" \
+  grep -E '"(mean_ms|median_ms)"|"(frames|submaps|lost_frames|fps|peak_rss_mb|peak_rss_mb_before_evaluation|ate_rmse|rpe_trans_rmse|map_memory_mb|global_map_memory_mb)"|"(pyramid|tracking|integration|raycast|total|total_first_100|total_last_100)"' "$1" \
     | sed 's/^ */  /; s/,$//'
 }
 

@@ -50,6 +50,66 @@ TEST(System, TracksTheSyntheticLoopStartWithoutLosingFrames) {
   for (const auto& f : system.frames()) EXPECT_LT(f.submap, static_cast<int>(system.submaps().size()));
 }
 
+// pipeline.model_refresh: a model serves at most max_frames frames, and only while the camera stays near the
+// pose it was rendered at; tracking against the older model stays accurate on the slow synthetic loop.
+TEST(System, TheModelIsRayCastAgainAtTheRefreshLimits) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const std::size_t n = 60;
+  const auto run = [&](int max_frames, double max_translation) {
+    PipelineConfig c = small_config();
+    c.use_backend = false;
+    c.model_refresh.max_frames = max_frames;
+    c.model_refresh.max_translation = max_translation;
+    c.model_refresh.max_rotation_deg = 90.0;
+    System system(c, seq.camera());
+    for (std::size_t i = 0; i < n; ++i) system.process(seq.frame(i));
+    EXPECT_EQ(system.lost_frames(), 0u) << "max_frames " << max_frames;
+    std::vector<bool> raycast;
+    for (const FrameRecord& f : system.frames()) raycast.push_back(f.model_raycast);
+    const double ate = eval::evaluate_ate(ground_truth(seq, n), system.trajectory()).translation.rmse;
+    return std::make_pair(raycast, ate);
+  };
+  const auto [every, ate_every] = run(1, 1.0);
+  EXPECT_EQ(std::count(every.begin(), every.end(), true), static_cast<long>(n)) << "max_frames 1";
+  const auto [third, ate_third] = run(3, 1.0);
+  ASSERT_TRUE(third.front()) << "the map's first frame renders the model";
+  std::size_t skipped_in_a_row = 0, raycasts = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    skipped_in_a_row = third[i] ? 0 : skipped_in_a_row + 1;
+    raycasts += third[i];
+    EXPECT_LE(skipped_in_a_row, 2u) << "frame " << i << ": a model served more than 3 frames";
+  }
+  EXPECT_LE(raycasts, n / 3 + 2) << "ray-cast more often than max_frames asks";
+  // The camera moves ~1.6 cm a frame: a 1 cm limit renders after every frame whatever max_frames says.
+  const auto [near, ate_near] = run(3, 0.01);
+  EXPECT_EQ(std::count(near.begin(), near.end(), true), static_cast<long>(n)) << "max_translation 1 cm";
+  std::cout << "ATE over " << n << " frames: model every frame " << ate_every << " m, every third "
+            << ate_third << " m (" << raycasts << " ray-casts)\n";
+  EXPECT_LT(ate_third, std::max(1.5 * ate_every, ate_every + 0.002));
+  EXPECT_NEAR(ate_near, ate_every, 1e-6) << "the same ray-casts must give the same trajectory";
+}
+
+// A frame tracked again from the ORB pose has had its model ray-cast at that pose: the buffer no longer holds
+// the render the next frame could have reused, so it is ray-cast anew after the frame.
+TEST(System, AFrameTrackedFromTheFeaturePoseRendersTheModelAgain) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const std::size_t stride = 12, n = 30;
+  PipelineConfig c = small_config();
+  c.use_backend = false;
+  c.model_refresh.max_frames = 4;
+  c.model_refresh.max_translation = 10.0;
+  c.model_refresh.max_rotation_deg = 180.0;
+  System system(c, seq.camera());
+  for (std::size_t k = 0; k < n; ++k) system.process(seq.frame(k * stride));
+  std::size_t retried = 0;
+  for (const FrameRecord& f : system.frames())
+    if (f.feature_guess) {
+      ++retried;
+      EXPECT_TRUE(f.model_raycast) << "frame " << f.index;
+    }
+  EXPECT_GT(retried, 0u) << "the fast camera must need the feature pose";
+}
+
 // A fast camera: every 12th frame of the synthetic loop (~20 cm and several degrees a frame). The dense
 // tracker alone loses or mis-tracks frames from the constant-velocity guess; checked against the ORB +
 // RANSAC pose from the previous frame, every frame is tracked and the trajectory stays accurate.
@@ -431,6 +491,12 @@ TEST(System, BadConfigIsAnInputError) {
   }
   c = PipelineConfig{};
   c.loops.sigma_rotation = 0.0;
+  EXPECT_THROW(System(c, PinholeCamera{}), InputError);
+  c = PipelineConfig{};
+  c.model_refresh.max_frames = 0;
+  EXPECT_THROW(System(c, PinholeCamera{}), InputError);
+  c = PipelineConfig{};
+  c.model_refresh.max_translation = -0.1;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
 }
 

@@ -327,6 +327,11 @@ void visit_backend(Io& io, backend::SparseBackendConfig& c) {
 template <class Io>
 void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.field("model_downscale", c.model_downscale);
+  io.section("model_refresh", [&](auto& s) {
+    s.field("max_frames", c.model_refresh.max_frames);
+    s.field("max_translation", c.model_refresh.max_translation);
+    s.field("max_rotation_deg", c.model_refresh.max_rotation_deg);
+  });
   io.section("submaps", [&](auto& s) {
     s.field("max_translation", c.submaps.max_translation);
     s.field("max_rotation_deg", c.submaps.max_rotation_deg);

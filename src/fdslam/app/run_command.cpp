@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 
@@ -47,6 +48,10 @@ double peak_rss_mb(double now_mb = rss_mb()) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return std::max(now_mb, static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux reports kilobytes
+}
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
 std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
@@ -374,7 +379,8 @@ class RunCommand : public Command {
       const auto& record = system.process(frame);
       recent.push_back(record.timing.total);
       if (recent.size() > 30) recent.erase(recent.begin());
-      const double fps = 1000.0 / std::max(1e-3, eval::median(recent));
+      const double fps = 1000.0 / std::max(1e-3, mean(recent));  // throughput: frames that skip the
+                                                                 // ray-cast are cheaper than the rest
       char extra[96];
       std::snprintf(extra, sizeof(extra), "%.1f fps, %zu sub-maps, %zu lost", fps, system.submaps().size(),
                     system.lost_frames());
@@ -452,7 +458,15 @@ class RunCommand : public Command {
             {"relocalisations", relocalisations_json(system)},
             {"relocalisation_candidates", relocalisation_candidates_json(system)},
             {"loops", loops_json(system)},
-            {"fps", 1000.0 / std::max(1e-6, median_total)},
+            {"fps", 1000.0 / std::max(1e-6, mean(totals))},
+            {"mean_ms",
+             {{"pyramid", mean(column(frames, &pipeline::FrameTiming::pyramid))},
+              {"tracking", mean(column(frames, &pipeline::FrameTiming::tracking))},
+              {"integration", mean(column(frames, &pipeline::FrameTiming::integration))},
+              {"raycast", mean(column(frames, &pipeline::FrameTiming::raycast))},
+              {"total", mean(totals)}}},
+            {"model_raycasts", std::count_if(frames.begin(), frames.end(),
+                                             [](const pipeline::FrameRecord& f) { return f.model_raycast; })},
             {"median_ms",
              {{"pyramid", eval::median(column(frames, &pipeline::FrameTiming::pyramid))},
               {"tracking", eval::median(column(frames, &pipeline::FrameTiming::tracking))},

@@ -43,6 +43,11 @@ void PipelineConfig::validate() const {
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)
     throw InputError("pipeline.model_downscale must be 1, 2 or 4 (got " + std::to_string(model_downscale) +
                      ")");
+  if (model_refresh.max_frames < 1)
+    throw InputError("pipeline.model_refresh.max_frames must be >= 1 (got " +
+                     std::to_string(model_refresh.max_frames) + ")");
+  if (!(model_refresh.max_translation >= 0.0) || !(model_refresh.max_rotation_deg >= 0.0))
+    throw InputError("pipeline.model_refresh.max_translation and max_rotation_deg must be >= 0");
   if (!(submaps.max_translation > 0.0) || !(submaps.max_rotation_deg > 0.0))
     throw InputError("submaps.max_translation and submaps.max_rotation_deg must be positive");
 }
@@ -476,8 +481,14 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   const Pose T_world_camera = active.T_world_submap * T_submap_camera;
   const std::size_t active_index = submaps_.size() - 1;
   const std::size_t preferred = model_submap();
-  raycast_model(preferred, T_world_camera);
-  if (preferred != active_index && !model_covers(frame.depth)) raycast_model(active_index, T_world_camera);
+  if (model_reusable(preferred, T_world_camera)) {
+    ++model_uses_;
+  } else {
+    raycast_model(preferred, T_world_camera);
+    if (preferred != active_index && !model_covers(frame.depth)) raycast_model(active_index, T_world_camera);
+    model_uses_ = 1;
+    record.model_raycast = true;
+  }
   record.timing.raycast = stage.elapsed_ms();
   record.T_submap_camera = T_submap_camera;
   active.last_frame = frame.index;
@@ -731,7 +742,16 @@ bool System::model_covers(const cv::Mat& depth) const {
   return static_cast<double>(model_.num_valid()) >= config_.submaps.handover_min_coverage * frame_pixels;
 }
 
+bool System::model_reusable(std::size_t submap, const Pose& T_world_camera) const {
+  const ModelRefreshConfig& c = config_.model_refresh;
+  if (model_uses_ < 1 || model_uses_ >= c.max_frames || model_submap_ != submap) return false;
+  const Pose d = T_world_model().inverse() * T_world_camera;
+  return d.translation().norm() <= c.max_translation &&
+         rotation_angle(d.linear()) <= c.max_rotation_deg * M_PI / 180.0;
+}
+
 void System::raycast_model(std::size_t submap, const Pose& T_world_camera) {
+  model_uses_ = 0;
   model_submap_ = submap;
   T_modelsubmap_model_ = submaps_[submap].T_world_submap.inverse() * T_world_camera;
   submaps_[submap].volume->pin()->raycast(model_camera_, T_modelsubmap_model_, model_);

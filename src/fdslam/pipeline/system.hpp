@@ -45,6 +45,18 @@ struct SubmapConfig {
   double handover_min_coverage = 0.7;
 };
 
+/// When the model is ray-cast again. After each frame's integration the model is ray-cast at the frame's
+/// pose, unless the one already rendered is recent: it has served fewer than max_frames frames, is of the
+/// same sub-map, was rendered within max_translation and max_rotation_deg of the camera, and no check has
+/// ray-cast another pose into the buffer since. The next frame is then tracked against that model, which
+/// lacks the newest frames' fusion. 1 = after every frame, as KinectFusion does. The defaults save about
+/// two ray-casts in three on a slow camera at no cost in ATE (docs/rendering.md).
+struct ModelRefreshConfig {
+  int max_frames = 3;             ///< frames one ray-cast may serve (1: ray-cast after every frame)
+  double max_translation = 0.05;  ///< m between the model's pose and the camera, at most
+  double max_rotation_deg = 3.0;  ///< degrees between the model's pose and the camera, at most
+};
+
 struct PipelineConfig {
   map::TsdfConfig tsdf;
   odometry::TrackerConfig tracker;
@@ -66,6 +78,7 @@ struct PipelineConfig {
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;
+  ModelRefreshConfig model_refresh;
   /// Track in a loaded map (System::adopt_map) without changing it: no integration, no new sub-maps, no
   /// back-end. Each frame is tracked against the ray-cast of one loaded sub-map; a frame that tracking
   /// loses (and the first) is relocalised against the map's keyframes, and has no pose when that fails.
@@ -98,6 +111,9 @@ struct FrameRecord {
   bool feature_checked = false;      ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
   bool feature_guess = false;  ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
   bool wide_search = false;    ///< tracked after the wider coarse search (WideSearchConfig)
+  /// The model was ray-cast after this frame's integration (false: the one before serves the next frame
+  /// too, ModelRefreshConfig).
+  bool model_raycast = false;
   FrameTiming timing;
 };
 
@@ -298,6 +314,10 @@ class System {
   SurfaceImage model_;              ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
+  /// Frames tracked against model_ since integrate_and_raycast rendered it (0: it is not that render any
+  /// more, e.g. a check ray-cast another pose into the buffer).
+  int model_uses_ = 0;
+  bool model_reusable(std::size_t submap, const Pose& T_world_camera) const;
 
   bool largest_map_kept_ = false;
   std::size_t loaded_submaps_ = 0;  ///< adopt_map's sub-maps, submaps_[0, loaded_submaps_)
