@@ -29,6 +29,7 @@ pipeline:
     raycast_max_depth: 6
     raycast_step_factor: 0.8
     simd: true
+    initial_blocks: 4096
   tracker:
     levels: 3
     iterations: [10, 5, 4]
@@ -77,13 +78,31 @@ pipeline:
     feature_sigma_scale: 10
     orb:
       num_features: 1000
+      scale_factor: 1.2
+      levels: 8
       fast_threshold: 20
+      edge_threshold: 19
       max_depth_spread: 0.03
     association:
       coarse_radius_px: 15
+      coarse_max_hamming: 50
+      coarse_max_ratio: 0.8
       fine_radius_px: 4
+      fine_max_hamming: 100
+      fine_max_ratio: 0.9
       max_point_distance: 0.08
       max_neighbours: 8
+      neighbour_radius: 4
+      neighbour_max_angle_deg: 90
+    culling:
+      min_visible: 4
+      min_found_ratio: 0.25
+    refinement:
+      rounds: 4
+      iterations: 10
+      chi2_mono: 5.991
+      chi2_rgbd: 7.815
+      min_inliers: 12
     loop_fusion:
       radius_px: 4
       max_hamming: 100
@@ -92,7 +111,14 @@ pipeline:
       neighbours: 3
     ba:
       max_iterations: 20
+      refine_iterations: 10
       depth_sigma_factor: 0.0029
+      huber_mono: 2.4477
+      huber_rgbd: 2.7955
+      chi2_outlier_mono: 5.991
+      chi2_outlier_rgbd: 7.815
+      dense_schur_max_keyframes: 40
+      num_threads: 1
   loops:
     enabled: true
     max_distance: 1.5

@@ -99,7 +99,7 @@ TEST(VolumeHandle, WritingDropsTheStaleCopies) {
   ASSERT_TRUE(handle.spill(file));
   TsdfVolume& volume = handle.writable();  // back from disk, then changed
   const std::size_t before = volume.num_blocks();
-  volume.allocate({{pack_block(100, 100, 100)}});
+  volume.write_blocks({{pack_block(100, 100, 100)}}, [](VoxelBlock&, const Eigen::Vector3i&, std::size_t) {});
   ASSERT_EQ(volume.num_blocks(), before + 1);
   ASSERT_TRUE(handle.compact());  // encoded again: the file is stale
   EXPECT_EQ(handle.state(), VolumeHandle::State::Compact);

@@ -5,7 +5,9 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/core/surface_image.hpp"
 #include "fdslam/odometry/motion.hpp"
+#include "fdslam/odometry/pyramid.hpp"
 #include "fdslam/sim/render.hpp"
 #include "fdslam/sim/scene.hpp"
 #include "fdslam/sim/trajectory.hpp"
@@ -35,6 +37,12 @@ struct PoseError {
 inline PoseError pose_error(const Pose& a, const Pose& b) {
   const Pose d = a.inverse() * b;  // 7-Scenes' rotations are orthonormal only to ~5e-5: project
   return {d.translation().norm(), rotation_angle(orthonormalize(d.linear())) / kDeg};
+}
+
+/// The surface of one depth frame at full resolution (level 0 of build_pyramid): a model for the tests.
+inline SurfaceImage surface_from_depth(const cv::Mat& depth_m, const cv::Mat& rgb,
+                                       const PinholeCamera& camera) {
+  return std::move(build_pyramid(depth_m, rgb, camera, 1).levels.front());
 }
 
 /// A well-conditioned view of the default scene (objects at 1-4 m, several planes and curved surfaces).

@@ -60,7 +60,7 @@ TEST(Pyramid, DownsamplingDoesNotMixDepths) {
         const float z = s.points.at<cv::Vec3f>(v, u)[2];
         ASSERT_TRUE(std::abs(z - 1.0f) < 1e-5 || std::abs(z - 3.0f) < 1e-5) << z;
       }
-  const SurfaceImage model = surface_from_depth(depth, cv::Mat(), cam);
+  const SurfaceImage model = testing::surface_from_depth(depth, cv::Mat(), cam);
   for (const SurfaceImage& s : build_model_pyramid(model, 3))
     for (int v = 0; v < s.points.rows; ++v)
       for (int u = 0; u < s.points.cols; ++u) {
@@ -73,7 +73,7 @@ TEST(Pyramid, DownsamplingDoesNotMixDepths) {
 TEST(Pyramid, ModelPyramidMatchesFramePyramidOnAPlane) {
   const PinholeCamera cam = testing::small_camera();
   const cv::Mat depth(cam.height, cam.width, CV_32FC1, cv::Scalar(2.0f));
-  const auto models = build_model_pyramid(surface_from_depth(depth, cv::Mat(), cam), 3);
+  const auto models = build_model_pyramid(testing::surface_from_depth(depth, cv::Mat(), cam), 3);
   ASSERT_EQ(models.size(), 3u);
   EXPECT_EQ(models[2].points.size(), cv::Size(80, 60));
   const cv::Vec3f q = models[2].points.at<cv::Vec3f>(30, 40);

@@ -16,6 +16,7 @@ namespace {
 using testing::kDeg;
 using testing::make_pose;
 using testing::pose_error;
+using testing::surface_from_depth;
 
 /// Renders the default scene once for the whole suite: a reference view A and B = A * typical_motion(),
 /// both clean and noisy.

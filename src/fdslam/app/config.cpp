@@ -118,8 +118,10 @@ class Writer {
   template <class T>
   void scalar(const T& v) {
     if constexpr (std::is_floating_point_v<T>) {
+      // Readable, and stable when read back and printed again: 15 digits of a double, 7 of a float (so
+      // that 1.2f prints as 1.2, not as the double nearest to it).
       char text[32];
-      std::snprintf(text, sizeof(text), "%.15g", v);  // readable, and stable when read back and printed again
+      std::snprintf(text, sizeof(text), std::is_same_v<T, float> ? "%.7g" : "%.15g", static_cast<double>(v));
       out_ << text;
     } else {
       out_ << v;
@@ -253,6 +255,7 @@ void visit_tsdf(Io& io, map::TsdfConfig& c) {
   io.field("raycast_max_depth", c.raycast_max_depth);
   io.field("raycast_step_factor", c.raycast_step_factor);
   io.field("simd", c.simd);
+  io.field("initial_blocks", c.initial_blocks);
 }
 
 template <class Io>
@@ -294,22 +297,46 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
 }
 
 template <class Io>
+void visit_orb(Io& io, features::OrbConfig& c) {
+  io.field("num_features", c.num_features);
+  io.field("scale_factor", c.scale_factor);
+  io.field("levels", c.levels);
+  io.field("fast_threshold", c.fast_threshold);
+  io.field("edge_threshold", c.edge_threshold);
+  io.field("max_depth_spread", c.max_depth_spread);
+}
+
+template <class Io>
 void visit_backend(Io& io, backend::SparseBackendConfig& c) {
   io.field("local_window", c.local_window);
   io.field("final_global_ba", c.final_global_ba);
   io.field("odometry_sigma_translation", c.odometry_sigma_translation);
   io.field("odometry_sigma_rotation", c.odometry_sigma_rotation);
   io.field("feature_sigma_scale", c.feature_sigma_scale);
-  io.section("orb", [&](auto& s) {
-    s.field("num_features", c.orb.num_features);
-    s.field("fast_threshold", c.orb.fast_threshold);
-    s.field("max_depth_spread", c.orb.max_depth_spread);
-  });
+  io.section("orb", [&](auto& s) { visit_orb(s, c.orb); });
   io.section("association", [&](auto& s) {
-    s.field("coarse_radius_px", c.map.association.coarse.radius_px);
-    s.field("fine_radius_px", c.map.association.fine.radius_px);
-    s.field("max_point_distance", c.map.association.max_point_distance);
-    s.field("max_neighbours", c.map.association.max_neighbours);
+    features::AssociationConfig& a = c.map.association;
+    s.field("coarse_radius_px", a.coarse.radius_px);
+    s.field("coarse_max_hamming", a.coarse.max_hamming);
+    s.field("coarse_max_ratio", a.coarse.max_ratio);
+    s.field("fine_radius_px", a.fine.radius_px);
+    s.field("fine_max_hamming", a.fine.max_hamming);
+    s.field("fine_max_ratio", a.fine.max_ratio);
+    s.field("max_point_distance", a.max_point_distance);
+    s.field("max_neighbours", a.max_neighbours);
+    s.field("neighbour_radius", a.neighbour_radius);
+    s.field("neighbour_max_angle_deg", a.neighbour_max_angle_deg);
+  });
+  io.section("culling", [&](auto& s) {
+    s.field("min_visible", c.map.culling.min_visible);
+    s.field("min_found_ratio", c.map.culling.min_found_ratio);
+  });
+  io.section("refinement", [&](auto& s) {  // depth_sigma_factor: ba's
+    s.field("rounds", c.map.refinement.rounds);
+    s.field("iterations", c.map.refinement.iterations);
+    s.field("chi2_mono", c.map.refinement.chi2_mono);
+    s.field("chi2_rgbd", c.map.refinement.chi2_rgbd);
+    s.field("min_inliers", c.map.refinement.min_inliers);
   });
   io.section("loop_fusion", [&](auto& s) {
     s.field("radius_px", c.map.loop_fusion.search.radius_px);
@@ -320,7 +347,14 @@ void visit_backend(Io& io, backend::SparseBackendConfig& c) {
   });
   io.section("ba", [&](auto& s) {
     s.field("max_iterations", c.ba.max_iterations);
+    s.field("refine_iterations", c.ba.refine_iterations);
     s.field("depth_sigma_factor", c.ba.depth_sigma_factor);
+    s.field("huber_mono", c.ba.huber_mono);
+    s.field("huber_rgbd", c.ba.huber_rgbd);
+    s.field("chi2_outlier_mono", c.ba.chi2_outlier_mono);
+    s.field("chi2_outlier_rgbd", c.ba.chi2_outlier_rgbd);
+    s.field("dense_schur_max_keyframes", c.ba.dense_schur_max_keyframes);
+    s.field("num_threads", c.ba.num_threads);
   });
 }
 
@@ -413,14 +447,7 @@ void visit_place(Io& io, place::PlaceConfig& c) {
     s.field("max_hamming", c.match.max_hamming);
     s.field("against_every_point", c.match.against_every_point);
   });
-  io.section("orb", [&](auto& s) {
-    s.field("num_features", c.orb.num_features);
-    s.field("scale_factor", c.orb.scale_factor);
-    s.field("levels", c.orb.levels);
-    s.field("fast_threshold", c.orb.fast_threshold);
-    s.field("edge_threshold", c.orb.edge_threshold);
-    s.field("max_depth_spread", c.orb.max_depth_spread);
-  });
+  io.section("orb", [&](auto& s) { visit_orb(s, c.orb); });
   io.section("fpfh", [&](auto& s) {
     s.field("voxel", c.fpfh.voxel);
     s.field("normal_radius", c.fpfh.normal_radius);

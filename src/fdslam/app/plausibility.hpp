@@ -1,5 +1,5 @@
 #pragma once
-// Plausibility checks of a data set's camera and depth before a run (issue 18): values no RGB-D camera
+// Plausibility checks of a data set's camera and depth before a run: values no RGB-D camera
 // produces get a warning with the likely fix, and settings whose map memory would explode are refused
 // instead of hanging.
 #include <cstddef>

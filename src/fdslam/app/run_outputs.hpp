@@ -1,6 +1,6 @@
 #pragma once
-// The files of a run's output folder (issue 18: a run never leaves a stale mix of two runs, and a run
-// that is killed keeps what it had).
+// The files of a run's output folder: a run never leaves a stale mix of two runs, and a run
+// that is killed keeps what it had.
 #include <string>
 #include <vector>
 

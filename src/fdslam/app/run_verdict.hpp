@@ -1,5 +1,5 @@
 #pragma once
-// A run's verdict (issue 18): whether its outputs can be trusted, decided from what the run did, so that a
+// A run's verdict: whether its outputs can be trusted, decided from what the run did, so that a
 // run in which (nearly) every frame was lost never looks like a good one.
 #include <cstddef>
 #include <string>

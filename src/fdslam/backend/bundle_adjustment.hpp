@@ -9,7 +9,7 @@
 //
 // rho_k the Huber loss on the squared whitened norm (threshold huber_mono / huber_rgbd), T_kw =
 // T_world_kf^-1, pi the pinhole projection. Depth residual: sigma_z = depth_sigma_factor * z_obs^2 *
-// sigma_px, see BaConfig.
+// sigma_px (features/observation_model.hpp).
 //
 // Robustness as ORB-SLAM2's LocalBundleAdjustment: a first robust solve, then observations whose whitened
 // squared error exceeds the chi2 95% threshold (2 dof mono, 3 dof RGB-D) or whose point is behind the camera
@@ -22,6 +22,7 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
+#include "fdslam/features/observation_model.hpp"
 
 namespace fdslam::backend {
 
@@ -57,20 +58,17 @@ struct BaProblem {
 };
 
 struct BaConfig {
-  double huber_mono = 2.4477;  ///< sqrt(5.991): Huber threshold on the whitened 2-dof residual norm
-  double huber_rgbd = 2.7955;  ///< sqrt(7.815): the same for the 3-dof RGB-D residual
-  /// sigma_z = depth_sigma_factor * z^2 * sigma_px (m, z in m). The Kinect v1's random depth error is
-  /// 1.42e-3 z^2 (Khoshelham and Elberink, Sensors 2012; the same model as sim::NoiseModel); we take twice
-  /// that for depth-colour misregistration and corners that sit on depth edges. The growth with sigma_px
-  /// (the octave) follows ORB-SLAM2, whose RGB-D "right coordinate" u_r = u - bf / z carries the keypoint's
-  /// octave sigma: ours is that residual with bf = 1 / depth_sigma_factor (345 px m), written in depth.
-  /// Residual in depth rather than u_r: one pixel row and one depth row, uncorrelated, units on each.
-  double depth_sigma_factor = 0.0029;
-  int max_iterations = 20;           ///< Levenberg-Marquardt iterations of the first (robust) solve
-  int refine_iterations = 10;        ///< of the second solve, after dropping outliers; 0 = no second solve
-  int num_threads = 1;               ///< Ceres threads
-  double chi2_outlier_mono = 5.991;  ///< chi2 95% for 2 dof, on the whitened squared error
-  double chi2_outlier_rgbd = 7.815;  ///< chi2 95% for 3 dof
+  double huber_mono = features::kHuberMono95;  ///< Huber threshold on the whitened 2-dof residual norm
+  double huber_rgbd = features::kHuberRgbd95;  ///< the same for the 3-dof RGB-D residual
+  /// Of sigma_z = depth_sigma_factor * z^2 * sigma_px (features/observation_model.hpp, where the default is
+  /// explained). The residual is in depth rather than ORB-SLAM2's u_r: one pixel row and one depth row,
+  /// uncorrelated, units on each.
+  double depth_sigma_factor = features::kDepthSigmaFactor;
+  int max_iterations = 20;     ///< Levenberg-Marquardt iterations of the first (robust) solve
+  int refine_iterations = 10;  ///< of the second solve, after dropping outliers; 0 = no second solve
+  int num_threads = 1;         ///< Ceres threads
+  double chi2_outlier_mono = features::kChi2Mono95;  ///< outlier test on the whitened squared error, 2 dof
+  double chi2_outlier_rgbd = features::kChi2Rgbd95;  ///< the same, 3 dof
   /// Free keyframes up to this count use DENSE_SCHUR (fastest for local BA), more use SPARSE_SCHUR.
   int dense_schur_max_keyframes = 40;
 

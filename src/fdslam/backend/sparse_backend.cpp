@@ -12,6 +12,8 @@ namespace fdslam::backend {
 
 void SparseBackendConfig::validate() const {
   ba.validate();
+  orb.validate("backend.orb");
+  map.validate("backend");
   if (local_window < 1) throw InputError("backend.local_window must be at least 1");
   if (!(feature_sigma_scale > 0.0) || !std::isfinite(feature_sigma_scale))
     throw InputError("backend.feature_sigma_scale must be positive and finite (got " +

@@ -37,10 +37,8 @@ struct SparseBackendConfig {
   double odometry_sigma_translation = 0.005;  ///< m
   double odometry_sigma_rotation = 0.002;     ///< rad (0.11 deg)
   /// Bundle adjustment weighs keypoint observations with sigma_px = feature_sigma_scale * 1.2^octave (and
-  /// the depth sigma, which grows with it). Their residuals alone look 3x smaller than 1.2^octave (whitened
-  /// RMS 0.3 on the synthetic loop), but their errors are correlated: each keyframe's points come from one
-  /// sub-map's surface, and at scale 1 they pulled the keyframes off the dense odometry (measurements:
-  /// docs/defaults.md).
+  /// the depth sigma, which grows with it): a keyframe's points come from one sub-map's surface, so their
+  /// errors are correlated and count for less than their spread says (docs/defaults.md).
   double feature_sigma_scale = 10.0;
 
   void validate() const;

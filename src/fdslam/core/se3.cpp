@@ -33,6 +33,34 @@ Vec3 so3_log(const Mat3& R) {
   return aa.angle() * aa.axis();
 }
 
+Pose se3_exp(const Vec6& xi) {
+  const Vec3 upsilon = xi.head<3>(), omega = xi.tail<3>();
+  const double theta = omega.norm();
+  Mat3 W;
+  W << 0.0, -omega.z(), omega.y(), omega.z(), 0.0, -omega.x(), -omega.y(), omega.x(), 0.0;
+  Mat3 V = Mat3::Identity();
+  if (theta < 1e-8) {
+    V += 0.5 * W;  // series to first order
+  } else {
+    const double t2 = theta * theta;
+    V += (1.0 - std::cos(theta)) / t2 * W + (theta - std::sin(theta)) / (t2 * theta) * W * W;
+  }
+  Pose T = Pose::Identity();
+  T.linear() = so3_exp(omega);
+  T.translation() = V * upsilon;
+  return T;
+}
+
+Pose compose(const Pose& a, const Pose& b) {
+  return orthonormalize(a * b);
+}
+
+Pose orthonormalize(const Pose& T) {
+  Pose out = T;
+  out.linear() = orthonormalize(T.linear());
+  return out;
+}
+
 Mat3 orthonormalize(const Mat3& R) {
   const Eigen::JacobiSVD<Mat3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 out = svd.matrixU() * svd.matrixV().transpose();

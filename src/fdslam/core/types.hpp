@@ -14,6 +14,8 @@ using Vec3 = Eigen::Vector3d;
 using Vec3f = Eigen::Vector3f;
 using Mat3 = Eigen::Matrix3d;
 using Mat4 = Eigen::Matrix4d;
+/// A twist xi = (upsilon, omega): translation part first (m), then rotation (rad, axis-angle).
+using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Quat = Eigen::Quaterniond;
 /// A rigid transform (rotation + translation), named by its frames, e.g. T_world_camera.
 using Pose = Eigen::Isometry3d;

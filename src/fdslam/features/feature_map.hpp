@@ -9,6 +9,7 @@
 // Not thread-safe: one thread (the back-end's) owns a FeatureMap.
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -64,6 +65,10 @@ struct FeatureMapConfig {
   LoopFusionConfig loop_fusion;
   RefinementConfig refinement;
   CullingConfig culling;
+
+  /// Throws InputError naming `what` (its prefix, e.g. "backend") and the field for values that cannot
+  /// work.
+  void validate(const std::string& what) const;
 };
 
 struct Observation {

@@ -3,6 +3,7 @@
 // sub-map, which is denoised by fusion and holds depth where the raw frame has holes).
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,6 +22,10 @@ struct OrbConfig {
   /// most this fraction of its depth: corners of objects sit on depth edges, where the nearest pixel's depth
   /// may belong to either side.
   double max_depth_spread = 0.03;
+
+  /// Throws InputError naming `what` (its prefix, e.g. "backend.orb") and the field for values that cannot
+  /// work.
+  void validate(const std::string& what) const;
 };
 
 /// Keypoints, descriptors and 3-D points of one image. Index i refers to the same feature in all three.

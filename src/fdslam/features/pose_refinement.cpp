@@ -12,7 +12,6 @@ namespace fdslam::features {
 namespace {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec3r = Eigen::Vector3d;
 using Mat36 = Eigen::Matrix<double, 3, 6>;
 

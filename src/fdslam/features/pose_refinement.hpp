@@ -5,6 +5,7 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
+#include "fdslam/features/observation_model.hpp"
 
 namespace fdslam::features {
 
@@ -18,14 +19,13 @@ struct Correspondence {
 };
 
 struct RefinementConfig {
-  int rounds = 4;            ///< re-classify inliers / outliers this many times
-  int iterations = 10;       ///< Gauss-Newton iterations per round
-  double chi2_mono = 5.991;  ///< 95 % of chi-square with 2 dof, on whitened residuals
-  double chi2_rgbd = 7.815;  ///< 95 % of chi-square with 3 dof (pixel + depth)
-  /// Depth residual sigma_z = depth_sigma_factor * z^2 * sigma_px, as backend::BaConfig (where the choice
-  /// is explained); the back-end sets it from BaConfig, so refinement and bundle adjustment weigh depth
-  /// alike.
-  double depth_sigma_factor = 0.0029;
+  int rounds = 4;                  ///< re-classify inliers / outliers this many times
+  int iterations = 10;             ///< Gauss-Newton iterations per round
+  double chi2_mono = kChi2Mono95;  ///< outlier test on the whitened squared residual, 2 dof
+  double chi2_rgbd = kChi2Rgbd95;  ///< the same, 3 dof (pixel + depth)
+  /// Of sigma_z, observation_model.hpp Eq. (1). Internal: the back-end sets it from BaConfig, so that
+  /// refinement and bundle adjustment weigh depth alike.
+  double depth_sigma_factor = kDepthSigmaFactor;
   int min_inliers = 12;  ///< fewer inliers: the refinement is reported as failed
 };
 

@@ -15,10 +15,10 @@ namespace fdslam::map {
 inline constexpr int kPageShift = 8;
 inline constexpr int kPageBlocks = 1 << kPageShift;
 
-/// Plain view of the pool for kernels.
+/// Read-only view of the pool for kernels (voxels are written through TsdfVolume only).
 struct PoolView {
   VoxelBlock* const* pages = nullptr;
-  VoxelBlock* block(std::int32_t i) const { return pages[i >> kPageShift] + (i & (kPageBlocks - 1)); }
+  const VoxelBlock* block(std::int32_t i) const { return pages[i >> kPageShift] + (i & (kPageBlocks - 1)); }
 };
 
 class BlockPool {
@@ -28,7 +28,9 @@ class BlockPool {
   void clear();
 
   std::size_t size() const { return coords_.size(); }
-  VoxelBlock& block(std::int32_t i) { return *view().block(i); }
+  VoxelBlock& block(std::int32_t i) {
+    return page_ptrs_[std::size_t(i >> kPageShift)][i & (kPageBlocks - 1)];
+  }
   const VoxelBlock& block(std::int32_t i) const { return *view().block(i); }
   const Eigen::Vector3i& coord(std::int32_t i) const { return coords_[static_cast<std::size_t>(i)]; }
   PoolView view() const { return {page_ptrs_.data()}; }

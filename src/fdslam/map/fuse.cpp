@@ -83,7 +83,6 @@ void fuse_into(TsdfVolume& target, const TsdfVolume& source, const Pose& T_targe
   });
   std::vector<std::vector<BlockKey>> keys;
   for (auto& c : collectors) keys.push_back(std::move(c.keys));
-  const std::vector<std::int32_t> touched = target.allocate(keys);
 
   FuseParams fp;
   fp.T_source_target = scaled(T_target_source.inverse(), 1.0 / source.voxel_size());
@@ -91,11 +90,12 @@ void fuse_into(TsdfVolume& target, const TsdfVolume& source, const Pose& T_targe
   fp.tsdf_scale = source.truncation() / target.truncation();
   fp.max_weight = static_cast<float>(target.config().max_weight) * kWeightScale;
   const VolumeView src = source.view();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched.size(), 4), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i)
-      fuse_block(target.block(touched[i]), target.pool().coord(touched[i]), src, fp);
-    target.update_surface_flags(touched, r.begin(), r.end());
-  });
+  target.write_blocks(
+      keys,
+      [&](VoxelBlock& block, const Eigen::Vector3i& coord, std::size_t) {
+        fuse_block(block, coord, src, fp);
+      },
+      4);
 }
 
 }  // namespace fdslam::map

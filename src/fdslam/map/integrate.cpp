@@ -79,7 +79,6 @@ void TsdfVolume::integrate(const cv::Mat& depth, const cv::Mat& colour, const Pi
   });
   std::vector<std::vector<BlockKey>> keys;
   for (auto& c : collectors) keys.push_back(std::move(c.keys));
-  const std::vector<std::int32_t> touched = allocate(keys);
 
   IntegrateParams ip;
   ip.T_camera_volume = to_rigid_f(T_volume_camera.inverse());
@@ -92,13 +91,12 @@ void TsdfVolume::integrate(const cv::Mat& depth, const cv::Mat& colour, const Pi
   ip.weight_power = config_.depth_weight_power;
   ip.weight_near = static_cast<float>(config_.depth_weight_near);
   const auto update = uses_avx2() ? integrate_block_avx2 : integrate_block;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched.size(), 8), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const Eigen::Vector3i& b = pool_.coord(touched[i]);
-      update(pool_.block(touched[i]), b.x(), b.y(), b.z(), ip, f);
-    }
-    update_surface_flags(touched, r.begin(), r.end());
-  });
+  write_blocks(
+      keys,
+      [&](VoxelBlock& block, const Eigen::Vector3i& b, std::size_t) {
+        update(block, b.x(), b.y(), b.z(), ip, f);
+      },
+      8);
 }
 
 }  // namespace fdslam::map

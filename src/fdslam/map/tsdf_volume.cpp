@@ -3,6 +3,9 @@
 #include <cassert>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "fdslam/map/cpu_features.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
 #include "fdslam/map/integrate_simd.hpp"
@@ -51,6 +54,17 @@ std::vector<std::int32_t> TsdfVolume::allocate(const std::vector<std::vector<Blo
       touched.push_back(i);
     }
   return touched;
+}
+
+std::vector<std::int32_t> TsdfVolume::write_blocks(const std::vector<std::vector<BlockKey>>& keys,
+                                                   const BlockWrite& write, std::size_t grain) {
+  const std::vector<std::int32_t> blocks = allocate(keys);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), grain), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i)
+      write(pool_.block(blocks[i]), pool_.coord(blocks[i]), i);
+    update_surface_flags(blocks, r.begin(), r.end());
+  });
+  return blocks;
 }
 
 bool TsdfVolume::uses_avx2() const {

@@ -12,6 +12,7 @@
 // anything else on the same volume. Each call parallelises internally with TBB.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -85,15 +86,22 @@ class TsdfVolume {
   /// Removes all blocks.
   void clear();
 
-  /// Low-level access, for kernels and global fusion.
+  /// A write of one block's voxels by write_blocks: the block, its block coordinates, and its position in
+  /// the list write_blocks returns.
+  using BlockWrite = std::function<void(VoxelBlock& block, const Eigen::Vector3i& coord, std::size_t i)>;
+  /// The one door for writing voxels besides integrate() (global fusion, decoding a saved volume): finds or
+  /// allocates the blocks with the given keys, calls `write` once on each distinct block, in parallel over
+  /// the blocks (`grain` blocks a task), and then keeps has_surface and the crossing masks of the written
+  /// blocks right. `write` must touch only the block it is given. Returns the pool indices of the distinct
+  /// blocks in the order first seen (`write`'s i). Not thread-safe (see above).
+  std::vector<std::int32_t> write_blocks(const std::vector<std::vector<BlockKey>>& keys,
+                                         const BlockWrite& write, std::size_t grain = 8);
+
+  /// Read-only access, for kernels, meshing and global fusion.
   VolumeView view() const;
   const BlockPool& pool() const { return pool_; }
   /// Index of block `coord`, or -1.
   std::int32_t find_block(const Eigen::Vector3i& coord) const;
-  /// Finds or allocates the blocks with the given keys; returns the indices of the distinct blocks among
-  /// them (each once). Not thread-safe (see above).
-  std::vector<std::int32_t> allocate(const std::vector<std::vector<BlockKey>>& keys);
-  VoxelBlock& block(std::int32_t i) { return pool_.block(i); }
   /// Blocks grouped by chunk (8^3 blocks), for culling whole chunks at once.
   const std::vector<std::vector<std::int32_t>>& chunks() const { return chunk_blocks_; }
   const Eigen::Vector3i& chunk_coord(std::size_t c) const { return chunk_coords_[c]; }
@@ -102,12 +110,15 @@ class TsdfVolume {
   bool has_surface(std::int32_t i) const { return surface_[static_cast<std::size_t>(i)] != 0; }
   /// The voxels of block i within one voxel of which a zero crossing may be (see CrossingMask).
   const CrossingMask& crossing_mask(std::int32_t i) const { return crossing_[static_cast<std::size_t>(i)]; }
-  /// Recomputes has_surface and the crossing masks for the given blocks (after modifying them). Thread-safe
-  /// for distinct blocks.
-  void update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin, std::size_t end);
 
  private:
   std::int32_t find_or_add(BlockKey key);
+  /// Finds or allocates the blocks with the given keys; returns the indices of the distinct blocks among
+  /// them (each once), in the order first seen.
+  std::vector<std::int32_t> allocate(const std::vector<std::vector<BlockKey>>& keys);
+  /// Recomputes has_surface and the crossing masks of blocks[begin, end) (after writing them). Thread-safe
+  /// for distinct blocks.
+  void update_surface_flags(const std::vector<std::int32_t>& blocks, std::size_t begin, std::size_t end);
 
   TsdfConfig config_;
   BlockHash hash_;

@@ -134,16 +134,16 @@ void shuffle_voxels(const std::vector<const VoxelBlock*>& blocks, std::uint8_t* 
 }
 
 /// The inverse of shuffle_voxels, into `blocks`.
-void unshuffle_voxels(const std::uint8_t* in, const std::vector<VoxelBlock*>& blocks) {
-  const std::size_t voxels = blocks.size() * kBlockVoxels, groups_per_block = kBlockVoxels / 8;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, voxels / 8, 1024), [&](const auto& r) {
-    std::uint64_t x[8];
-    for (std::size_t g = r.begin(); g < r.end(); ++g) {
-      for (std::size_t k = 0; k < 8; ++k) std::memcpy(&x[k], in + k * voxels + 8 * g, 8);
-      transpose_8x8_bytes(x);
-      std::memcpy(blocks[g / groups_per_block]->voxels + 8 * (g % groups_per_block), x, 64);
-    }
-  });
+/// Block b of n from the byte planes `in` that shuffle_voxels wrote: its 64 groups of 8 voxels.
+void unshuffle_block(const std::uint8_t* in, std::size_t n, std::size_t b, VoxelBlock& block) {
+  const std::size_t voxels = n * kBlockVoxels, groups_per_block = kBlockVoxels / 8;
+  std::uint64_t x[8];
+  for (std::size_t j = 0; j < groups_per_block; ++j) {
+    const std::size_t g = b * groups_per_block + j;
+    for (std::size_t k = 0; k < 8; ++k) std::memcpy(&x[k], in + k * voxels + 8 * g, 8);
+    transpose_8x8_bytes(x);
+    std::memcpy(block.voxels + 8 * j, x, 64);
+  }
 }
 
 /// Coordinates then voxels of every block, in pool order, into raw[0, blocks x (12 + 4096)).
@@ -305,21 +305,22 @@ TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::
                        std::to_string(c[1]) + ", " + std::to_string(c[2]) + ") is out of range");
     keys[b] = pack_block(c[0], c[1], c[2]);
   }
-  const std::vector<std::int32_t> indices = volume.allocate({keys});
-  if (indices.size() != n)
-    throw InputError(what + ": " + std::to_string(n - indices.size()) + " blocks are stored twice");
-  std::vector<VoxelBlock*> blocks(n);
-  for (std::size_t b = 0; b < n; ++b) blocks[b] = &volume.block(indices[b]);
   const std::uint8_t* voxels = raw.get() + n * kCoordBytes;
-  if (h.flags & kShuffled) {
-    unshuffle_voxels(voxels, blocks);
-  } else {
-    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t b) {
-      std::memcpy(blocks[b]->voxels, voxels + b * kVoxelBytes, kVoxelBytes);
-    });
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
-                    [&](const auto& r) { volume.update_surface_flags(indices, r.begin(), r.end()); });
+  const bool shuffled = h.flags & kShuffled;
+  // Block b is the b-th distinct key; with a key stored twice the write is wrong, and the volume thrown away.
+  const std::size_t distinct = volume
+                                   .write_blocks(
+                                       {keys},
+                                       [&](VoxelBlock& block, const Eigen::Vector3i&, std::size_t b) {
+                                         if (shuffled)
+                                           unshuffle_block(voxels, n, b, block);
+                                         else
+                                           std::memcpy(block.voxels, voxels + b * kVoxelBytes, kVoxelBytes);
+                                       },
+                                       64)
+                                   .size();
+  if (distinct != n)
+    throw InputError(what + ": " + std::to_string(n - distinct) + " blocks are stored twice");
   return volume;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// A TSDF volume as bytes, for saving maps (issue 19): only the allocated blocks, compressed, behind a
+// A TSDF volume as bytes, for saving maps: only the allocated blocks, compressed, behind a
 // header with a magic, a format version and a checksum, so that a file of another version is refused and a
 // truncated or corrupted one is detected, never read wrongly.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The association gate on normals, widened by depth where the measured normals disagree more (issue 17).
+// The association gate on normals, widened by depth where the measured normals disagree more.
 //
 // A frame normal is a difference of neighbouring depths, so its noise grows with the depth noise (Kinect-like
 // sensors: sigma_z ~ z^2) and shrinks with the pixel footprint (~ z / f): far surfaces of a low-resolution or

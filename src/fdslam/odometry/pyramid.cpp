@@ -243,10 +243,6 @@ FramePyramid build_pyramid(const cv::Mat& depth_m, const cv::Mat& rgb, const Pin
   return pyramid;
 }
 
-SurfaceImage surface_from_depth(const cv::Mat& depth_m, const cv::Mat& rgb, const PinholeCamera& camera) {
-  return std::move(build_pyramid(depth_m, rgb, camera, 1).levels.front());
-}
-
 SurfaceImage downsample(const SurfaceImage& in) {
   validate_surface(in, "odometry model");
   require_even(in.points.size(), "odometry model pyramid");

@@ -31,10 +31,6 @@ struct FramePyramid {
 FramePyramid build_pyramid(const cv::Mat& depth_m, const cv::Mat& rgb, const PinholeCamera& camera,
                            int levels, cv::Size base_size = {});
 
-/// The surface of one depth frame at full resolution (the first level of build_pyramid): points, normals
-/// (toward the camera) and intensity. A model for the first frame, frame-to-frame tracking and tests.
-SurfaceImage surface_from_depth(const cv::Mat& depth_m, const cv::Mat& rgb, const PinholeCamera& camera);
-
 /// Half-resolution copy of a surface: per 2x2 block, points, normals (renormalised) and intensity are
 /// averaged over the pixels whose depth is consistent with the block's median depth (no foreground /
 /// background mixing). Throws InputError for an odd size or images that disagree with the camera.

@@ -1,5 +1,5 @@
 #pragma once
-// A robust scale of each term's residuals, measured every linearisation (issue 17): the tracker can then
+// A robust scale of each term's residuals, measured every linearisation: the tracker can then
 // normalise the geometric and the photometric term each by its own residual spread instead of fixed,
 // per-data-set scales and a tuned relative weight.
 //

@@ -103,7 +103,7 @@ Pose start_pose(const Pose& T_model_camera_guess) {
   Pose guess = T_model_camera_guess;
   // A guess chained from many products drifts off SO(3); iterating on it would carry the drift into the
   // result (and, fed back as the next guess, double it every frame). Project it first.
-  if (is_finite(guess)) guess.linear() = orthonormalize(guess.linear());
+  if (is_finite(guess)) guess = orthonormalize(guess);
   return guess;
 }
 

@@ -34,9 +34,8 @@ std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
     volumes[j]->pin()->raycast(model_camera, T_j_guess, model);
     const odometry::TrackingResult r = tracker.track(model, keyframe, Pose::Identity());
     if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
-    Pose T_j_k = T_j_guess * r.T_model_camera;
-    T_j_k.linear() = orthonormalize(T_j_k.linear());
-    out.push_back({j, k, T_j_k, config.sigma_translation, config.sigma_rotation});
+    out.push_back(
+        {j, k, compose(T_j_guess, r.T_model_camera), config.sigma_translation, config.sigma_rotation});
   }
   return out;
 }

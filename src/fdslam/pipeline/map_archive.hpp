@@ -1,5 +1,5 @@
 #pragma once
-// A saved map (issue 19): a folder that a later session loads to continue or localise in it.
+// A saved map: a folder that a later session loads to continue or localise in it.
 //
 //   manifest.json          format "fdslam-map", format_version, the camera, and per sub-map its pose
 //                          (T_world_submap), frame range, flags and files with their sizes and XXH64

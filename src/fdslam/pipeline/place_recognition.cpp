@@ -111,8 +111,7 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
   const odometry::TrackingResult t = views.tracker.track(model, views.keyframe, Pose::Identity());
   c.tracked = t.ok();
   c.inlier_fraction = t.inlier_fraction;
-  Pose T_j_k = T_ransac * t.T_model_camera;
-  T_j_k.linear() = orthonormalize(T_j_k.linear());
+  const Pose T_j_k = compose(T_ransac, t.T_model_camera);
   c.T_candidate_submap = T_j_k;
   if (!t.ok()) {
     c.reason = "not tracked (" + odometry::to_string(t.reason) + ")";
@@ -128,8 +127,7 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
   views.volumes[k]->pin()->raycast(views.model_camera, T_j_k.inverse(), model);
   const odometry::TrackingResult back =
       views.tracker.track(model, views.older_keyframe(int(j)), Pose::Identity());
-  Pose T_k_j = T_j_k.inverse() * back.T_model_camera;
-  T_k_j.linear() = orthonormalize(T_k_j.linear());
+  const Pose T_k_j = compose(T_j_k.inverse(), back.T_model_camera);
   if (!back.ok() ||
       !within(T_j_k * T_k_j, config_.reverse_agree_translation, config_.reverse_agree_rotation_deg))
     return;

@@ -46,9 +46,8 @@ std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_o
     const odometry::TrackingResult r = tracker.track(model, frame, Pose::Identity());
     if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
     if (best && best->inlier_fraction >= r.inlier_fraction) continue;
-    Pose T = c.T_submap_camera * r.T_model_camera;
-    T.linear() = orthonormalize(T.linear());
-    best = Relocalisation{target.submap, T, c.inliers, r.inlier_fraction};
+    best = Relocalisation{target.submap, compose(c.T_submap_camera, r.T_model_camera), c.inliers,
+                          r.inlier_fraction};
   }
   return best;
 }

@@ -232,10 +232,7 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
     record.lost_reason = result.reason;
     return T_world_guess;
   }
-  Pose T_world_camera = T_world_model * result.T_model_camera;
-  // Chained products drift off SO(3) by rounding; Isometry inverses assume orthonormal rotations.
-  T_world_camera.linear() = orthonormalize(T_world_camera.linear());
-  return T_world_camera;
+  return compose(T_world_model, result.T_model_camera);
 }
 
 void System::localise(const RgbdFrame& frame, FrameRecord& record) {
@@ -249,7 +246,7 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
         tracker_.track(model_, pyramid_, T_world_model.inverse() * predict_T_world_camera());
     keep_figures(result, record);
     if (result.ok()) {
-      T_world_camera = T_world_model * result.T_model_camera;
+      T_world_camera = compose(T_world_model, result.T_model_camera);
     } else {
       record.lost = true;
       record.lost_reason = result.reason;
@@ -258,7 +255,7 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
   if (!T_world_camera && record.lost_reason != odometry::LostReason::NoDepth && !frame.colour.empty()) {
     if (const std::optional<Relocalisation> r = relocalise(frame, keyframe_targets(loaded_submaps_))) {
       submap = std::size_t(r->submap);
-      T_world_camera = submaps_[submap].T_world_submap * r->T_submap_camera;
+      T_world_camera = compose(submaps_[submap].T_world_submap, r->T_submap_camera);
       relocalisations_.push_back(
           {frame.index, r->submap, r->submap, r->feature_inliers, r->inlier_fraction, r->T_submap_camera});
     }
@@ -272,7 +269,6 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
     return;
   }
   stage.reset();
-  T_world_camera->linear() = orthonormalize(T_world_camera->linear());
   raycast_localisation_model(submap, *T_world_camera, frame.depth);
   record.timing.raycast = stage.elapsed_ms();
   record.submap = submaps_[model_submap_].id;
@@ -571,12 +567,9 @@ void System::anchor_segment(const Relocalisation& r, const Pose& T_active_camera
   const std::size_t active = submaps_.size() - 1;
   const Pose T_target_active = r.T_submap_camera * T_active_camera.inverse();
   const Pose T_world_active = submaps_[std::size_t(r.submap)].T_world_submap * T_target_active;
-  Pose correction = T_world_active * submaps_[active].T_world_submap.inverse();
-  correction.linear() = orthonormalize(correction.linear());
+  const Pose correction = compose(T_world_active, submaps_[active].T_world_submap.inverse());
   for (std::size_t i = segment_start_; i <= active; ++i) {
-    Pose T = correction * submaps_[i].T_world_submap;
-    T.linear() = orthonormalize(T.linear());
-    submaps_[i].T_world_submap = T;
+    submaps_[i].T_world_submap = compose(correction, submaps_[i].T_world_submap);
     submaps_[i].anchored = true;
   }
   relocalisations_.push_back({frame_index, submaps_[active].id, r.submap, r.feature_inliers,
@@ -636,13 +629,10 @@ void System::apply_backend_poses() {
   std::vector<Pose> poses;
   if (!backend_ || !backend_->latest_poses(poses, backend_version_) || poses.empty()) return;
   const std::size_t m = std::min(poses.size(), submaps_.size());
-  Pose correction = poses[m - 1] * submaps_[m - 1].T_world_submap.inverse();
-  correction.linear() = orthonormalize(correction.linear());
-  for (std::size_t i = 0; i < submaps_.size(); ++i) {
-    Pose T = i < m ? poses[i] : correction * submaps_[i].T_world_submap;
-    T.linear() = orthonormalize(T.linear());
-    submaps_[i].T_world_submap = T;
-  }
+  const Pose correction = compose(poses[m - 1], submaps_[m - 1].T_world_submap.inverse());
+  for (std::size_t i = 0; i < submaps_.size(); ++i)
+    submaps_[i].T_world_submap =
+        i < m ? orthonormalize(poses[i]) : compose(correction, submaps_[i].T_world_submap);
 }
 
 void System::finish(Finish how) {
@@ -692,9 +682,7 @@ void System::keep_the_largest_map() {
   const Pose T_new_world = submaps_[best_first].T_world_submap.inverse();
   for (std::size_t i = 0; i < submaps_.size(); ++i) {
     submaps_[i].anchored = i >= best_first && i < end;
-    Pose T = T_new_world * submaps_[i].T_world_submap;
-    T.linear() = orthonormalize(T.linear());
-    submaps_[i].T_world_submap = T;
+    submaps_[i].T_world_submap = compose(T_new_world, submaps_[i].T_world_submap);
   }
   largest_map_kept_ = true;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The SLAM system: wires odometry and sub-maps frame by frame (issue 3: dense sub-mapping core).
+// The SLAM system: wires odometry and sub-maps frame by frame.
 //
 // Per frame: build the frame pyramid at the model's resolution, track it against the ray-cast of the active
 // sub-map (frame-to-model), integrate it into that sub-map, ray-cast the model for the next frame. A new
@@ -61,7 +61,7 @@ struct PipelineConfig {
   map::TsdfConfig tsdf;
   odometry::TrackerConfig tracker;
   SubmapConfig submaps;
-  /// Sparse feature map + bundle adjustment over sub-map poses in a background thread (issue 4).
+  /// Sparse feature map + bundle adjustment over sub-map poses in a background thread.
   bool use_backend = true;
   backend::SparseBackendConfig backend;
   /// Dense loop constraints from each closed keyframe to the older sub-maps near it (with the back-end).

@@ -1,5 +1,5 @@
 #pragma once
-// report.html of a run folder (issue 19): one self-contained page (it opens from disk, with no network)
+// report.html of a run folder: one self-contained page (it opens from disk, with no network)
 // with the trajectory from above against the ground truth, the translation error over time with the lost
 // and relocalised frames marked, the time per frame by stage, the sub-maps and loop candidates, the
 // stats.json figures, and an interactive 3-D view of the (decimated) mesh and the trajectory (three.js,

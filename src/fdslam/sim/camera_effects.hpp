@@ -1,7 +1,7 @@
 #pragma once
 // Photometric effects of a real RGB-D camera on its colour images: auto-exposure and white balance that
 // drift while the camera moves, and vignetting. The same surface then changes intensity from frame to frame,
-// which a photometric tracker must model (issue 17). Deterministic for (seed, time).
+// which a photometric tracker must model. Deterministic for (seed, time).
 #include <cstdint>
 #include <string>
 
