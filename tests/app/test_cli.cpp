@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_test_util.hpp"
 #include "fdslam/app/command.hpp"
@@ -115,6 +115,29 @@ TEST(Cli, ConfigPrintRoundTripsAndFileOverridesDefaults) {
   EXPECT_EQ(c.rpe.unit, eval::DeltaUnit::Frames);
   ASSERT_TRUE(c.dataset.intrinsics.has_value());
   EXPECT_EQ(c.dataset.intrinsics->fy, 501.0);
+}
+
+// Fields that were once only in the code reach the structs they set, and bad values there are refused with
+// the field's name.
+TEST(Cli, BackEndAndModelRefreshFieldsAreRead) {
+  const AppConfig c = parse_config(
+      "pipeline:\n  model_refresh:\n    max_frames: 5\n  backend:\n    orb:\n      levels: 6\n"
+      "    association:\n      fine_max_hamming: 80\n    culling:\n      min_visible: 3\n"
+      "    ba:\n      chi2_outlier_rgbd: 9.5\n",
+      "test");
+  EXPECT_EQ(c.pipeline.model_refresh.max_frames, 5);
+  EXPECT_EQ(c.pipeline.backend.orb.levels, 6);
+  EXPECT_EQ(c.pipeline.backend.map.association.fine.max_hamming, 80);
+  EXPECT_EQ(c.pipeline.backend.map.culling.min_visible, 3);
+  EXPECT_EQ(c.pipeline.backend.ba.chi2_outlier_rgbd, 9.5);
+  const AppConfig bad = parse_config("pipeline:\n  backend:\n    orb:\n      scale_factor: 0.9\n", "test");
+  try {
+    bad.pipeline.validate();
+    ADD_FAILURE() << "scale_factor 0.9 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend.orb: scale_factor must be > 1"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Cli, ConfigTyposAndWrongTypesAreErrors) {

@@ -3,6 +3,8 @@
 // the true world frame) are within 3 cm (ORB corners of the synthetic textures move by 1-3 px between views,
 // 1-3 cm at 2-4 m).
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -179,6 +181,65 @@ TEST(FeatureMap, RejectsBadInput) {
   FeatureMapConfig bad;
   bad.loop_fusion.search.max_ratio = 1.5;
   EXPECT_THROW(FeatureMap(PinholeCamera{}, bad), InputError);
+}
+
+// Each bad value is refused with a message that names the field and the config it sits in.
+TEST(FeatureMap, ConfigValidationNamesTheField) {
+  const auto message = [](const FeatureMapConfig& c) {
+    try {
+      c.validate("backend");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message(FeatureMapConfig{}), "accepted");
+  FeatureMapConfig c;
+  c.association.coarse.max_hamming = 300;
+  EXPECT_NE(message(c).find("backend.association (coarse pass): max_hamming"), std::string::npos)
+      << message(c);
+  c = {};
+  c.association.fine.radius_px = 0.0;
+  EXPECT_NE(message(c).find("fine pass): radius_px"), std::string::npos) << message(c);
+  c = {};
+  c.association.neighbour_max_angle_deg = 200.0;
+  EXPECT_NE(message(c).find("neighbour_max_angle_deg"), std::string::npos) << message(c);
+  c = {};
+  c.culling.min_found_ratio = 1.5;
+  EXPECT_NE(message(c).find("backend.culling"), std::string::npos) << message(c);
+  c = {};
+  c.refinement.rounds = 0;
+  EXPECT_NE(message(c).find("backend.refinement: rounds"), std::string::npos) << message(c);
+  c = {};
+  c.loop_fusion.max_point_distance = std::nan("");
+  EXPECT_NE(message(c).find("backend.loop_fusion"), std::string::npos) << message(c);
+}
+
+TEST(OrbFeatures, ConfigValidationNamesTheField) {
+  EXPECT_NO_THROW(OrbConfig{}.validate("backend.orb"));
+  const auto message = [](const OrbConfig& c) {
+    try {
+      c.validate("backend.orb");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  OrbConfig c;
+  c.scale_factor = 1.0f;
+  EXPECT_EQ(message(c), "backend.orb: scale_factor must be > 1");
+  c = {};
+  c.levels = 0;
+  EXPECT_EQ(message(c), "backend.orb: levels must be in 1..32");
+  c = {};
+  c.fast_threshold = 0;
+  EXPECT_EQ(message(c), "backend.orb: fast_threshold must be in 1..255");
+  c = {};
+  c.num_features = 0;
+  EXPECT_EQ(message(c), "backend.orb: num_features must be >= 1");
+  // extract_features refuses it too, rather than leaving it to OpenCV's assertions.
+  const cv::Mat rgb(48, 64, CV_8UC3, cv::Scalar::all(0)), points(48, 64, CV_32FC3, cv::Scalar::all(1));
+  EXPECT_THROW(extract_features(rgb, points, c), InputError);
 }
 
 TEST(OrbFeatures, RejectsImagesOfTheWrongTypeOrSize) {

@@ -133,8 +133,7 @@ void shuffle_voxels(const std::vector<const VoxelBlock*>& blocks, std::uint8_t* 
   });
 }
 
-/// The inverse of shuffle_voxels, into `blocks`.
-/// Block b of n from the byte planes `in` that shuffle_voxels wrote: its 64 groups of 8 voxels.
+/// The inverse of shuffle_voxels for block b of n: its 64 groups of 8 voxels from the byte planes `in`.
 void unshuffle_block(const std::uint8_t* in, std::size_t n, std::size_t b, VoxelBlock& block) {
   const std::size_t voxels = n * kBlockVoxels, groups_per_block = kBlockVoxels / 8;
   std::uint64_t x[8];

@@ -34,6 +34,7 @@ odometry::TrackerConfig verification_tracker(odometry::TrackerConfig c) {
 
 void PipelineConfig::validate() const {
   tracker.validate();
+  backend.validate();  // also without the back-end: a bad value is an error where it is written
   loops.validate();
   recovery.validate();
   wide_search.validate();
