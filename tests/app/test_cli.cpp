@@ -10,6 +10,7 @@
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/config.hpp"
 #include "fdslam/core/error.hpp"
+#include "input_error.hpp"
 #include "test_data.hpp"
 
 namespace fdslam::app {
@@ -131,13 +132,7 @@ TEST(Cli, BackEndAndModelRefreshFieldsAreRead) {
   EXPECT_EQ(c.pipeline.backend.map.culling.min_visible, 3);
   EXPECT_EQ(c.pipeline.backend.ba.chi2_outlier_rgbd, 9.5);
   const AppConfig bad = parse_config("pipeline:\n  backend:\n    orb:\n      scale_factor: 0.9\n", "test");
-  try {
-    bad.pipeline.validate();
-    ADD_FAILURE() << "scale_factor 0.9 was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend.orb: scale_factor must be > 1"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_INPUT_ERROR(bad.pipeline.validate(), "backend.orb: scale_factor must be > 1");
 }
 
 TEST(Cli, ConfigTyposAndWrongTypesAreErrors) {

@@ -11,6 +11,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/features/feature_map.hpp"
 #include "features_test_util.hpp"
+#include "input_error.hpp"
 
 namespace fdslam::features {
 namespace {
@@ -185,45 +186,31 @@ TEST(FeatureMap, RejectsBadInput) {
 
 // Each bad value is refused with a message that names the field and the config it sits in.
 TEST(FeatureMap, ConfigValidationNamesTheField) {
-  const auto message = [](const FeatureMapConfig& c) {
-    try {
-      c.validate("backend");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
-  EXPECT_EQ(message(FeatureMapConfig{}), "accepted");
+  EXPECT_NO_THROW(FeatureMapConfig{}.validate("backend"));
   FeatureMapConfig c;
   c.association.coarse.max_hamming = 300;
-  EXPECT_NE(message(c).find("backend.association (coarse pass): max_hamming"), std::string::npos)
-      << message(c);
+  EXPECT_INPUT_ERROR(c.validate("backend"), "backend.association (coarse pass): max_hamming");
   c = {};
   c.association.fine.radius_px = 0.0;
-  EXPECT_NE(message(c).find("fine pass): radius_px"), std::string::npos) << message(c);
+  EXPECT_INPUT_ERROR(c.validate("backend"), "fine pass): radius_px");
   c = {};
   c.association.neighbour_max_angle_deg = 200.0;
-  EXPECT_NE(message(c).find("neighbour_max_angle_deg"), std::string::npos) << message(c);
+  EXPECT_INPUT_ERROR(c.validate("backend"), "neighbour_max_angle_deg");
   c = {};
   c.culling.min_found_ratio = 1.5;
-  EXPECT_NE(message(c).find("backend.culling"), std::string::npos) << message(c);
+  EXPECT_INPUT_ERROR(c.validate("backend"), "backend.culling");
   c = {};
   c.refinement.rounds = 0;
-  EXPECT_NE(message(c).find("backend.refinement: rounds"), std::string::npos) << message(c);
+  EXPECT_INPUT_ERROR(c.validate("backend"), "backend.refinement: rounds");
   c = {};
   c.loop_fusion.max_point_distance = std::nan("");
-  EXPECT_NE(message(c).find("backend.loop_fusion"), std::string::npos) << message(c);
+  EXPECT_INPUT_ERROR(c.validate("backend"), "backend.loop_fusion");
 }
 
 TEST(OrbFeatures, ConfigValidationNamesTheField) {
   EXPECT_NO_THROW(OrbConfig{}.validate("backend.orb"));
   const auto message = [](const OrbConfig& c) {
-    try {
-      c.validate("backend.orb");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    return fdslam::testing::input_error_of([&] { c.validate("backend.orb"); });
   };
   OrbConfig c;
   c.scale_factor = 1.0f;

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
-#include <numeric>
 #include <ostream>
 #include <sstream>
 
@@ -50,16 +49,24 @@ double peak_rss_mb(double now_mb = rss_mb()) {
   return std::max(now_mb, static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux reports kilobytes
 }
 
-double mean(const std::vector<double>& v) {
-  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
-
 std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
                            double pipeline::FrameTiming::*field) {
   std::vector<double> v;
   v.reserve(frames.size());
   for (const auto& f : frames) v.push_back(f.timing.*field);
   return v;
+}
+
+/// One summary (eval::mean, eval::median) of each stage's milliseconds over the frames.
+nlohmann::json per_stage(const std::vector<pipeline::FrameRecord>& frames,
+                         double (*summary)(std::vector<double>)) {
+  using T = pipeline::FrameTiming;
+  nlohmann::json out;
+  for (const auto& [name, field] : {std::pair{"pyramid", &T::pyramid}, std::pair{"tracking", &T::tracking},
+                                    std::pair{"integration", &T::integration},
+                                    std::pair{"raycast", &T::raycast}, std::pair{"total", &T::total}})
+    out[name] = summary(column(frames, field));
+  return out;
 }
 
 /// The pipeline config for this data set: the photometric term compares colour at pixels found through
@@ -379,8 +386,8 @@ class RunCommand : public Command {
       const auto& record = system.process(frame);
       recent.push_back(record.timing.total);
       if (recent.size() > 30) recent.erase(recent.begin());
-      const double fps = 1000.0 / std::max(1e-3, mean(recent));  // throughput: frames that skip the
-                                                                 // ray-cast are cheaper than the rest
+      const double fps = 1000.0 / std::max(1e-3, eval::mean(recent));  // throughput: frames that skip the
+                                                                       // ray-cast are cheaper than the rest
       char extra[96];
       std::snprintf(extra, sizeof(extra), "%.1f fps, %zu sub-maps, %zu lost", fps, system.submaps().size(),
                     system.lost_frames());
@@ -441,11 +448,13 @@ class RunCommand : public Command {
   nlohmann::json summary(const pipeline::System& system) const {
     const auto& frames = system.frames();
     const auto totals = column(frames, &pipeline::FrameTiming::total);
-    const double median_total = eval::median(totals);
+    nlohmann::json medians = per_stage(frames, eval::median);
     // Per-frame cost must not grow with the sequence: the first and the last 100 frames side by side.
     const std::size_t k = std::min<std::size_t>(100, totals.size());
     const std::vector<double> first(totals.begin(), totals.begin() + static_cast<std::ptrdiff_t>(k));
     const std::vector<double> last(totals.end() - static_cast<std::ptrdiff_t>(k), totals.end());
+    medians["total_first_100"] = eval::median(first);
+    medians["total_last_100"] = eval::median(last);
     return {{"dataset", folder_},
             {"frames", frames.size()},
             {"submaps", system.submaps().size()},
@@ -458,23 +467,11 @@ class RunCommand : public Command {
             {"relocalisations", relocalisations_json(system)},
             {"relocalisation_candidates", relocalisation_candidates_json(system)},
             {"loops", loops_json(system)},
-            {"fps", 1000.0 / std::max(1e-6, mean(totals))},
-            {"mean_ms",
-             {{"pyramid", mean(column(frames, &pipeline::FrameTiming::pyramid))},
-              {"tracking", mean(column(frames, &pipeline::FrameTiming::tracking))},
-              {"integration", mean(column(frames, &pipeline::FrameTiming::integration))},
-              {"raycast", mean(column(frames, &pipeline::FrameTiming::raycast))},
-              {"total", mean(totals)}}},
+            {"fps", 1000.0 / std::max(1e-6, eval::mean(totals))},
+            {"mean_ms", per_stage(frames, eval::mean)},
             {"model_raycasts", std::count_if(frames.begin(), frames.end(),
                                              [](const pipeline::FrameRecord& f) { return f.model_raycast; })},
-            {"median_ms",
-             {{"pyramid", eval::median(column(frames, &pipeline::FrameTiming::pyramid))},
-              {"tracking", eval::median(column(frames, &pipeline::FrameTiming::tracking))},
-              {"integration", eval::median(column(frames, &pipeline::FrameTiming::integration))},
-              {"raycast", eval::median(column(frames, &pipeline::FrameTiming::raycast))},
-              {"total", median_total},
-              {"total_first_100", eval::median(first)},
-              {"total_last_100", eval::median(last)}}},
+            {"median_ms", medians},
             {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)},
             {"map_memory", map_memory_json(system)}};
   }

@@ -16,6 +16,12 @@ double median(std::vector<double> values) {
   return 0.5 * (lower + upper);
 }
 
+double mean(std::vector<double> values) {
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
+
 ErrorStats compute_stats(std::vector<double> values) {
   ErrorStats s;
   s.count = values.size();

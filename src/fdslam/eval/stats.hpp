@@ -21,5 +21,7 @@ struct ErrorStats {
 ErrorStats compute_stats(std::vector<double> values);
 /// The median as numpy.median defines it (empty -> 0).
 double median(std::vector<double> values);
+/// The arithmetic mean, summed in order (empty -> 0).
+double mean(std::vector<double> values);
 
 }  // namespace fdslam::eval

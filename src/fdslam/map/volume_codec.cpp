@@ -306,18 +306,14 @@ TsdfVolume decode_volume(const std::uint8_t* data, std::size_t size, const std::
   }
   const std::uint8_t* voxels = raw.get() + n * kCoordBytes;
   const bool shuffled = h.flags & kShuffled;
-  // Block b is the b-th distinct key; with a key stored twice the write is wrong, and the volume thrown away.
-  const std::size_t distinct = volume
-                                   .write_blocks(
-                                       {keys},
-                                       [&](VoxelBlock& block, const Eigen::Vector3i&, std::size_t b) {
-                                         if (shuffled)
-                                           unshuffle_block(voxels, n, b, block);
-                                         else
-                                           std::memcpy(block.voxels, voxels + b * kVoxelBytes, kVoxelBytes);
-                                       },
-                                       64)
-                                   .size();
+  const auto copy_block = [&](VoxelBlock& block, const Eigen::Vector3i&, std::size_t b) {
+    if (shuffled)
+      unshuffle_block(voxels, n, b, block);
+    else
+      std::memcpy(block.voxels, voxels + b * kVoxelBytes, kVoxelBytes);
+  };
+  // Block b is the b-th distinct key; with a key stored twice the copy is wrong, and the volume thrown away.
+  const std::size_t distinct = volume.write_blocks({keys}, copy_block, 64).size();
   if (distinct != n)
     throw InputError(what + ": " + std::to_string(n - distinct) + " blocks are stored twice");
   return volume;

@@ -734,9 +734,7 @@ bool System::model_covers(const cv::Mat& depth) const {
 bool System::model_reusable(std::size_t submap, const Pose& T_world_camera) const {
   const ModelRefreshConfig& c = config_.model_refresh;
   if (model_uses_ < 1 || model_uses_ >= c.max_frames || model_submap_ != submap) return false;
-  const Pose d = T_world_model().inverse() * T_world_camera;
-  return d.translation().norm() <= c.max_translation &&
-         rotation_angle(d.linear()) <= c.max_rotation_deg * M_PI / 180.0;
+  return within(T_world_model().inverse() * T_world_camera, c.max_translation, c.max_rotation_deg);
 }
 
 void System::raycast_model(std::size_t submap, const Pose& T_world_camera) {
