@@ -25,7 +25,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 bench: configure
-	@cmake --build $(BUILD) -j$(JOBS) --target fdslam bench_tsdf_vs_open3d bench_descriptors bench_volume_codec
+	@cmake --build $(BUILD) -j$(JOBS) --target fdslam bench_tsdf_vs_open3d bench_descriptors bench_volume_codec bench_frame_to_frame
 	@bash scripts/bench.sh $(BUILD)
 
 crossval: configure

@@ -20,3 +20,14 @@ add_executable(bench_tsdf EXCLUDE_FROM_ALL map/bench_tsdf.cpp)
 target_link_libraries(bench_tsdf PRIVATE fdslam::map fdslam::io CLI11::CLI11)
 target_compile_definitions(bench_tsdf PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
 fdslam_warnings(bench_tsdf)
+
+# The frame-to-frame tracking runner: the real-data accuracy tests (tests/odometry) and its benchmark share it.
+add_library(fdslam_frame_to_frame STATIC odometry/frame_to_frame.cpp)
+target_include_directories(fdslam_frame_to_frame PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/odometry)
+target_link_libraries(fdslam_frame_to_frame PUBLIC fdslam::odometry fdslam::io PRIVATE spdlog::spdlog)
+fdslam_warnings(fdslam_frame_to_frame)
+
+add_executable(bench_frame_to_frame EXCLUDE_FROM_ALL odometry/bench_frame_to_frame.cpp)
+target_link_libraries(bench_frame_to_frame PRIVATE fdslam_frame_to_frame CLI11::CLI11 TBB::tbb)
+target_compile_definitions(bench_frame_to_frame PRIVATE FDSLAM_DATA_DIR="${FDSLAM_DATA_DIR}")
+fdslam_warnings(bench_frame_to_frame)

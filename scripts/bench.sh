@@ -15,6 +15,7 @@
 #  6. Bounded memory (pipeline.map_memory) on the building-scale synthetic sequence: all sub-maps in memory
 #     against the default budget and a small one; fps, peak RSS against frames, trajectory differences
 #     (scripts/bench_memory.sh).
+#  7. Dense tracking frame to frame (frame pyramid, track()) on RedKitchen and fr1/rpy, 2 threads and 1.
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -108,6 +109,9 @@ echo "== TSDF integrate + ray-cast vs Open3D VoxelBlockGrid (RedKitchen, 200 fra
 
 echo "== saved volumes: codec size and speed (RedKitchen, 200 frames in one volume)"
 "$build/bench/bench_volume_codec" "$data/7scenes_redkitchen" 200
+
+echo "== dense tracking frame to frame (RedKitchen 201 frames, fr1/rpy 150; 2 threads and 1)"
+"$build/bench/bench_frame_to_frame" --frames 201
 
 echo "== place: sub-map cloud + descriptor network per point budget (RedKitchen, 200 frames)"
 "$build/bench/bench_descriptors" "$data/7scenes_redkitchen"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Bounded memory on the building-scale synthetic sequence (docs/map_storage.md): the same run with every
 # sub-map kept in memory (map_memory.compact: false), with the default budget, and with a small budget that
-# makes sub-maps go to disk. Prints, for each: median fps, peak RSS, sub-map memory at the end, ATE, the
-# sub-maps' final states, then the largest difference between each bounded run's trajectory and the
+# makes sub-maps go to disk. Prints, for each: fps (1000 / the mean ms per frame), peak RSS, sub-map memory
+# at the end, ATE, the sub-maps' final states, then the largest difference between each bounded run's trajectory and the
 # all-in-memory one's, peak RSS against frames processed and the resident set's range after the first tenth
 # (from timing.csv). Several minutes per run.
 #   scripts/bench_memory.sh [BUILD] [FRAMES]
@@ -32,7 +32,7 @@ for r in "${runs[@]}"; do
   run_fdslam "${config[@]}" run "$seq" --out "$out/$r" --no-mesh --max-map-memory 20 > /dev/null 2>&1
 done
 
-echo "| run | frames | median fps | peak RSS (MB) | sub-maps | in memory at the end (MB) | resident / compact / on disk | spills | ATE (m) |"
+echo "| run | frames | fps | peak RSS (MB) | sub-maps | in memory at the end (MB) | resident / compact / on disk | spills | ATE (m) |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for r in "${runs[@]}"; do
   s=$out/$r/stats.json

@@ -42,7 +42,7 @@ quiet eval recon "$out/b/mesh.ply" "$out/reference.ply" --align "$out/joint_gt.t
 
 first_reloc() { grep -m1 '"frame": [0-9]' "$1" | sed 's/.*: *//; s/,$//' || echo "-"; }
 disk() { du -sm "$1" | cut -f1; }
-echo "| run | ATE (m) | tracked | first relocalised frame | map on disk (MB) | mesh accuracy mean (m) | coverage mean (m) | completeness (2 cm) | median fps |"
+echo "| run | ATE (m) | tracked | first relocalised frame | map on disk (MB) | mesh accuracy mean (m) | coverage mean (m) | completeness (2 cm) | fps |"
 echo "|---|---|---|---|---|---|---|---|---|"
 printf "| single, 0:1000 | %.4f | %s | - | - | %.4f | %.4f | %.4f | %.1f |\n" \
   "$(stats_field ate_rmse "$out/single/stats.json")" "$(stats_field tracked_fraction "$out/single/stats.json")" \

@@ -4,7 +4,7 @@
 # synthetic sequences at 320x240 (the default loop, the same with a blackout of frames 200-299, the random
 # room of seed 1). For each config (a partial config over the defaults; none: the defaults) it prints one
 # markdown row: ATE (m) with the tracked fraction where under 1, the false loop closures + relocalisations
-# of all runs, and the synthetic loop's median fps. Run on an otherwise idle machine; ~6 minutes a config.
+# of all runs, and the synthetic loop's fps (1000 / the mean ms per frame). Run on an otherwise idle machine; ~6 minutes a config.
 #   scripts/standard_runs.sh [BUILD] [CONFIG.yaml ...]
 set -euo pipefail
 build=${1:-build}

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -17,6 +18,7 @@
 #include "fdslam/app/progress.hpp"
 #include "fdslam/app/report.hpp"
 #include "fdslam/app/run_outputs.hpp"
+#include "fdslam/app/run_stats.hpp"
 #include "fdslam/app/run_verdict.hpp"
 #include "fdslam/app/signals.hpp"
 #include "fdslam/core/error.hpp"
@@ -27,6 +29,7 @@
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/io/trajectory_io.hpp"
+#include "fdslam/pipeline/dataset_fit.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
 #include "fdslam/pipeline/map_memory.hpp"
 #include "fdslam/pipeline/system.hpp"
@@ -47,45 +50,6 @@ double peak_rss_mb(double now_mb = rss_mb()) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return std::max(now_mb, static_cast<double>(usage.ru_maxrss) / 1024.0);  // Linux reports kilobytes
-}
-
-std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
-                           double pipeline::FrameTiming::*field) {
-  std::vector<double> v;
-  v.reserve(frames.size());
-  for (const auto& f : frames) v.push_back(f.timing.*field);
-  return v;
-}
-
-/// One summary (eval::mean, eval::median) of each stage's milliseconds over the frames.
-nlohmann::json per_stage(const std::vector<pipeline::FrameRecord>& frames,
-                         double (*summary)(std::vector<double>)) {
-  using T = pipeline::FrameTiming;
-  nlohmann::json out;
-  for (const auto& [name, field] : {std::pair{"pyramid", &T::pyramid}, std::pair{"tracking", &T::tracking},
-                                    std::pair{"integration", &T::integration},
-                                    std::pair{"raycast", &T::raycast}, std::pair{"total", &T::total}})
-    out[name] = summary(column(frames, field));
-  return out;
-}
-
-/// The pipeline config for this data set: the photometric term compares colour at pixels found through
-/// depth, so with colour not registered to depth (7-Scenes, ScanNet) it pulls the pose toward the
-/// misregistration; tracking is geometric only then (RedKitchen, 1000 frames, no back-end, 4 cm truncation,
-/// photometric weight 0.1: ATE 0.049 m with the term, 0.042 m without). `dataset.colour_registered: true`
-/// keeps it.
-pipeline::PipelineConfig for_dataset(pipeline::PipelineConfig c, const io::Dataset& dataset) {
-  if (dataset.colour_registered() || c.tracker.photometric_weight == 0.0) return c;
-  if (c.tracker.geometric_weight == 0.0) {
-    spdlog::warn("{}: colour is not registered to depth, but tracking is photometric only", dataset.root());
-    return c;
-  }
-  spdlog::info(
-      "{}: colour is not registered to depth ({} layout); tracking without the photometric term "
-      "(set dataset.colour_registered: true to keep it)",
-      dataset.root(), io::to_string(dataset.layout()));
-  c.tracker.photometric_weight = 0.0;
-  return c;
 }
 
 constexpr const char* kRunHelpFooter =
@@ -190,7 +154,10 @@ class RunCommand : public Command {
     if (config.pipeline.localise_only && !save_map_dir_.empty())
       throw InputError("--localise-only leaves the map as it is: there is no new map for --save-map");
     AppConfig resolved = config;
-    resolved.pipeline = for_dataset(config.pipeline, *dataset);
+    const pipeline::DatasetFit fit = pipeline::fit_to_dataset(config.pipeline, *dataset);
+    if (!fit.info.empty()) spdlog::info("{}", fit.info);
+    if (!fit.warning.empty()) spdlog::warn("{}", fit.warning);
+    resolved.pipeline = fit.config;
     // The back-end describes each closed sub-map with libtorch while tracking runs: one intra-op thread
     // leaves the other core to the front-end (RedKitchen: 32.6 fps with 2, 40 fps without descriptors).
     place::set_inference_threads(1);
@@ -224,7 +191,7 @@ class RunCommand : public Command {
     const auto trajectory = system.trajectory();
     write_progress_files(system);
     io::write_text_file(out_dir_ + "/submaps.txt", submaps_text(system));
-    nlohmann::json stats = summary(system);
+    nlohmann::json stats = run_summary(system, folder_);
     if (const std::string e = stats["map_memory"]["spill_error"]; !e.empty())
       spdlog::warn("sub-maps could not be spilled to disk, they stayed compact in memory: {}", e);
     if (const auto short_of_budget = stats["map_memory"]["short_of_budget"].get<std::size_t>())
@@ -306,12 +273,6 @@ class RunCommand : public Command {
             {"disk_mb", disk_mb},
             {"memory_mb", memory_mb},
             {"seconds", seconds}};
-  }
-
-  static std::size_t unanchored_submaps(const pipeline::System& system) {
-    std::size_t n = 0;
-    for (const auto& s : system.submaps()) n += s.anchored ? 0 : 1;
-    return n;
   }
 
   void warn_of_unanchored(const pipeline::System& system) const {
@@ -445,199 +406,6 @@ class RunCommand : public Command {
     spdlog::error("{} (exit code {})", line, verdict.exit_code());
   }
 
-  nlohmann::json summary(const pipeline::System& system) const {
-    const auto& frames = system.frames();
-    const auto totals = column(frames, &pipeline::FrameTiming::total);
-    nlohmann::json medians = per_stage(frames, eval::median);
-    // Per-frame cost must not grow with the sequence: the first and the last 100 frames side by side.
-    const std::size_t k = std::min<std::size_t>(100, totals.size());
-    const std::vector<double> first(totals.begin(), totals.begin() + static_cast<std::ptrdiff_t>(k));
-    const std::vector<double> last(totals.end() - static_cast<std::ptrdiff_t>(k), totals.end());
-    medians["total_first_100"] = eval::median(first);
-    medians["total_last_100"] = eval::median(last);
-    return {{"dataset", folder_},
-            {"frames", frames.size()},
-            {"submaps", system.submaps().size()},
-            {"loaded_submaps", system.loaded_submaps()},
-            {"lost_frames", system.lost_frames()},
-            {"tracked_fraction", system.tracked_fraction()},
-            {"unanchored_submaps", unanchored_submaps(system)},
-            {"largest_map_kept", system.largest_map_kept()},
-            {"recovery", recovery_json(frames)},
-            {"relocalisations", relocalisations_json(system)},
-            {"relocalisation_candidates", relocalisation_candidates_json(system)},
-            {"loops", loops_json(system)},
-            {"fps", 1000.0 / std::max(1e-6, eval::mean(totals))},
-            {"mean_ms", per_stage(frames, eval::mean)},
-            {"model_raycasts", std::count_if(frames.begin(), frames.end(),
-                                             [](const pipeline::FrameRecord& f) { return f.model_raycast; })},
-            {"median_ms", medians},
-            {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)},
-            {"map_memory", map_memory_json(system)}};
-  }
-
-  /// Where the sub-maps' volumes ended up (pipeline.map_memory: resident, compact in memory, on disk).
-  static nlohmann::json map_memory_json(const pipeline::System& system) {
-    const pipeline::MapMemoryConfig& c = system.config().map_memory;
-    const pipeline::MapMemoryReport r = system.map_memory_report();
-    return {{"compact", c.compact},         {"budget_mb", c.budget_mb},
-            {"keep_recent", c.keep_recent}, {"resident_submaps", r.resident},
-            {"compact_submaps", r.compact}, {"on_disk_submaps", r.on_disk},
-            {"compactions", r.compactions}, {"spills", r.spills},
-            {"spill_error", r.error},       {"short_of_budget", r.short_of_budget}};
-  }
-
-  /// How often the fast-camera check ran and which retry tracked the frame (frames.csv has them per frame).
-  static nlohmann::json recovery_json(const std::vector<pipeline::FrameRecord>& frames) {
-    std::size_t checked = 0, feature = 0, wide = 0;
-    for (const pipeline::FrameRecord& f : frames)
-      checked += f.feature_checked, feature += f.feature_guess, wide += f.wide_search;
-    return {{"checked_frames", checked}, {"feature_retries", feature}, {"wide_searches", wide}};
-  }
-
-  static nlohmann::json pose_json(const Pose& T) {
-    const Quat q(T.linear());
-    const Vec3 t = T.translation();
-    return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
-  }
-
-  /// Every loop candidate of the learned place recognition (stats.json `loops`).
-  static nlohmann::json loops_json(const pipeline::System& system) {
-    nlohmann::json candidates = nlohmann::json::array();
-    int accepted = 0, learned = 0, learned_accepted = 0;
-    for (const auto& c : system.loop_candidates()) {
-      accepted += c.accepted ? 1 : 0;
-      learned += c.rank >= 0 ? 1 : 0;
-      learned_accepted += c.rank >= 0 && c.accepted ? 1 : 0;
-      candidates.push_back(candidate_json(system, c));
-    }
-    nlohmann::json timing = nlohmann::json::array();
-    std::vector<double> total;
-    for (const auto& t : system.place_timings()) {
-      timing.push_back({{"submap", t.submap},
-                        {"describe_ms", t.describe_ms},
-                        {"retrieval_ms", t.retrieval_ms},
-                        {"alignment_ms", t.alignment_ms}});
-      total.push_back(t.describe_ms + t.retrieval_ms + t.alignment_ms);
-    }
-    return {{"accepted", accepted},
-            {"learned_candidates", learned},
-            {"learned_accepted", learned_accepted},
-            {"rejected", int(candidates.size()) - accepted},
-            {"median_ms_per_submap", total.empty() ? 0.0 : eval::median(total)},
-            {"candidates", candidates},
-            {"per_submap", timing}};
-  }
-
-  /// One loop or relocalisation candidate, with the keyframes the ground-truth check compares.
-  static nlohmann::json candidate_json(const pipeline::System& system, const pipeline::LoopCandidate& c) {
-    nlohmann::json j = {{"submap", c.submap},
-                        {"target_submap", c.candidate},
-                        {"keyframe", system.submaps()[std::size_t(c.submap)].keyframe.frame_index},
-                        {"target_keyframe", system.submaps()[std::size_t(c.candidate)].keyframe.frame_index},
-                        {"rank", c.rank},
-                        {"distance", c.distance},
-                        {"matches", c.matches},
-                        {"ransac_inliers", c.inliers},
-                        {"tracked", c.tracked},
-                        {"inlier_fraction", c.inlier_fraction},
-                        {"reverse_inlier_fraction", c.reverse_inlier_fraction},
-                        {"accepted", c.accepted},
-                        {"reason", c.reason}};
-    if (c.inliers > 0 || c.rank < 0) j["T_target_submap"] = pose_json(c.T_candidate_submap);
-    return j;
-  }
-
-  /// The learned descriptors' relocalisation candidates of closed unanchored sub-maps (as `loops`).
-  static nlohmann::json relocalisation_candidates_json(const pipeline::System& system) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& c : system.relocalisation_candidates()) out.push_back(candidate_json(system, c));
-    return out;
-  }
-
-  static nlohmann::json relocalisations_json(const pipeline::System& system) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& r : system.relocalisations()) {
-      out.push_back({{"frame", r.frame},
-                     {"submap", r.submap},
-                     {"target_submap", r.target},
-                     {"keyframe", system.submaps()[std::size_t(r.submap)].keyframe.frame_index},
-                     {"target_keyframe", system.submaps()[std::size_t(r.target)].keyframe.frame_index},
-                     {"feature_inliers", r.feature_inliers},
-                     {"inlier_fraction", r.inlier_fraction},
-                     {"T_target_submap", pose_json(r.T_target_submap)},
-                     {"by", r.by == pipeline::RelocalisationEvent::By::Loop          ? "loop"
-                            : r.by == pipeline::RelocalisationEvent::By::Descriptors ? "descriptors"
-                                                                                     : "frame"}});
-    }
-    return out;
-  }
-
-  /// The back-end's figures: per keyframe and medians (BA time, features, matches, inlier ratio).
-  static nlohmann::json backend_json(const pipeline::System& system, double wait_s) {
-    nlohmann::json per_keyframe = nlohmann::json::array();
-    std::vector<double> ba_ms, keypoints, matches, inlier_ratio, total_ms;
-    int loops = 0, fused = 0;
-    nlohmann::json global = nullptr;
-    for (const auto& r : system.backend_reports()) {
-      if (r.keyframe < 0) {  // the global bundle adjustment at the end
-        global = {{"ms", r.ba_ms},
-                  {"keyframes", r.ba_keyframes},
-                  {"points", r.ba_points},
-                  {"observations", r.ba_observations},
-                  {"outliers", r.ba_outliers},
-                  {"rms_pixel_whitened", r.ba_rms_pixel},
-                  {"rms_depth_whitened", r.ba_rms_depth},
-                  {"usable", r.ba_usable}};
-        continue;
-      }
-      per_keyframe.push_back({{"keyframe", r.keyframe},
-                              {"keypoints", r.stats.keypoints},
-                              {"with_depth", r.stats.with_depth},
-                              {"candidates", r.stats.candidates},
-                              {"matches", r.stats.matches},
-                              {"inliers", r.stats.inliers},
-                              {"new_points", r.stats.new_points},
-                              {"refined", r.stats.refined},
-                              {"ba_keyframes", r.ba_keyframes},
-                              {"ba_points", r.ba_points},
-                              {"ba_observations", r.ba_observations},
-                              {"ba_outliers", r.ba_outliers},
-                              {"ba_usable", r.ba_usable},
-                              {"ba_rms_pixel_whitened", r.ba_rms_pixel},
-                              {"ba_rms_depth_whitened", r.ba_rms_depth},
-                              {"raycast_ms", r.points_ms},
-                              {"features_ms", r.features_ms},
-                              {"association_ms", r.association_ms},
-                              {"loop_constraints", r.loop_constraints},
-                              {"loop_fused_points", r.loop_fused_points},
-                              {"loop_ms", r.loop_ms},
-                              {"ba_ms", r.ba_ms}});
-      loops += r.loop_constraints;
-      fused += r.loop_fused_points;
-      ba_ms.push_back(r.ba_ms);
-      keypoints.push_back(r.stats.keypoints);
-      if (r.keyframe > 0) {
-        matches.push_back(r.stats.matches);
-        inlier_ratio.push_back(r.stats.inlier_ratio());
-      }
-      total_ms.push_back(r.points_ms + r.features_ms + r.association_ms + r.loop_ms + r.ba_ms);
-    }
-    const auto med = [](const std::vector<double>& v) { return v.empty() ? 0.0 : eval::median(v); };
-    return {{"keyframes", per_keyframe.size()},
-            {"median_ba_ms", med(ba_ms)},
-            {"median_keyframe_ms", med(total_ms)},
-            {"median_keypoints", med(keypoints)},
-            {"median_matches", med(matches)},
-            {"median_inlier_ratio", med(inlier_ratio)},
-            {"total_loop_constraints", loops},
-            {"total_loop_fused_points", fused},
-            {"final_wait_s", wait_s},
-            {"global_ba", global},
-            {"errors", system.backend_errors()},
-            {"per_keyframe", per_keyframe}};
-  }
-
   TriangleMesh export_mesh(pipeline::System& system, nlohmann::json& stats) const {
     const Stopwatch clock;
     const map::TsdfVolume global = system.release_into_global();  // the sub-maps are not needed after it
@@ -649,12 +417,13 @@ class RunCommand : public Command {
     return mesh;
   }
 
+  /// The run against the data set's ground truth (when at least 3 of its frames have one):
+  /// groundtruth.txt, the relocalisation and loop checks, ATE, RPE, drift and the reconstruction error
+  /// (eval::evaluate_run) into stats.json.
   void evaluate(const io::Dataset& dataset, const std::vector<std::size_t>& frames,
                 const std::vector<io::StampedPose>& trajectory, const TriangleMesh& mesh,
                 const AppConfig& config, nlohmann::json& stats) const {
-    std::vector<io::StampedPose> groundtruth;
-    for (const std::size_t i : frames)
-      if (const auto T = dataset.ground_truth(i)) groundtruth.push_back({dataset.timestamp(i), *T});
+    const std::vector<io::StampedPose> groundtruth = eval::ground_truth_of(dataset, frames);
     if (groundtruth.size() < 3) return;
     io::write_tum_trajectory(out_dir_ + "/groundtruth.txt", groundtruth);
     // A loaded map's keyframe indices are its own data set's: checked only when that is this one.
@@ -664,79 +433,16 @@ class RunCommand : public Command {
     stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"], unchecked);
     stats["false_relocalisation_candidates"] =
         check_against_ground_truth(dataset, stats["relocalisation_candidates"], unchecked);
-    if (trajectory.size() < 3) {  // the evaluation's own message would blame the files
-      const std::string why = "only " + std::to_string(trajectory.size()) + " frames have a pose (need 3)";
-      spdlog::warn("ATE not computed: {}", why);
-      stats["ate_not_computed"] = why;
-      return;
-    }
-    eval::AteResult ate;
-    try {
-      ate = eval::evaluate_ate(groundtruth, trajectory, config.ate);
-    } catch (const InputError& e) {  // too few known poses: the run's outputs stand, without an ATE
-      spdlog::warn("ATE not computed: {}", e.what());
-      stats["ate_not_computed"] = e.what();
-      return;
-    }
-    stats["ate"] = to_json(ate);
-    stats["ate_rmse"] = ate.translation.rmse;
-    try {
-      const auto rpe = eval::evaluate_rpe(groundtruth, trajectory, config.rpe);
-      stats["rpe"] = to_json(rpe);
-      stats["rpe_trans_rmse"] = rpe.translation.rmse;
-    } catch (const InputError& e) {
-      spdlog::warn("RPE not computed: {}", e.what());  // sequences shorter than the RPE delta
-    }
-    add_drift(groundtruth, trajectory, stats);
-    const std::string gt_mesh = dataset.root() + "/scene_mesh.ply";
-    if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh)) {
-      TriangleMesh aligned = mesh;  // into the ground truth's frame with the ATE alignment
-      for (auto& v : aligned.vertices) v = ate.T_groundtruth_estimate.apply(v.cast<double>()).cast<float>();
-      const auto recon = eval::evaluate_reconstruction(aligned, io::read_ply(gt_mesh), config.recon);
-      stats["reconstruction"] = to_json(recon);
-    }
-  }
-
-  /// Each entry's T_target_submap (relocalisations, loop candidates) against the ground truth of the two
-  /// keyframes; an accepted one that is off by more than 0.1 m or 5 degrees counts as false. Entries that
-  /// involve sub-maps below `unchecked` (a loaded map of another data set) are left alone. Returns the
-  /// false count.
-  static int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entries, int unchecked) {
-    int false_count = 0;
-    for (auto& r : entries) {
-      if (std::min(r["submap"].get<int>(), r["target_submap"].get<int>()) < unchecked) continue;
-      const auto T_world_target = dataset.ground_truth(r["target_keyframe"].get<std::size_t>());
-      const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
-      if (!T_world_target || !T_world_submap || !r.contains("T_target_submap")) continue;
-      const std::vector<double> v = r["T_target_submap"].get<std::vector<double>>();
-      Pose estimate = Pose::Identity();
-      estimate.linear() = Quat(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
-      estimate.translation() = Vec3(v[0], v[1], v[2]);
-      const Pose error = (T_world_target->inverse() * *T_world_submap).inverse() * estimate;
-      const double metres = error.translation().norm(),
-                   degrees = rotation_angle(error.linear()) * 180.0 / M_PI;
-      const bool wrong = metres > 0.1 || degrees > 5.0;
-      r["error_m"] = metres;
-      r["error_deg"] = degrees;
-      r["false"] = wrong;
-      const bool accepted = !r.contains("accepted") || r["accepted"].get<bool>();
-      false_count += (accepted && wrong) ? 1 : 0;
-    }
-    return false_count;
-  }
-
-  /// Drift per metre travelled: the RPE over pairs 1 m of estimated path apart (evaluate_rpe.py
-  /// --delta 1 --delta_unit m), i.e. metres (and degrees) of error per metre; absent for shorter paths.
-  static void add_drift(const std::vector<io::StampedPose>& groundtruth,
-                        const std::vector<io::StampedPose>& trajectory, nlohmann::json& stats) {
-    eval::RpeConfig per_metre;
-    per_metre.delta = 1.0;
-    per_metre.unit = eval::DeltaUnit::Metres;
-    try {
-      stats["drift_per_metre"] = to_json(eval::evaluate_rpe(groundtruth, trajectory, per_metre));
-    } catch (const InputError&) {
+    const std::string gt_mesh_path = dataset.root() + "/scene_mesh.ply";
+    std::optional<TriangleMesh> gt_mesh;
+    if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh_path)) gt_mesh = io::read_ply(gt_mesh_path);
+    const eval::RunEvaluation e = eval::evaluate_run(
+        groundtruth, trajectory, mesh, gt_mesh ? &*gt_mesh : nullptr, {config.ate, config.rpe, config.recon});
+    if (!e.ate_not_computed.empty()) spdlog::warn("ATE not computed: {}", e.ate_not_computed);
+    if (!e.rpe_not_computed.empty()) spdlog::warn("RPE not computed: {}", e.rpe_not_computed);
+    if (e.ate && !e.drift_per_metre)
       spdlog::info("drift per metre not computed: the path is too short for pairs 1 m apart");
-    }
+    add_evaluation(e, stats);
   }
 
   void print_summary(const nlohmann::json& stats, bool with_mesh, std::ostream& out) const {
@@ -746,8 +452,8 @@ class RunCommand : public Command {
         << ", loops " << stats["loops"]["accepted"].get<int>()
         << " (learned: " << stats["loops"]["learned_accepted"].get<int>() << " of "
         << stats["loops"]["learned_candidates"].get<int>() << " candidates)"
-        << ", median " << std::fixed << std::setprecision(1) << stats["fps"].get<double>()
-        << " fps, peak RSS " << std::setprecision(0) << stats["peak_rss_mb"].get<double>() << " MB\n";
+        << ", " << std::fixed << std::setprecision(1) << stats["fps"].get<double>() << " fps, peak RSS "
+        << std::setprecision(0) << stats["peak_rss_mb"].get<double>() << " MB\n";
     if (stats.contains("ate_rmse"))
       out << std::setprecision(4) << "ATE rmse " << stats["ate_rmse"].get<double>() << " m over the "
           << std::setprecision(1) << 100.0 * stats["tracked_fraction"].get<double>()
