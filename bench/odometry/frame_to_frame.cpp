@@ -37,18 +37,22 @@ FrameToFrameStats run_frame_to_frame(const io::Dataset& data, std::size_t n, int
     const Pose guess = W_prev1.inverse() * predict_constant_velocity(W_prev2, W_prev1);
     FramePyramid pyramid;
     TrackingResult r;
-    double t_pyramid = 1e9, t_track = 1e9;
+    double t_pyramid = 1e9, t_prepare = 1e9, t_track = 1e9;
     for (int rep = 0; rep < repeats; ++rep) {
       const Stopwatch clock;
       pyramid = build_pyramid(f.depth, f.colour, data.camera(), config.levels, base);
       const double t1 = clock.elapsed_ms();
-      r = tracker.track(prev_pyramid.levels.front(), pyramid, guess);
+      const PreparedModel model = tracker.prepare(prev_pyramid.levels.front());
+      const double t2 = clock.elapsed_ms();
+      r = tracker.track(model, pyramid, guess);
       t_pyramid = std::min(t_pyramid, t1);
-      t_track = std::min(t_track, clock.elapsed_ms() - t1);
+      t_prepare = std::min(t_prepare, t2 - t1);
+      t_track = std::min(t_track, clock.elapsed_ms() - t2);
     }
     s.pyramid_ms.push_back(t_pyramid);
+    s.prepare_ms.push_back(t_prepare);
     s.track_ms.push_back(t_track);
-    s.total_ms.push_back(t_pyramid + t_track);
+    s.total_ms.push_back(t_pyramid + t_prepare + t_track);
     ++s.frames;
     const Pose step = r.ok() ? r.T_model_camera : Pose::Identity();
     if (!r.ok()) ++s.lost[to_string(r.reason)];
@@ -83,11 +87,12 @@ std::string format_frame_to_frame(const std::string& name, const FrameToFrameSta
                                 s.translation_mm.size());
   for (const auto& [reason, count] : s.lost) out += fmt::format(" {}={}", reason, count);
   out += fmt::format(
-      "\n  time ms (median / p90 / max): pyramid {:.2f} / {:.2f}, track {:.2f} / {:.2f}, total {:.2f} / "
-      "{:.2f} / {:.2f}\n",
-      percentile(s.pyramid_ms, 0.5), percentile(s.pyramid_ms, 0.9), percentile(s.track_ms, 0.5),
-      percentile(s.track_ms, 0.9), percentile(s.total_ms, 0.5), percentile(s.total_ms, 0.9),
-      percentile(s.total_ms, 1.0));
+      "\n  time ms (median / p90 / max): pyramid {:.2f} / {:.2f}, model pyramid {:.2f} / {:.2f}, track "
+      "{:.2f} / "
+      "{:.2f}, total {:.2f} / {:.2f} / {:.2f}\n",
+      percentile(s.pyramid_ms, 0.5), percentile(s.pyramid_ms, 0.9), percentile(s.prepare_ms, 0.5),
+      percentile(s.prepare_ms, 0.9), percentile(s.track_ms, 0.5), percentile(s.track_ms, 0.9),
+      percentile(s.total_ms, 0.5), percentile(s.total_ms, 0.9), percentile(s.total_ms, 1.0));
   out += fmt::format(
       "  relative-pose error: translation median {:.2f} mm, RMSE {:.2f} mm, max {:.2f} mm; rotation median "
       "{:.3f} deg, RMSE {:.3f} deg, max {:.3f} deg\n",

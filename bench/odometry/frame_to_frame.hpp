@@ -14,7 +14,8 @@ namespace fdslam::bench {
 
 /// What run_frame_to_frame measured, per tracked pair.
 struct FrameToFrameStats {
-  std::vector<double> pyramid_ms, track_ms, total_ms;  ///< per frame, the fastest of the repeats
+  /// Per frame, the fastest of the repeats: the frame pyramid, the model's (Tracker::prepare), track().
+  std::vector<double> pyramid_ms, prepare_ms, track_ms, total_ms;
   std::vector<double> translation_mm,
       rotation_deg;                 ///< relative-pose errors of tracked pairs with ground truth
   std::map<std::string, int> lost;  ///< frames the tracker lost, by reason
@@ -23,8 +24,8 @@ struct FrameToFrameStats {
 
 /// Tracks frames 1..n-1 of `data`, each against the previous frame's level 0, with a constant-velocity guess
 /// from the chained estimates. Times the frame pyramid (full resolution in, `config.levels` levels from half
-/// resolution) and track() (model pyramid included), each the fastest of `repeats` runs (robust to a busy
-/// machine).
+/// resolution), the model's pyramid and gradients (Tracker::prepare) and track(), each the fastest of
+/// `repeats` runs (robust to a busy machine).
 FrameToFrameStats run_frame_to_frame(const io::Dataset& data, std::size_t n, int repeats = 1,
                                      const odometry::TrackerConfig& config = {});
 

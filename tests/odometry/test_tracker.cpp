@@ -292,6 +292,40 @@ TEST_F(TrackerTest, WideSearchRejectsBadConfig) {
   EXPECT_THROW(bad.validate(), InputError);
 }
 
+/// Two results of one problem: the same pose and figures up to the rounding of the normal equations' sums
+/// (tbb::parallel_reduce joins the rows in no fixed order, so two calls differ in the last bits).
+void expect_same(const TrackingResult& a, const TrackingResult& b) {
+  EXPECT_LT((a.T_model_camera.matrix() - b.T_model_camera.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(a.state, b.state);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_NEAR(a.geometric_rmse, b.geometric_rmse, 1e-12);
+  EXPECT_NEAR(a.photometric_rmse, b.photometric_rmse, 1e-12);
+  EXPECT_LT((a.information - b.information).cwiseAbs().maxCoeff(),
+            1e-9 * b.information.cwiseAbs().maxCoeff());
+}
+
+TEST_F(TrackerTest, APreparedModelServesSeveralFramesAsItsImageWould) {
+  TrackerConfig geometric;
+  geometric.photometric_weight = 0.0;
+  const Pose off = make_pose({0.01, -0.005, 0.0}, {0.0, 1.0, 0.0}, 1.0);
+  for (const TrackerConfig& config : {TrackerConfig{}, geometric}) {
+    const Tracker tracker(config);
+    const PreparedModel prepared = tracker.prepare(model(false));
+    ASSERT_FALSE(prepared.empty());
+    // The same prepared model, frame after frame (clean, noisy, clean again), guess after guess.
+    for (const bool noisy : {false, true, false})
+      for (const Pose& guess : {Pose::Identity(), off}) {
+        const TrackingResult fresh = tracker.track(model(false), frame(noisy), guess);
+        expect_same(tracker.track(prepared, frame(noisy), guess), fresh);
+        expect_ok(fresh);
+      }
+    expect_same(tracker.track_wide(prepared, frame(false), off, {}),
+                tracker.track_wide(model(false), frame(false), off, {}));
+  }
+  EXPECT_TRUE(PreparedModel().empty());
+}
+
 /// A textured flat wall seen straight on: translation in the wall's plane and rotation about its normal are
 /// invisible to ICP.
 class FlatWallTest : public ::testing::Test {

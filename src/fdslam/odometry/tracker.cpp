@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -90,8 +91,7 @@ LostReason final_check(const TrackerConfig& c, const NormalEquations& ne, const 
   return LostReason::None;
 }
 
-void check_inputs(const TrackerConfig& c, const SurfaceImage& model, const FramePyramid& frame) {
-  validate_surface(model, "odometry model");
+void check_frame(const TrackerConfig& c, const FramePyramid& frame) {
   if (static_cast<int>(frame.levels.size()) < c.levels)
     throw InputError("odometry: the frame pyramid has " + std::to_string(frame.levels.size()) +
                      " levels, the tracker needs " + std::to_string(c.levels));
@@ -265,15 +265,15 @@ Pose best_coarse_start(const TrackerConfig& config, const std::vector<ModelLevel
   return best;
 }
 
-/// track() and, with `wide`, track_wide(): the checks, the model pyramid, the optional wide search, then
-/// every level coarse to fine.
-TrackingResult run_track(const TrackerConfig& config, const SurfaceImage& model, const FramePyramid& frame,
-                         const Pose& T_model_camera_guess, const WideSearchConfig* wide) {
-  check_inputs(config, model, frame);
+/// track() and, with `wide`, track_wide(): the checks, the optional wide search, then every level coarse to
+/// fine.
+TrackingResult run_track(const TrackerConfig& config, const std::vector<ModelLevel>& models,
+                         const FramePyramid& frame, const Pose& T_model_camera_guess,
+                         const WideSearchConfig* wide) {
+  check_frame(config, frame);
   Solve solve{config, start_pose(T_model_camera_guess), {}, {}, 0.0, {}};
   solve.result.T_model_camera = solve.guess;
   if (const auto failure = solve.precheck(frame)) return solve.finish(*failure);
-  const std::vector<ModelLevel> models = prepare_models(config, model);
   if (wide) solve.result.T_model_camera = best_coarse_start(config, models, frame, solve.guess, *wide);
   return solve.finish(solve.run_levels(models, frame, config.levels - 1));
 }
@@ -343,15 +343,41 @@ Tracker::Tracker(const TrackerConfig& config) : config_(config) {
   config_.validate();
 }
 
+PreparedModel Tracker::prepare(const SurfaceImage& model) const {
+  validate_surface(model, "odometry model");
+  PreparedModel prepared;
+  prepared.levels_ = std::make_shared<const std::vector<ModelLevel>>(prepare_models(config_, model));
+  prepared.num_levels = config_.levels;
+  prepared.with_intensity = config_.photometric_weight != 0.0;
+  return prepared;
+}
+
+/// The prepared levels, checked against the tracker that uses them (a programmer's error otherwise).
+const std::vector<ModelLevel>& Tracker::levels_of(const PreparedModel& model) const {
+  assert(!model.empty() && model.num_levels == config_.levels &&
+         model.with_intensity == (config_.photometric_weight != 0.0));
+  return *model.levels_;
+}
+
 TrackingResult Tracker::track(const SurfaceImage& model, const FramePyramid& frame,
                               const Pose& T_model_camera_guess) const {
-  return run_track(config_, model, frame, T_model_camera_guess, nullptr);
+  return track(prepare(model), frame, T_model_camera_guess);
+}
+
+TrackingResult Tracker::track(const PreparedModel& model, const FramePyramid& frame,
+                              const Pose& T_model_camera_guess) const {
+  return run_track(config_, levels_of(model), frame, T_model_camera_guess, nullptr);
 }
 
 TrackingResult Tracker::track_wide(const SurfaceImage& model, const FramePyramid& frame,
                                    const Pose& T_model_camera_guess, const WideSearchConfig& wide) const {
+  return track_wide(prepare(model), frame, T_model_camera_guess, wide);
+}
+
+TrackingResult Tracker::track_wide(const PreparedModel& model, const FramePyramid& frame,
+                                   const Pose& T_model_camera_guess, const WideSearchConfig& wide) const {
   wide.validate();
-  return run_track(config_, model, frame, T_model_camera_guess, &wide);
+  return run_track(config_, levels_of(model), frame, T_model_camera_guess, &wide);
 }
 
 }  // namespace fdslam::odometry

@@ -20,7 +20,9 @@
 // T <- exp(xi) T with xi = (upsilon, omega) in the model camera frame (kernels.hpp, motion.hpp).
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -166,6 +168,24 @@ struct TrackingResult {
   bool ok() const { return state == TrackingState::Ok; }
 };
 
+struct ModelLevel;  // linearize.hpp
+
+/// A model image with its pyramid and intensity gradients, built by Tracker::prepare for that tracker's
+/// levels and terms: prepared once, it serves every track() against the same image (the pipeline tracks
+/// several frames against one ray-cast). Immutable and cheap to copy (shared); it keeps the image's buffers
+/// alive, so writing into those buffers afterwards (a ray-cast into the same SurfaceImage) changes what it
+/// tracks against: prepare it again then. Empty when default-constructed.
+class PreparedModel {
+ public:
+  bool empty() const { return levels_ == nullptr; }
+
+ private:
+  friend class Tracker;
+  std::shared_ptr<const std::vector<ModelLevel>> levels_;
+  int num_levels = 0;          ///< the preparing tracker's TrackerConfig::levels
+  bool with_intensity = true;  ///< false: prepared without the photometric term (no intensity pyramid)
+};
+
 class Tracker {
  public:
   explicit Tracker(const TrackerConfig& config = {});  ///< validates the config
@@ -175,13 +195,24 @@ class Tracker {
   /// malformed model or a frame pyramid with too few levels. Thread-safe (const, no shared state).
   TrackingResult track(const SurfaceImage& model, const FramePyramid& frame,
                        const Pose& T_model_camera_guess) const;
+  /// `model`'s pyramid and gradients for this tracker's track() calls. Throws InputError for a malformed
+  /// model. track(model, ...) is track(prepare(model), ...).
+  PreparedModel prepare(const SurfaceImage& model) const;
+  /// track() against a model prepared by this tracker (or one with the same levels and terms), with the
+  /// same result as against its image.
+  TrackingResult track(const PreparedModel& model, const FramePyramid& frame,
+                       const Pose& T_model_camera_guess) const;
   /// track() after the wider search of the coarsest level (WideSearchConfig). Same contract; the
   /// divergence limits still count from `T_model_camera_guess`. Deterministic.
   TrackingResult track_wide(const SurfaceImage& model, const FramePyramid& frame,
                             const Pose& T_model_camera_guess, const WideSearchConfig& wide) const;
+  TrackingResult track_wide(const PreparedModel& model, const FramePyramid& frame,
+                            const Pose& T_model_camera_guess, const WideSearchConfig& wide) const;
   const TrackerConfig& config() const { return config_; }
 
  private:
+  const std::vector<ModelLevel>& levels_of(const PreparedModel& model) const;
+
   TrackerConfig config_;
 };
 

@@ -223,7 +223,8 @@ Pose System::track(const RgbdFrame& frame, FrameRecord& record) {
   const Pose T_world_guess = predict_T_world_camera();
   Stopwatch stage;
   Pose T_world_model = this->T_world_model();
-  odometry::TrackingResult result = tracker_.track(model_, pyramid, T_world_model.inverse() * T_world_guess);
+  odometry::TrackingResult result =
+      tracker_.track(prepared_model(), pyramid, T_world_model.inverse() * T_world_guess);
   if (needs_feature_check(result, T_world_guess, T_world_model))
     check_with_features(frame, pyramid, T_world_guess, result, T_world_model, record);
   record.timing.tracking = stage.elapsed_ms();
@@ -244,7 +245,7 @@ void System::localise(const RgbdFrame& frame, FrameRecord& record) {
   if (!frames_.empty() && frames_.back().submap >= 0) {
     const Pose T_world_model = this->T_world_model();
     const odometry::TrackingResult result =
-        tracker_.track(model_, pyramid_, T_world_model.inverse() * predict_T_world_camera());
+        tracker_.track(prepared_model(), pyramid_, T_world_model.inverse() * predict_T_world_camera());
     keep_figures(result, record);
     if (result.ok()) {
       T_world_camera = compose(T_world_model, result.T_model_camera);
@@ -326,7 +327,7 @@ void System::check_with_features(const RgbdFrame& frame, const odometry::FramePy
     const std::size_t submap = model_submap_;
     const Pose T_modelsubmap_model = T_modelsubmap_model_;
     raycast_model(submap, *T_world_feature);
-    const odometry::TrackingResult retry = tracker_.track(model_, pyramid, Pose::Identity());
+    const odometry::TrackingResult retry = tracker_.track(prepared_model(), pyramid, Pose::Identity());
     if (retry.ok() && (!result.ok() || retry.inlier_fraction > result.inlier_fraction)) {
       result = retry;
       T_world_model = *T_world_feature;
@@ -352,8 +353,8 @@ void System::check_with_features(const RgbdFrame& frame, const odometry::FramePy
 void System::search_wider(const odometry::FramePyramid& pyramid, const Pose& T_world_guess,
                           odometry::TrackingResult& result, Pose& T_world_model, FrameRecord& record) const {
   const Pose T_world_buffer = this->T_world_model();  // where model_ is ray-cast now
-  const odometry::TrackingResult wide =
-      tracker_.track_wide(model_, pyramid, T_world_buffer.inverse() * T_world_guess, config_.wide_search);
+  const odometry::TrackingResult wide = tracker_.track_wide(
+      prepared_model(), pyramid, T_world_buffer.inverse() * T_world_guess, config_.wide_search);
   if (wide.ok() && (!result.ok() || wide.inlier_fraction > result.inlier_fraction)) {
     result = wide;
     T_world_model = T_world_buffer;
@@ -737,8 +738,14 @@ bool System::model_reusable(std::size_t submap, const Pose& T_world_camera) cons
   return within(T_world_model().inverse() * T_world_camera, c.max_translation, c.max_rotation_deg);
 }
 
+const odometry::PreparedModel& System::prepared_model() const {
+  if (prepared_model_.empty()) prepared_model_ = tracker_.prepare(model_);
+  return prepared_model_;
+}
+
 void System::raycast_model(std::size_t submap, const Pose& T_world_camera) {
   model_uses_ = 0;
+  prepared_model_ = {};  // before the ray-cast writes into the buffers it shares
   model_submap_ = submap;
   T_modelsubmap_model_ = submaps_[submap].T_world_submap.inverse() * T_world_camera;
   submaps_[submap].volume->pin()->raycast(model_camera_, T_modelsubmap_model_, model_);

@@ -312,6 +312,10 @@ class System {
 
   odometry::FramePyramid pyramid_;  ///< the current frame's (built first in process())
   SurfaceImage model_;              ///< ray-cast of sub-map model_submap_ at T_modelsubmap_model_
+  /// model_ prepared for tracker_ (its pyramid and gradients), built when first tracked against and dropped
+  /// by raycast_model: the frames that reuse a ray-cast reuse it too.
+  mutable odometry::PreparedModel prepared_model_;
+  const odometry::PreparedModel& prepared_model() const;
   std::size_t model_submap_ = 0;
   Pose T_modelsubmap_model_ = Pose::Identity();
   /// Frames tracked against model_ since integrate_and_raycast rendered it (0: it is not that render any
