@@ -68,38 +68,40 @@ cv::Mat halve_intensity(const cv::Mat& intensity) {
   return out;
 }
 
-Float3 at3(const cv::Mat& m, int v, int u) {
-  const cv::Vec3f& p = m.at<cv::Vec3f>(v, u);
-  return {p[0], p[1], p[2]};
+/// True when neighbour point q (xyz; NaN x when invalid) is on the surface of the point at depth z_p, that
+/// is within `threshold` = depth_jump_threshold(z_p) in depth (the depth jump test).
+inline bool same_surface(float z_p, float threshold, const float* q) {
+  return !std::isnan(q[0]) && std::fabs(q[2] - z_p) <= threshold;
 }
 
-/// True when neighbour point q is valid and on the same surface as p (depth jump test).
-bool same_surface(const Float3& p, const Float3& q) {
-  return !std::isnan(q.x) && std::fabs(q.z - p.z) <= kernels::depth_jump_threshold(p.z);
+inline Float3 load3(const float* q) {
+  return {q[0], q[1], q[2]};
 }
 
-/// Difference along one image axis: central where both neighbours are on p's surface, one-sided where one
-/// is; false where neither is.
-bool axis_difference(const Float3& p, const Float3& prev, const Float3& next, Float3& d) {
-  const bool a = same_surface(p, prev), b = same_surface(p, next);
+/// Difference along one image axis at p: central where both neighbours are on p's surface, one-sided where
+/// one is; false where neither is.
+inline bool axis_difference(const Float3& p, float threshold, const float* prev, const float* next,
+                            Float3& d) {
+  const bool a = same_surface(p.z, threshold, prev), b = same_surface(p.z, threshold, next);
   if (a && b)
-    d = next - prev;
+    d = load3(next) - load3(prev);
   else if (b)
-    d = next - p;
+    d = load3(next) - p;
   else if (a)
-    d = p - prev;
+    d = p - load3(prev);
   return a || b;
 }
 
-/// Normal at (u, v) from neighbour cross products (Newcombe 2011 Eq. 5), oriented toward the camera;
-/// false at the border, without neighbours, or for a degenerate cross product.
-bool normal_at(const cv::Mat& points, int u, int v, Float3& n) {
-  if (u == 0 || v == 0 || u == points.cols - 1 || v == points.rows - 1) return false;
-  const Float3 p = at3(points, v, u);
+/// Normal at the point `mid` (xyz) of an inner pixel from its neighbours' cross products (Newcombe 2011
+/// Eq. 5), oriented toward the camera; `up` / `down` are the same pixel in the rows above and below. False
+/// without neighbours on its surface or for a degenerate cross product.
+inline bool normal_at(const float* up, const float* mid, const float* down, Float3& n) {
+  const Float3 p = load3(mid);
   if (std::isnan(p.x)) return false;
+  const float threshold = kernels::depth_jump_threshold(p.z);
   Float3 du, dv;
-  if (!axis_difference(p, at3(points, v, u - 1), at3(points, v, u + 1), du)) return false;
-  if (!axis_difference(p, at3(points, v - 1, u), at3(points, v + 1, u), dv)) return false;
+  if (!axis_difference(p, threshold, mid - 3, mid + 3, du)) return false;
+  if (!axis_difference(p, threshold, up, down, dv)) return false;
   n = kernels::cross(dv, du);
   const float len = std::sqrt(kernels::squared_norm(n));
   if (!(len > 0.0f)) return false;
@@ -107,17 +109,35 @@ bool normal_at(const cv::Mat& points, int u, int v, Float3& n) {
   return true;
 }
 
-/// Normals of the point image `smooth`; pixels without a normal get NaN in `points` too.
+/// Normals of the point image `smooth`; pixels without a normal (the border rows and columns among them)
+/// get NaN in `points` too. Row by row over raw pointers: both images are CV_32FC3.
 cv::Mat normals_of(const cv::Mat& smooth, cv::Mat& points) {
-  const cv::Vec3f nan3(kNaN, kNaN, kNaN);
   cv::Mat normals(points.size(), CV_32FC3);
-  for_rows(points.rows, [&](int v) {
-    for (int u = 0; u < points.cols; ++u) {
-      Float3 n;
-      const bool ok = normal_at(smooth, u, v, n);
-      normals.at<cv::Vec3f>(v, u) = ok ? cv::Vec3f(n.x, n.y, n.z) : nan3;
-      if (!ok) points.at<cv::Vec3f>(v, u) = nan3;
+  const int rows = points.rows, cols = points.cols;
+  if (cols == 0) return normals;
+  for_rows(rows, [&](int v) {
+    float* n_row = normals.ptr<float>(v);
+    float* p_row = points.ptr<float>(v);
+    const auto no_normal = [&](int u) {
+      for (int i = 0; i < 3; ++i) n_row[3 * u + i] = p_row[3 * u + i] = kNaN;
+    };
+    if (v == 0 || v == rows - 1) {
+      for (int u = 0; u < cols; ++u) no_normal(u);
+      return;
     }
+    const float* up = smooth.ptr<float>(v - 1);
+    const float* mid = smooth.ptr<float>(v);
+    const float* down = smooth.ptr<float>(v + 1);
+    no_normal(0);
+    for (int u = 1; u < cols - 1; ++u) {
+      Float3 n;
+      if (!normal_at(up + 3 * u, mid + 3 * u, down + 3 * u, n)) {
+        no_normal(u);
+        continue;
+      }
+      n_row[3 * u] = n.x, n_row[3 * u + 1] = n.y, n_row[3 * u + 2] = n.z;
+    }
+    no_normal(cols - 1);
   });
   return normals;
 }
