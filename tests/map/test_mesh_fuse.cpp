@@ -31,6 +31,43 @@ void integrate_views(const AnalyticScene& scene, TsdfVolume& volume) {
   }
 }
 
+/// A sphere of radius 0.2 m at the origin written voxel by voxel into the blocks `keys` name, in that order.
+TsdfVolume sphere_in_blocks(const std::vector<BlockKey>& keys) {
+  TsdfVolume volume;
+  const float vs = volume.voxel_size(), truncation = static_cast<float>(volume.config().truncation);
+  volume.write_blocks({keys}, [&](VoxelBlock& block, const Eigen::Vector3i& b, std::size_t) {
+    for (int z = 0; z < kBlockSize; ++z)
+      for (int y = 0; y < kBlockSize; ++y)
+        for (int x = 0; x < kBlockSize; ++x) {
+          const Eigen::Vector3f p = vs * (kBlockSize * b + Eigen::Vector3i(x, y, z)).cast<float>();
+          Voxel& v = block.voxels[voxel_index(x, y, z)];
+          v.tsdf = encode_tsdf(std::clamp((p.norm() - 0.2f) / truncation, -1.0f, 1.0f));
+          v.weight = static_cast<std::uint16_t>(kWeightScale);
+          v.r = static_cast<std::uint8_t>(100 + x), v.g = static_cast<std::uint8_t>(100 + y),
+          v.b = static_cast<std::uint8_t>(100 + z);
+        }
+  });
+  return volume;
+}
+
+TEST(Mesh, TheMeshDoesNotDependOnTheOrderItsBlocksWereAllocatedIn) {
+  std::vector<BlockKey> keys;
+  for (int z = -4; z < 4; ++z)
+    for (int y = -4; y < 4; ++y)
+      for (int x = -4; x < 4; ++x) keys.push_back(pack_block(x, y, z));
+  std::vector<BlockKey> shuffled = keys;
+  std::reverse(shuffled.begin(), shuffled.end());
+  std::swap(shuffled[3], shuffled[200]);
+  const TsdfVolume a = sphere_in_blocks(keys), b = sphere_in_blocks(shuffled);
+  ASSERT_NE(a.pool().coord(0), b.pool().coord(0)) << "the two pools must hold the blocks in other orders";
+  const TriangleMesh ma = a.extract_mesh(), mb = b.extract_mesh();
+  ASSERT_GT(ma.triangles.size(), 1000u);
+  EXPECT_TRUE(ma.vertices == mb.vertices);
+  EXPECT_TRUE(ma.triangles == mb.triangles);
+  EXPECT_TRUE(ma.colours == mb.colours);
+  EXPECT_TRUE(ma.normals == mb.normals);
+}
+
 /// Outward unit normal of the true surface nearest to p.
 Vec3 true_normal(const AnalyticScene& scene, const Vec3& p) {
   const double sphere = (p - scene.centre).norm() - scene.radius;

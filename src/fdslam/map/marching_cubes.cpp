@@ -3,6 +3,8 @@
 // borders through the neighbours' vertex tables; unused vertices are dropped at the end.
 #include <algorithm>
 #include <memory>
+#include <numeric>
+#include <tuple>
 
 #include <tbb/parallel_for.h>
 
@@ -128,6 +130,19 @@ void append_vertex(const EdgeVertex& v, const Eigen::Vector3i& b, float s, Trian
   mesh.normals.push_back(len > 0.0f ? Eigen::Vector3f(nrm / len) : Eigen::Vector3f::UnitZ());
 }
 
+/// The block indices by block coordinate (z, then y, then x). The pool holds blocks in the order they were
+/// allocated, which parallel integration and fusion leave to thread timing.
+std::vector<std::size_t> coordinate_order(const TsdfVolume& volume) {
+  std::vector<std::size_t> order(volume.num_blocks());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto key = [&](std::size_t i) {
+    const Eigen::Vector3i& c = volume.pool().coord(static_cast<std::int32_t>(i));
+    return std::tuple(c.z(), c.y(), c.x());
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  return order;
+}
+
 }  // namespace
 
 TriangleMesh TsdfVolume::extract_point_cloud() const {
@@ -166,15 +181,18 @@ TriangleMesh TsdfVolume::extract_mesh() const {
   TriangleMesh mesh;  // sized up front: no growth copies of a multi-million-triangle mesh
   reserve_vertices(used, mesh);
   mesh.triangles.reserve(num_triangles);
-  for (std::size_t i = 0; i < p.vertices.size(); ++i)
+  // Vertices and triangles block by block in coordinate order: the same voxels give the same mesh, whatever
+  // order their blocks were allocated in.
+  const std::vector<std::size_t> order = coordinate_order(*this);
+  for (const std::size_t i : order)
     for (std::size_t j = 0; j < p.vertices[i].vertex.size(); ++j) {
       int& r = remap[p.offset[i] + j];
       if (r < 0) continue;
       r = static_cast<int>(mesh.vertices.size());
       append_vertex(p.vertices[i].vertex[j], pool_.coord(static_cast<std::int32_t>(i)), voxel_size(), mesh);
     }
-  for (const auto& list : triangles)
-    for (const auto& tri : list)
+  for (const std::size_t i : order)
+    for (const auto& tri : triangles[i])
       mesh.triangles.emplace_back(remap[std::size_t(tri[0])], remap[std::size_t(tri[1])],
                                   remap[std::size_t(tri[2])]);
   return mesh;
