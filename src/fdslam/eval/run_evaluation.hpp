@@ -26,10 +26,11 @@ struct RunEvaluation {
   std::string ate_not_computed;  ///< why there is no ATE ("" when there is one)
   std::optional<RpeResult> rpe;
   std::string rpe_not_computed;  ///< why there is no RPE (a sequence shorter than its delta)
-  std::optional<RpeResult>
-      drift_per_metre;  ///< RPE over pairs 1 m of estimated path apart; absent when shorter
-  std::optional<ReconstructionResult> reconstruction;  ///< the mesh, in the ground truth's frame by the ATE's
-                                                       ///< alignment, against the ground-truth mesh
+  /// The RPE over pairs 1 m of estimated path apart (m and degrees of error per metre); absent for a path
+  /// shorter than that.
+  std::optional<RpeResult> drift_per_metre;
+  /// The mesh, carried into the ground truth's frame by the ATE's alignment, against the ground-truth mesh.
+  std::optional<ReconstructionResult> reconstruction;
 };
 
 /// The ground-truth poses of `frames` (those that have one), stamped as the data set stamps them.
