@@ -4,6 +4,7 @@
 #include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -142,26 +143,49 @@ cv::Mat normals_of(const cv::Mat& smooth, cv::Mat& points) {
   return normals;
 }
 
+/// x where `keep`, else +0: `keep ? x : 0.0f` as a bit mask, which the compiler vectorises where it keeps a
+/// floating-point select as a branch (it may not speculate float operations under -ftrapping-math).
+inline float keep_if(bool keep, float x) {
+  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(x) & (0u - static_cast<std::uint32_t>(keep)));
+}
+
+/// One term of smooth_depth's window sum: depth d counts when valid and within `threshold` of the centre's z.
+inline void add_if_near(float d, float z, float threshold, float& sum, float& n) {
+  const bool use = (d > 0.0f) & (std::fabs(d - z) <= threshold);  // both evaluated: no branch
+  sum += keep_if(use, d);
+  n += keep_if(use, 1.0f);
+}
+
+/// smooth_depth's inner pixels of one row (`row`, between the rows `above` and `below`) into `out`, the nine
+/// terms in a fixed order: a plain loop over unaliased rows that the compiler vectorises (4 pixels a step),
+/// each lane doing the scalar operations in the scalar order.
+void smooth_row(const float* __restrict above, const float* __restrict row, const float* __restrict below,
+                float* __restrict out, int cols) {
+  for (int u = 1; u < cols - 1; ++u) {
+    const float z = row[u], threshold = kernels::depth_jump_threshold(z);
+    float sum = 0.0f, n = 0.0f;
+    add_if_near(above[u - 1], z, threshold, sum, n);
+    add_if_near(above[u], z, threshold, sum, n);
+    add_if_near(above[u + 1], z, threshold, sum, n);
+    add_if_near(row[u - 1], z, threshold, sum, n);
+    add_if_near(row[u], z, threshold, sum, n);
+    add_if_near(row[u + 1], z, threshold, sum, n);
+    add_if_near(below[u - 1], z, threshold, sum, n);
+    add_if_near(below[u], z, threshold, sum, n);
+    add_if_near(below[u + 1], z, threshold, sum, n);
+    out[u] = keep_if(z > 0.0f, sum / n);  // 0 / 0 where nothing counts: z <= 0 there, and the result 0
+  }
+}
+
 /// Depth-gated 3x3 box filter for the normals (a hard-range bilateral filter, cf. Newcombe 2011 Eq. 2): the
 /// mean of the valid depths in the 3x3 window within depth_jump_threshold of the centre pixel's depth (the
-/// border rows / columns are copied). Branch-free inner sum, so the compiler can vectorise it.
+/// border rows / columns are copied).
 cv::Mat smooth_depth(const cv::Mat& depth) {
   cv::Mat out = depth.clone();
   for_rows(depth.rows, [&](int v) {
     if (v == 0 || v == depth.rows - 1) return;
-    const float* rows[3] = {depth.ptr<float>(v - 1), depth.ptr<float>(v), depth.ptr<float>(v + 1)};
-    float* o = out.ptr<float>(v);
-    for (int u = 1; u < depth.cols - 1; ++u) {
-      const float z = rows[1][u], thr = kernels::depth_jump_threshold(z);
-      float sum = 0.0f, n = 0.0f;
-      for (const float* row : rows)
-        for (int x = u - 1; x <= u + 1; ++x) {
-          const bool use = row[x] > 0.0f && std::fabs(row[x] - z) <= thr;
-          sum += use ? row[x] : 0.0f;
-          n += use ? 1.0f : 0.0f;
-        }
-      o[u] = z > 0.0f ? sum / n : 0.0f;
-    }
+    smooth_row(depth.ptr<float>(v - 1), depth.ptr<float>(v), depth.ptr<float>(v + 1), out.ptr<float>(v),
+               depth.cols);
   });
   return out;
 }
