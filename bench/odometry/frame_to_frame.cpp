@@ -12,16 +12,6 @@
 #include "fdslam/odometry/pyramid.hpp"
 
 namespace fdslam::bench {
-namespace {
-
-/// The translation (m) and rotation (degrees) of a^-1 b. 7-Scenes' rotations are orthonormal only to ~5e-5:
-/// the difference is projected first.
-std::pair<double, double> pose_error(const Pose& a, const Pose& b) {
-  const Pose d = a.inverse() * b;
-  return {d.translation().norm(), rotation_angle(orthonormalize(d.linear())) * 180.0 / M_PI};
-}
-
-}  // namespace
 
 FrameToFrameStats run_frame_to_frame(const io::Dataset& data, std::size_t n, int repeats,
                                      const odometry::TrackerConfig& config) {
@@ -57,10 +47,9 @@ FrameToFrameStats run_frame_to_frame(const io::Dataset& data, std::size_t n, int
     const Pose step = r.ok() ? r.T_model_camera : Pose::Identity();
     if (!r.ok()) ++s.lost[to_string(r.reason)];
     if (r.ok() && prev.T_world_camera && f.T_world_camera) {
-      const auto [metres, degrees] =
-          pose_error(prev.T_world_camera->inverse() * *f.T_world_camera, r.T_model_camera);
-      s.translation_mm.push_back(1e3 * metres);
-      s.rotation_deg.push_back(degrees);
+      const PoseError e = pose_error(prev.T_world_camera->inverse() * *f.T_world_camera, r.T_model_camera);
+      s.translation_mm.push_back(1e3 * e.translation);
+      s.rotation_deg.push_back(e.rotation_deg);
     }
     W_prev2 = r.ok() ? W_prev1 : W_prev1 * step;  // after a loss, restart with zero velocity
     W_prev1 = W_prev1 * step;

@@ -130,15 +130,8 @@ inline SyntheticBa make_synthetic(const SyntheticOptions& options = {}) {
   return SyntheticBuilder(options).build();
 }
 
-/// Translation (m) and rotation (deg) of a^-1 b.
-struct PoseError {
-  double translation = 0.0;
-  double rotation_deg = 0.0;
-};
-inline PoseError pose_error(const Pose& a, const Pose& b) {
-  const Pose d = a.inverse() * b;
-  return {d.translation().norm(), rotation_angle(d.linear()) / kDeg};
-}
+using fdslam::pose_error;  // translation (m) and rotation (deg) of a^-1 b (core/se3.hpp)
+using fdslam::PoseError;
 
 /// The largest pose error over the keyframes and the median point error against the truth.
 struct Accuracy {

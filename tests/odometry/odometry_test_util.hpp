@@ -29,15 +29,8 @@ inline Pose make_pose(const Vec3& t, const Vec3& axis, double angle_deg) {
   return T;
 }
 
-/// Translation (m) and rotation (deg) of a^-1 b.
-struct PoseError {
-  double translation = 0.0;
-  double rotation_deg = 0.0;
-};
-inline PoseError pose_error(const Pose& a, const Pose& b) {
-  const Pose d = a.inverse() * b;  // 7-Scenes' rotations are orthonormal only to ~5e-5: project
-  return {d.translation().norm(), rotation_angle(orthonormalize(d.linear())) / kDeg};
-}
+using fdslam::pose_error;  // translation (m) and rotation (deg) of a^-1 b (core/se3.hpp)
+using fdslam::PoseError;
 
 /// The surface of one depth frame at full resolution (level 0 of build_pyramid): a model for the tests.
 inline SurfaceImage surface_from_depth(const cv::Mat& depth_m, const cv::Mat& rgb,

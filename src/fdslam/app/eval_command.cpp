@@ -152,7 +152,7 @@ class EvalCommand : public Command {
     if (!align_.empty()) {
       const auto ate = eval::evaluate_ate(io::read_tum_trajectory(align_[0]),
                                           io::read_tum_trajectory(align_[1]), app_config.ate);
-      for (auto& v : recon.vertices) v = ate.T_groundtruth_estimate.apply(v.cast<double>()).cast<float>();
+      recon = eval::aligned(std::move(recon), ate.T_groundtruth_estimate);
       text << "aligned by the ATE alignment of " << align_[1] << " to " << align_[0] << " (ATE rmse "
            << ate.translation.rmse << " m over " << ate.translation.count << " poses)\n";
     }

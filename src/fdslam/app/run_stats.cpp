@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fdslam/app/report.hpp"
+#include "fdslam/core/se3.hpp"
 #include "fdslam/eval/stats.hpp"
 
 namespace fdslam::app {
@@ -237,9 +238,7 @@ int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entri
     const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
     if (!T_world_target || !T_world_submap || !r.contains("T_target_submap")) continue;
     const std::vector<double> v = r["T_target_submap"].get<std::vector<double>>();
-    Pose estimate = Pose::Identity();
-    estimate.linear() = Quat(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
-    estimate.translation() = Vec3(v[0], v[1], v[2]);
+    const Pose estimate = pose_from_tq(Vec3(v[0], v[1], v[2]), Quat(v[6], v[3], v[4], v[5]));  // pose_json's
     const eval::MatchError e = eval::check_match(*T_world_target, *T_world_submap, estimate);
     r["error_m"] = e.translation;
     r["error_deg"] = e.rotation_deg;

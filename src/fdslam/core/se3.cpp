@@ -22,6 +22,11 @@ bool within(const Pose& T, double metres, double degrees) {
   return T.translation().norm() <= metres && rotation_angle(T.linear()) <= degrees * (M_PI / 180.0);
 }
 
+PoseError pose_error(const Pose& a, const Pose& b) {
+  const Pose d = a.inverse() * b;
+  return {d.translation().norm(), rotation_angle(d.linear()) * 180.0 / M_PI};
+}
+
 Mat3 so3_exp(const Vec3& omega) {
   const double theta = omega.norm();
   if (theta < 1e-12) return Mat3::Identity();

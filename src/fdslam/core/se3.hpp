@@ -15,6 +15,12 @@ Pose pose_from_tq(const Vec3& t, const Quat& q);
 double rotation_angle(const Mat3& R);
 /// True when T moves by at most `metres` and turns by at most `degrees`.
 bool within(const Pose& T, double metres, double degrees);
+/// How far pose b is from pose a: the translation and rotation angle of a^-1 b.
+struct PoseError {
+  double translation = 0.0;   ///< m
+  double rotation_deg = 0.0;  ///< degrees
+};
+PoseError pose_error(const Pose& a, const Pose& b);
 /// so(3) exponential (Rodrigues) and logarithm.
 Mat3 so3_exp(const Vec3& omega);
 Vec3 so3_log(const Mat3& R);

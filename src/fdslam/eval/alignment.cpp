@@ -36,4 +36,9 @@ Alignment align_points(const std::vector<Vec3>& model, const std::vector<Vec3>& 
   return a;
 }
 
+TriangleMesh aligned(TriangleMesh mesh, const Alignment& T) {
+  for (auto& v : mesh.vertices) v = T.apply(v.cast<double>()).cast<float>();
+  return mesh;
+}
+
 }  // namespace fdslam::eval

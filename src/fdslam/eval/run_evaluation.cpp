@@ -1,20 +1,9 @@
 #include "fdslam/eval/run_evaluation.hpp"
 
-#include <cmath>
-
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 
 namespace fdslam::eval {
-namespace {
-
-/// The mesh with every vertex mapped by `T` (a similarity: rotation, scale, translation).
-TriangleMesh transformed(TriangleMesh mesh, const Alignment& T) {
-  for (auto& v : mesh.vertices) v = T.apply(v.cast<double>()).cast<float>();
-  return mesh;
-}
-
-}  // namespace
 
 std::vector<io::StampedPose> ground_truth_of(const io::Dataset& dataset,
                                              const std::vector<std::size_t>& frames) {
@@ -51,19 +40,16 @@ RunEvaluation evaluate_run(const std::vector<io::StampedPose>& groundtruth,
   } catch (const InputError&) {  // a path shorter than 1 m
   }
   if (!mesh.vertices.empty() && groundtruth_mesh)
-    result.reconstruction = evaluate_reconstruction(transformed(mesh, result.ate->T_groundtruth_estimate),
+    result.reconstruction = evaluate_reconstruction(aligned(mesh, result.ate->T_groundtruth_estimate),
                                                     *groundtruth_mesh, config.recon);
   return result;
 }
 
 MatchError check_match(const Pose& T_world_target, const Pose& T_world_source, const Pose& T_target_source,
                        const MatchCheckConfig& config) {
-  const Pose error = (T_world_target.inverse() * T_world_source).inverse() * T_target_source;
-  MatchError m;
-  m.translation = error.translation().norm();
-  m.rotation_deg = rotation_angle(error.linear()) * 180.0 / M_PI;
-  m.wrong = m.translation > config.max_translation || m.rotation_deg > config.max_rotation_deg;
-  return m;
+  const PoseError e = pose_error(T_world_target.inverse() * T_world_source, T_target_source);
+  return {e.translation, e.rotation_deg,
+          e.translation > config.max_translation || e.rotation_deg > config.max_rotation_deg};
 }
 
 }  // namespace fdslam::eval

@@ -347,14 +347,13 @@ PreparedModel Tracker::prepare(const SurfaceImage& model) const {
   validate_surface(model, "odometry model");
   PreparedModel prepared;
   prepared.levels_ = std::make_shared<const std::vector<ModelLevel>>(prepare_models(config_, model));
-  prepared.num_levels = config_.levels;
   prepared.with_intensity = config_.photometric_weight != 0.0;
   return prepared;
 }
 
 /// The prepared levels, checked against the tracker that uses them (a programmer's error otherwise).
 const std::vector<ModelLevel>& Tracker::levels_of(const PreparedModel& model) const {
-  assert(!model.empty() && model.num_levels == config_.levels &&
+  assert(!model.empty() && model.levels_->size() == std::size_t(config_.levels) &&
          model.with_intensity == (config_.photometric_weight != 0.0));
   return *model.levels_;
 }

@@ -181,8 +181,7 @@ class PreparedModel {
 
  private:
   friend class Tracker;
-  std::shared_ptr<const std::vector<ModelLevel>> levels_;
-  int num_levels = 0;          ///< the preparing tracker's TrackerConfig::levels
+  std::shared_ptr<const std::vector<ModelLevel>> levels_;  ///< one per TrackerConfig::levels, finest first
   bool with_intensity = true;  ///< false: prepared without the photometric term (no intensity pyramid)
 };
 
