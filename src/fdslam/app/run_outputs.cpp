@@ -101,7 +101,7 @@ std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
   assert(memory.size() == frames.size() && "timing_csv: one FrameMemory per frame");
   std::ostringstream out;
   out << "frame,timestamp,submap,lost,feature_checked,feature_guess,wide_search,inliers,inlier_fraction,"
-         "overlap_agreement,widened_gate,gain,model_raycast,pyramid_ms,tracking_ms,"
+         "overlap_agreement,widened_gate,gain,iterations,model_raycast,pyramid_ms,tracking_ms,"
          "integration_ms,raycast_ms,total_ms,rss_mb,peak_rss_mb,map_mb\n";
   out << std::fixed << std::setprecision(3);
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -110,6 +110,7 @@ std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
         << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
         << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
         << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
+        << f.iterations << ","
         << (f.model_raycast ? 1 : 0) << "," << f.timing.pyramid << "," << f.timing.tracking << ","
         << f.timing.integration << "," << f.timing.raycast << "," << f.timing.total << ","
         << std::setprecision(1) << memory[i].rss_mb << "," << memory[i].peak_rss_mb << "," << memory[i].map_mb

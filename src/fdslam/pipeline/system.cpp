@@ -82,6 +82,7 @@ void keep_figures(const odometry::TrackingResult& result, FrameRecord& record) {
   record.overlap_agreement = result.overlap_agreement;
   record.widened_normal_gate = result.widened_normal_gate;
   record.photometric_gain = result.photometric_gain;
+  record.iterations = result.iterations;
 }
 
 /// True when some pixel's depth lies in the range the map integrates (a first frame without any cannot

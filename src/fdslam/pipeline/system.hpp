@@ -108,6 +108,7 @@ struct FrameRecord {
   double overlap_agreement = 0.0;    ///< of the kept tracking result
   bool widened_normal_gate = false;  ///< of the kept tracking result (TrackingResult)
   double photometric_gain = 1.0;     ///< of the kept tracking result (TrackerConfig::photometric_affine)
+  int iterations = 0;                ///< Gauss-Newton iterations of the kept tracking result, all levels
   bool feature_checked = false;      ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
   bool feature_guess = false;  ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
   bool wide_search = false;    ///< tracked after the wider coarse search (WideSearchConfig)
