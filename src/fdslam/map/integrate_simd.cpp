@@ -2,7 +2,7 @@
 
 #include <cassert>
 
-#include "fdslam/map/cpu_features.hpp"
+#include "fdslam/core/cpu_features.hpp"
 
 #ifdef FDSLAM_HAVE_AVX2_KERNEL
 #include <immintrin.h>

@@ -3,7 +3,7 @@
 // time so the default build stays portable. It computes exactly what the scalar kernel computes, bit for bit
 // (the same IEEE operations in the same order, no FMA), eight voxels of a block row at a time; the scalar
 // kernel stays the reference and the one other back-ends share.
-#include "fdslam/map/cpu_features.hpp"
+#include "fdslam/core/cpu_features.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
 
 namespace fdslam::map {

@@ -4,7 +4,7 @@
 #include <climits>
 #include <cstdint>
 
-#include "fdslam/map/cpu_features.hpp"
+#include "fdslam/core/cpu_features.hpp"
 
 #ifdef FDSLAM_HAVE_AVX2_KERNEL
 #include <immintrin.h>

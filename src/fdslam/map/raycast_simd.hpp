@@ -6,7 +6,7 @@
 // that state (bracket, refinement), so a ray-cast with the packet march writes the very same image as one
 // without. The gradient and colour at the eight crossings are then computed together as well. The scalar
 // kernel stays the reference and the one other back-ends share.
-#include "fdslam/map/cpu_features.hpp"
+#include "fdslam/core/cpu_features.hpp"
 #include "fdslam/map/raycast_kernels.hpp"
 
 namespace fdslam::map {

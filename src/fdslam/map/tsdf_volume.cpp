@@ -6,7 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "fdslam/map/cpu_features.hpp"
+#include "fdslam/core/cpu_features.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
 #include "fdslam/map/integrate_simd.hpp"
 #include "fdslam/map/sample_kernels.hpp"

@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "fdslam/core/cpu_features.hpp"
 #include "fdslam/core/kernel_conversions.hpp"
 #include "fdslam/odometry/internal/row_sums.hpp"
 #include "fdslam/odometry/kernels.hpp"
@@ -36,9 +37,12 @@ struct Context {
 
 using internal::RowSums;
 
+// The row loop's functions are always inlined, so that add_row_avx2 compiles all of it for AVX2.
+#define FDSLAM_ROW_INLINE [[gnu::always_inline]] inline
+
 /// Adds the photometric residual (Eq. 2) of match m for the frame pixel of intensity i_f, when the model
 /// intensity and gradients exist at the projection.
-void add_photometric(const Context& c, const kernels::Match& m, float i_f, float w_z, NormalEquations& ne,
+FDSLAM_ROW_INLINE void add_photometric(const Context& c, const kernels::Match& m, float i_f, float w_z, NormalEquations& ne,
                      RowSums& sums) {
   if (!kernels::inside_bilinear(c.K, m.u, m.v)) return;
   const float i_m = kernels::bilinear(c.model_intensity.data, c.model_intensity.stride, m.u, m.v);
@@ -60,7 +64,7 @@ void add_photometric(const Context& c, const kernels::Match& m, float i_f, float
 }
 
 /// Association and both residuals of one frame pixel.
-void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f, NormalEquations& ne,
+FDSLAM_ROW_INLINE void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f, NormalEquations& ne,
                RowSums& sums) {
   kernels::Match m;
   const bool inlier = kernels::associate(c.T, p_c, n_c, c.K, c.model_points, c.model_normals, c.gates, m);
@@ -85,7 +89,8 @@ void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f
     add_photometric(c, m, i_f, kernels::depth_weight(p_c.z, c.p.photometric_inverse_depth_power), ne, sums);
 }
 
-void add_row(const Context& c, int v, NormalEquations& ne) {
+/// One image row's residuals, written once for both row functions below.
+FDSLAM_ROW_INLINE void add_row_body(const Context& c, int v, NormalEquations& ne) {
   const float* pts = c.frame_points.data + v * c.frame_points.stride;
   const float* nrm = c.frame_normals.data + v * c.frame_normals.stride;
   const float* ity = c.photometric ? c.frame_intensity.data + v * c.frame_intensity.stride : nullptr;
@@ -98,6 +103,25 @@ void add_row(const Context& c, int v, NormalEquations& ne) {
     add_pixel(c, {p[0], p[1], p[2]}, {n[0], n[1], n[2]}, ity ? ity[u] : 0.0f, ne, sums);
   }
   sums.flush(ne);
+}
+
+void add_row(const Context& c, int v, NormalEquations& ne) { add_row_body(c, v, ne); }
+
+#ifdef FDSLAM_HAVE_AVX2_KERNEL
+/// add_row compiled for AVX2 without FMA: the same operations in the same order, so the same bits (the row
+/// sums' eight lanes take one instruction instead of two). Precondition: cpu_has_avx2().
+__attribute__((target("avx2"))) void add_row_avx2(const Context& c, int v, NormalEquations& ne) {
+  add_row_body(c, v, ne);
+}
+#endif
+
+using RowFunction = void (*)(const Context&, int, NormalEquations&);
+
+RowFunction row_function(bool simd) {
+#ifdef FDSLAM_HAVE_AVX2_KERNEL
+  if (simd && cpu_has_avx2()) return add_row_avx2;
+#endif
+  return add_row;
 }
 
 Context make_context(const ModelLevel& model, const SurfaceImage& frame, const Pose& T,
@@ -177,13 +201,14 @@ ModelLevel prepare_model_level(const SurfaceImage& surface) {
 NormalEquations linearize(const ModelLevel& model, const SurfaceImage& frame, const Pose& T_model_camera,
                           const LinearizeParams& params) {
   const Context c = make_context(model, frame, T_model_camera, params);
+  const RowFunction row = row_function(params.simd);
   NormalEquations empty;
   empty.geometric_residuals.range = params.max_distance;  // |r| <= |T p_c - q_m| <= the gate
   empty.photometric_residuals.range = kPhotometricHistogramRange;
   return tbb::parallel_reduce(
       tbb::blocked_range<int>(0, frame.points.rows, 4), empty,
       [&](const tbb::blocked_range<int>& rows, NormalEquations ne) {
-        for (int v = rows.begin(); v < rows.end(); ++v) add_row(c, v, ne);
+        for (int v = rows.begin(); v < rows.end(); ++v) row(c, v, ne);
         return ne;
       },
       [](NormalEquations a, const NormalEquations& b) {

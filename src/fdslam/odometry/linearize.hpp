@@ -41,6 +41,9 @@ struct LinearizeParams {
   const float* min_normal_cos_by_depth = nullptr;
   bool normal_spread = false;        ///< accumulate NormalEquations::spread (for a widened gate)
   bool residual_histograms = false;  ///< accumulate NormalEquations::*_residuals (robust term scales)
+  /// The row loop compiled for AVX2 where the CPU has it (core/cpu_features.hpp): the same results, bit for
+  /// bit; false forces the plain loop (tests).
+  bool simd = true;
 };
 
 /// Huber-weighted sums of the frame's raw and the model's intensities over the photometric residuals of one

@@ -1,6 +1,6 @@
-#include "fdslam/map/cpu_features.hpp"
+#include "fdslam/core/cpu_features.hpp"
 
-namespace fdslam::map {
+namespace fdslam {
 
 bool cpu_has_avx2() {
 #ifdef FDSLAM_HAVE_AVX2_KERNEL
@@ -11,4 +11,4 @@ bool cpu_has_avx2() {
 #endif
 }
 
-}  // namespace fdslam::map
+}  // namespace fdslam
