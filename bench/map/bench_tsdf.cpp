@@ -1,7 +1,8 @@
 // Integrates real 7-Scenes RedKitchen frames at their reference poses and times integration and ray-casting.
 //   bench_tsdf [FOLDER] [FRAMES] [STRIDE]     (bench_tsdf --help)
 // Prints median / p90 ms for integrate (640x480; the AVX2 and the scalar kernel on the same frames) and
-// ray-cast (640x480, 320x240, after frame 100), then the map's blocks and memory.
+// ray-cast (640x480, 320x240, after frame 100), then the map's blocks and memory, the mesh, and the surface
+// points a splatting renderer would need.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -25,6 +26,38 @@ struct Stats {
                 at(0.9), ms.front());
   }
 };
+
+/// What a renderer that splats surface points would have to redo per ray-cast (docs/rendering.md, forward
+/// splatting): the surface points of the map (extract_point_cloud: the zero crossings on voxel edges with
+/// colour and normal) and their cost per block, and the blocks one frame writes (frames integrated alone).
+void print_splatting_inputs(const fdslam::io::Dataset& dataset, const fdslam::PinholeCamera& camera,
+                            const fdslam::map::TsdfVolume& volume, std::size_t frames) {
+  using namespace fdslam;
+  Stats extract;
+  std::size_t points = 0;
+  for (int i = 0; i < 3; ++i) {
+    Stopwatch w;
+    points = volume.extract_point_cloud().vertices.size();
+    extract.ms.push_back(w.elapsed_ms());
+  }
+  std::sort(extract.ms.begin(), extract.ms.end());
+  const double per_block_us = 1000.0 * extract.ms[1] / double(std::max<std::size_t>(volume.num_blocks(), 1));
+  std::printf("surface points: %zu in %.0f ms (median of 3), %.1f us per block\n", points, extract.ms[1],
+              per_block_us);
+  std::vector<double> blocks;
+  for (std::size_t i = 0; i < dataset.size() && blocks.size() < 10 && i < frames; i += frames / 10 + 1) {
+    const RgbdFrame f = dataset.frame(i);
+    if (!f.T_world_camera) continue;
+    map::TsdfVolume alone(volume.config());
+    alone.integrate(f, camera, *f.T_world_camera);
+    blocks.push_back(double(alone.num_blocks()));
+  }
+  if (blocks.empty()) return;
+  std::sort(blocks.begin(), blocks.end());
+  const double median = blocks[blocks.size() / 2];
+  std::printf("blocks one frame writes: median %.0f of %zu frames; their surface points take ~%.1f ms\n",
+              median, blocks.size(), median * per_block_us / 1000.0);
+}
 
 /// Integrates `frames` frames (every `stride`-th) of `folder` and prints the timings.
 int run(const std::string& folder, std::size_t frames, std::size_t stride) {
@@ -72,6 +105,7 @@ int run(const std::string& folder, std::size_t frames, std::size_t stride) {
   const auto mesh = volume.extract_mesh();
   std::printf("mesh: %zu vertices, %zu triangles in %.0f ms\n", mesh.vertices.size(), mesh.triangles.size(),
               w.elapsed_ms());
+  print_splatting_inputs(*dataset, camera, volume, count);
   return 0;
 }
 

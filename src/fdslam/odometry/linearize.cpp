@@ -42,8 +42,8 @@ using internal::RowSums;
 
 /// Adds the photometric residual (Eq. 2) of match m for the frame pixel of intensity i_f, when the model
 /// intensity and gradients exist at the projection.
-FDSLAM_ROW_INLINE void add_photometric(const Context& c, const kernels::Match& m, float i_f, float w_z, NormalEquations& ne,
-                     RowSums& sums) {
+FDSLAM_ROW_INLINE void add_photometric(const Context& c, const kernels::Match& m, float i_f, float w_z,
+                                       NormalEquations& ne, RowSums& sums) {
   if (!kernels::inside_bilinear(c.K, m.u, m.v)) return;
   const float i_m = kernels::bilinear(c.model_intensity.data, c.model_intensity.stride, m.u, m.v);
   const float gu = kernels::bilinear(c.grad_u.data, c.grad_u.stride, m.u, m.v);
@@ -64,8 +64,8 @@ FDSLAM_ROW_INLINE void add_photometric(const Context& c, const kernels::Match& m
 }
 
 /// Association and both residuals of one frame pixel.
-FDSLAM_ROW_INLINE void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f, NormalEquations& ne,
-               RowSums& sums) {
+FDSLAM_ROW_INLINE void add_pixel(const Context& c, const Float3& p_c, const Float3& n_c, float i_f,
+                                 NormalEquations& ne, RowSums& sums) {
   kernels::Match m;
   const bool inlier = kernels::associate(c.T, p_c, n_c, c.K, c.model_points, c.model_normals, c.gates, m);
   ne.on_model += m.on_model;
@@ -105,7 +105,9 @@ FDSLAM_ROW_INLINE void add_row_body(const Context& c, int v, NormalEquations& ne
   sums.flush(ne);
 }
 
-void add_row(const Context& c, int v, NormalEquations& ne) { add_row_body(c, v, ne); }
+void add_row(const Context& c, int v, NormalEquations& ne) {
+  add_row_body(c, v, ne);
+}
 
 #ifdef FDSLAM_HAVE_AVX2_KERNEL
 /// add_row compiled for AVX2 without FMA: the same operations in the same order, so the same bits (the row
@@ -144,13 +146,28 @@ Context make_context(const ModelLevel& model, const SurfaceImage& frame, const P
   return c;
 }
 
-/// Central difference of `intensity` along (du, dv); NaN where a neighbour or the pixel is NaN / outside.
+/// The model's intensity, NaN where it has no point.
+cv::Mat masked_intensity(const SurfaceImage& surface) {
+  cv::Mat out(surface.intensity.size(), CV_32FC1);
+  for (int v = 0; v < out.rows; ++v) {
+    const float* i = surface.intensity.ptr<float>(v);
+    const cv::Vec3f* p = surface.points.ptr<cv::Vec3f>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < out.cols; ++u) o[u] = std::isnan(p[u][0]) ? kNaN : i[u];
+  }
+  return out;
+}
+
+/// Central difference of `intensity` along (du, dv) (one of them 1, the other 0); NaN where a neighbour or
+/// the pixel is NaN / outside.
 cv::Mat central_difference(const cv::Mat& intensity, int du, int dv) {
   cv::Mat out(intensity.size(), CV_32FC1, cv::Scalar(kNaN));
-  for (int v = dv; v < intensity.rows - dv; ++v)
-    for (int u = du; u < intensity.cols - du; ++u)
-      out.at<float>(v, u) =
-          0.5f * (intensity.at<float>(v + dv, u + du) - intensity.at<float>(v - dv, u - du));
+  for (int v = dv; v < intensity.rows - dv; ++v) {
+    const float* next = intensity.ptr<float>(v + dv);
+    const float* prev = intensity.ptr<float>(v - dv);
+    float* o = out.ptr<float>(v);
+    for (int u = du; u < intensity.cols - du; ++u) o[u] = 0.5f * (next[u + du] - prev[u - du]);
+  }
   return out;
 }
 
@@ -189,10 +206,7 @@ ModelLevel prepare_model_level(const SurfaceImage& surface) {
   ModelLevel m;
   m.surface = surface;
   if (surface.intensity.empty()) return m;
-  m.intensity = surface.intensity.clone();
-  for (int v = 0; v < m.intensity.rows; ++v)  // no point -> no intensity
-    for (int u = 0; u < m.intensity.cols; ++u)
-      if (!surface.valid(u, v)) m.intensity.at<float>(v, u) = kNaN;
+  m.intensity = masked_intensity(surface);  // no point -> no intensity
   m.grad_u = central_difference(m.intensity, 1, 0);
   m.grad_v = central_difference(m.intensity, 0, 1);
   return m;
