@@ -90,7 +90,10 @@ FDSLAM_ROW_INLINE void add_pixel(const Context& c, const Float3& p_c, const Floa
 }
 
 /// One image row's residuals, written once for both row functions below.
-FDSLAM_ROW_INLINE void add_row_body(const Context& c, int v, NormalEquations& ne) {
+FDSLAM_ROW_INLINE void add_row_body(const Context& context, int v, NormalEquations& ne) {
+  // A copy that the row's stores cannot alias, so that the compiler keeps the parameters (and 1 / scale)
+  // in registers instead of reloading them, and dividing again, after every float store to the sums.
+  const Context c = context;
   const float* pts = c.frame_points.data + v * c.frame_points.stride;
   const float* nrm = c.frame_normals.data + v * c.frame_normals.stride;
   const float* ity = c.photometric ? c.frame_intensity.data + v * c.frame_intensity.stride : nullptr;
