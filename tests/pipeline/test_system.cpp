@@ -498,6 +498,17 @@ TEST(System, BadConfigIsAnInputError) {
   c = PipelineConfig{};
   c.model_refresh.max_translation = -0.1;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
+  c = PipelineConfig{};
+  c.submaps.handover_min_coverage = 1.5;
+  try {
+    System system(c, PinholeCamera{});
+    ADD_FAILURE() << "a coverage above 1 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("submaps.handover_min_coverage"), std::string::npos) << e.what();
+  }
+  c = PipelineConfig{};
+  c.submaps.handover_frames = -1;
+  EXPECT_THROW(System(c, PinholeCamera{}), InputError);
 }
 
 }  // namespace

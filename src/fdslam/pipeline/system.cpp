@@ -51,6 +51,12 @@ void PipelineConfig::validate() const {
     throw InputError("pipeline.model_refresh.max_translation and max_rotation_deg must be >= 0");
   if (!(submaps.max_translation > 0.0) || !(submaps.max_rotation_deg > 0.0))
     throw InputError("submaps.max_translation and submaps.max_rotation_deg must be positive");
+  if (submaps.handover_frames < 0)
+    throw InputError("submaps.handover_frames must be >= 0 (got " + std::to_string(submaps.handover_frames) +
+                     ")");
+  if (!(submaps.handover_min_coverage >= 0.0 && submaps.handover_min_coverage <= 1.0))
+    throw InputError("submaps.handover_min_coverage must be in [0, 1] (got " +
+                     std::to_string(submaps.handover_min_coverage) + ")");
 }
 
 System::System(const PipelineConfig& config, const PinholeCamera& camera)
