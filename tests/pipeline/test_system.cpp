@@ -65,7 +65,7 @@ TEST(System, TheModelIsRayCastAgainAtTheRefreshLimits) {
     for (std::size_t i = 0; i < n; ++i) system.process(seq.frame(i));
     EXPECT_EQ(system.lost_frames(), 0u) << "max_frames " << max_frames;
     std::vector<bool> raycast;
-    for (const FrameRecord& f : system.frames()) raycast.push_back(f.model_raycast);
+    for (const FrameRecord& f : system.frames()) raycast.push_back(f.model_raycasts > 0);
     const double ate = eval::evaluate_ate(ground_truth(seq, n), system.trajectory()).translation.rmse;
     return std::make_pair(raycast, ate);
   };
@@ -89,6 +89,31 @@ TEST(System, TheModelIsRayCastAgainAtTheRefreshLimits) {
   EXPECT_NEAR(ate_near, ate_every, 1e-6) << "the same ray-casts must give the same trajectory";
 }
 
+// In a hand-over the previous sub-map's model is used while it covers the frame; where it does not, the
+// active sub-map's is ray-cast as well, and the frame's record counts both.
+TEST(System, AHandOverThatFallsShortCountsBothRayCasts) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const std::size_t n = 40;
+  const auto run = [&](double min_coverage) {
+    PipelineConfig c = small_config();
+    c.use_backend = false;
+    c.submaps.max_translation = 0.3;  // a new sub-map every ~19 frames (~1.6 cm a frame)
+    c.submaps.handover_min_coverage = min_coverage;
+    System system(c, seq.camera());
+    for (std::size_t i = 0; i < n; ++i) system.process(seq.frame(i));
+    EXPECT_EQ(system.lost_frames(), 0u);
+    EXPECT_GE(system.submaps().size(), 2u);
+    std::size_t twice = 0;
+    for (const FrameRecord& f : system.frames()) {
+      EXPECT_LE(f.model_raycasts, 2) << "frame " << f.index;
+      twice += f.model_raycasts == 2;
+    }
+    return twice;
+  };
+  EXPECT_EQ(run(0.0), 0u) << "a previous sub-map that covers the frame needs no second ray-cast";
+  EXPECT_GT(run(1.0), 0u) << "no previous sub-map falls short of the whole frame";
+}
+
 // A frame tracked again from the ORB pose has had its model ray-cast at that pose: the buffer no longer holds
 // the render the next frame could have reused, so it is ray-cast anew after the frame.
 TEST(System, AFrameTrackedFromTheFeaturePoseRendersTheModelAgain) {
@@ -105,7 +130,7 @@ TEST(System, AFrameTrackedFromTheFeaturePoseRendersTheModelAgain) {
   for (const FrameRecord& f : system.frames())
     if (f.feature_guess) {
       ++retried;
-      EXPECT_TRUE(f.model_raycast) << "frame " << f.index;
+      EXPECT_GT(f.model_raycasts, 0) << "frame " << f.index;
     }
   EXPECT_GT(retried, 0u) << "the fast camera must need the feature pose";
 }

@@ -110,9 +110,8 @@ std::string timing_csv(const std::vector<pipeline::FrameRecord>& frames,
         << "," << (f.lost ? 1 : 0) << "," << (f.feature_checked ? 1 : 0) << "," << (f.feature_guess ? 1 : 0)
         << "," << (f.wide_search ? 1 : 0) << "," << f.inliers << "," << f.inlier_fraction << ","
         << f.overlap_agreement << "," << (f.widened_normal_gate ? 1 : 0) << "," << f.photometric_gain << ","
-        << f.iterations << ","
-        << (f.model_raycast ? 1 : 0) << "," << f.timing.pyramid << "," << f.timing.tracking << ","
-        << f.timing.integration << "," << f.timing.raycast << "," << f.timing.total << ","
+        << f.iterations << "," << f.model_raycasts << "," << f.timing.pyramid << "," << f.timing.tracking
+        << "," << f.timing.integration << "," << f.timing.raycast << "," << f.timing.total << ","
         << std::setprecision(1) << memory[i].rss_mb << "," << memory[i].peak_rss_mb << "," << memory[i].map_mb
         << std::setprecision(3) << "\n";
   }

@@ -160,7 +160,7 @@ nlohmann::json run_summary(const pipeline::System& system, const std::string& da
           {"fps", 1000.0 / std::max(1e-6, eval::mean(totals))},
           {"mean_ms", per_stage(frames, eval::mean)},
           {"model_raycasts", std::count_if(frames.begin(), frames.end(),
-                                           [](const pipeline::FrameRecord& f) { return f.model_raycast; })},
+                                           [](const pipeline::FrameRecord& f) { return f.model_raycasts > 0; })},
           {"median_ms", medians},
           {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)},
           {"map_memory", map_memory_json(system)}};

@@ -488,11 +488,14 @@ void System::integrate_and_raycast(const RgbdFrame& frame, const Pose& T_submap_
   const std::size_t preferred = model_submap();
   if (model_reusable(preferred, T_world_camera)) {
     ++model_uses_;
-  } else {
+  } else {  // during a hand-over the previous sub-map's model, and the active one's where it falls short
     raycast_model(preferred, T_world_camera);
-    if (preferred != active_index && !model_covers(frame.depth)) raycast_model(active_index, T_world_camera);
+    record.model_raycasts = 1;
+    if (preferred != active_index && !model_covers(frame.depth)) {
+      raycast_model(active_index, T_world_camera);
+      record.model_raycasts = 2;
+    }
     model_uses_ = 1;
-    record.model_raycast = true;
   }
   record.timing.raycast = stage.elapsed_ms();
   record.T_submap_camera = T_submap_camera;

@@ -112,9 +112,10 @@ struct FrameRecord {
   bool feature_checked = false;      ///< compared with an ORB + RANSAC pose (see FeatureGuessConfig)
   bool feature_guess = false;  ///< tracked on a retry from the ORB + RANSAC pose (the motion guess failed)
   bool wide_search = false;    ///< tracked after the wider coarse search (WideSearchConfig)
-  /// The model was ray-cast after this frame's integration (false: the one before serves the next frame
-  /// too, ModelRefreshConfig).
-  bool model_raycast = false;
+  /// Ray-casts of the model after this frame's integration: 0 (the one before serves the next frame too,
+  /// ModelRefreshConfig), 1, or 2 in a hand-over (the previous sub-map's, then the active one's where the
+  /// previous one did not cover the frame).
+  int model_raycasts = 0;
   FrameTiming timing;
 };
 
