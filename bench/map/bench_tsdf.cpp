@@ -33,16 +33,16 @@ struct Stats {
 void print_splatting_inputs(const fdslam::io::Dataset& dataset, const fdslam::PinholeCamera& camera,
                             const fdslam::map::TsdfVolume& volume, std::size_t frames) {
   using namespace fdslam;
-  Stats extract;
+  double ms[3];
   std::size_t points = 0;
-  for (int i = 0; i < 3; ++i) {
+  for (double& t : ms) {
     Stopwatch w;
     points = volume.extract_point_cloud().vertices.size();
-    extract.ms.push_back(w.elapsed_ms());
+    t = w.elapsed_ms();
   }
-  std::sort(extract.ms.begin(), extract.ms.end());
-  const double per_block_us = 1000.0 * extract.ms[1] / double(std::max<std::size_t>(volume.num_blocks(), 1));
-  std::printf("surface points: %zu in %.0f ms (median of 3), %.1f us per block\n", points, extract.ms[1],
+  std::sort(ms, ms + 3);
+  const double per_block_us = 1000.0 * ms[1] / double(std::max<std::size_t>(volume.num_blocks(), 1));
+  std::printf("surface points: %zu in %.0f ms (median of 3), %.1f us per block\n", points, ms[1],
               per_block_us);
   std::vector<double> blocks;
   for (std::size_t i = 0; i < dataset.size() && blocks.size() < 10 && i < frames; i += frames / 10 + 1) {

@@ -499,6 +499,16 @@ TEST(System, WrongImageSizeIsAnInputError) {
   EXPECT_THROW(system.process(f), InputError);
 }
 
+/// Constructing a System with `c` throws an InputError whose message names `field`.
+void expect_error_naming(const PipelineConfig& c, const std::string& field) {
+  try {
+    System system(c, PinholeCamera{});
+    ADD_FAILURE() << "a bad " << field << " was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
 TEST(System, BadConfigIsAnInputError) {
   PipelineConfig c;
   c.model_downscale = 3;
@@ -507,13 +517,8 @@ TEST(System, BadConfigIsAnInputError) {
   c.submaps.max_translation = -1.0;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
   c = PipelineConfig{};
-  c.loops.min_inlier_fraction = 1.5;
-  try {
-    System system(c, PinholeCamera{});
-    ADD_FAILURE() << "a fraction above 1 was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("loops.min_inlier_fraction"), std::string::npos) << e.what();
-  }
+  c.loops.min_inlier_fraction = 1.5;  // a fraction above 1
+  expect_error_naming(c, "loops.min_inlier_fraction");
   c = PipelineConfig{};
   c.loops.sigma_rotation = 0.0;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
@@ -524,13 +529,8 @@ TEST(System, BadConfigIsAnInputError) {
   c.model_refresh.max_translation = -0.1;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
   c = PipelineConfig{};
-  c.submaps.handover_min_coverage = 1.5;
-  try {
-    System system(c, PinholeCamera{});
-    ADD_FAILURE() << "a coverage above 1 was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("submaps.handover_min_coverage"), std::string::npos) << e.what();
-  }
+  c.submaps.handover_min_coverage = 1.5;  // a coverage above 1
+  expect_error_naming(c, "submaps.handover_min_coverage");
   c = PipelineConfig{};
   c.submaps.handover_frames = -1;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);

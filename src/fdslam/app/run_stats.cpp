@@ -49,6 +49,13 @@ nlohmann::json recovery_json(const std::vector<pipeline::FrameRecord>& frames) {
   return {{"checked_frames", checked}, {"feature_retries", feature}, {"wide_searches", wide}};
 }
 
+/// Frames after which the model was ray-cast (once or, in a hand-over, twice).
+std::size_t frames_with_raycasts(const std::vector<pipeline::FrameRecord>& frames) {
+  std::size_t n = 0;
+  for (const pipeline::FrameRecord& f : frames) n += f.model_raycasts > 0;
+  return n;
+}
+
 nlohmann::json pose_json(const Pose& T) {
   const Quat q(T.linear());
   const Vec3 t = T.translation();
@@ -159,8 +166,7 @@ nlohmann::json run_summary(const pipeline::System& system, const std::string& da
           {"loops", loops_json(system)},
           {"fps", 1000.0 / std::max(1e-6, eval::mean(totals))},
           {"mean_ms", per_stage(frames, eval::mean)},
-          {"model_raycasts", std::count_if(frames.begin(), frames.end(),
-                                           [](const pipeline::FrameRecord& f) { return f.model_raycasts > 0; })},
+          {"model_raycasts", frames_with_raycasts(frames)},
           {"median_ms", medians},
           {"map_memory_mb", static_cast<double>(system.map_memory_bytes()) / (1024.0 * 1024.0)},
           {"map_memory", map_memory_json(system)}};
