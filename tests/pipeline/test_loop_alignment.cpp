@@ -42,9 +42,9 @@ struct LoopScene {
     handle->compact();
     return handle;
   }
-  odometry::FramePyramid pyramid(const Pose& T_world_camera, const odometry::Tracker& tracker) const {
+  odometry::FramePyramid pyramid(const Pose& T_world_camera, const AlignmentVerifier& verifier) const {
     const RgbdFrame f = frame(T_world_camera);
-    return odometry::build_pyramid(f.depth, f.colour, camera(), tracker.config().levels);
+    return odometry::build_pyramid(f.depth, f.colour, camera(), verifier.tracker().config().levels);
   }
 };
 
@@ -57,13 +57,13 @@ Pose perturbed(const Pose& T, double metres, double degrees) {
 
 TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
   const LoopScene s;
-  const odometry::Tracker tracker;
+  const AlignmentVerifier verifier({}, s.camera());
   const auto v0 = s.submap(0, 10), v1 = s.submap(10, 1);
   // Keyframe 2 revisits sub-map 0's view from 6 frames in (a few cm and degrees away from its keyframe).
   const Pose T_world_kf2 = s.poses[6];
   const std::vector<Pose> estimate = {s.poses[0], s.poses[10], perturbed(T_world_kf2, 0.03, 2.0)};
-  const auto constraints = align_to_older_submaps(2, false, s.pyramid(T_world_kf2, tracker), {v0, v1},
-                                                  estimate, tracker, s.camera(), LoopAlignmentConfig{});
+  const auto constraints = align_to_older_submaps(2, false, s.pyramid(T_world_kf2, verifier), {v0, v1},
+                                                  estimate, verifier, LoopAlignmentConfig{});
   ASSERT_EQ(constraints.size(), 1u);
   const auto& c = constraints[0];
   EXPECT_EQ(c.from, 0);
@@ -77,11 +77,11 @@ TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
 // sub-map relocalises it (here 5 cm / 3 deg off).
 TEST(LoopAlignment, ALostKeyframeIsRelocalisedAgainstThePreviousSubmap) {
   const LoopScene s;
-  const odometry::Tracker tracker;
+  const AlignmentVerifier verifier({}, s.camera());
   const auto v0 = s.submap(0, 5);
   const auto constraints =
-      align_to_older_submaps(1, /*started_lost=*/true, s.pyramid(s.poses[3], tracker), {v0},
-                             {s.poses[0], perturbed(s.poses[3], 0.05, 3.0)}, tracker, s.camera(), {});
+      align_to_older_submaps(1, /*started_lost=*/true, s.pyramid(s.poses[3], verifier), {v0},
+                             {s.poses[0], perturbed(s.poses[3], 0.05, 3.0)}, verifier, {});
   ASSERT_EQ(constraints.size(), 1u);
   EXPECT_EQ(constraints[0].from, 0);
   const Pose error = (s.poses[0].inverse() * s.poses[3]).inverse() * constraints[0].T_from_to;
@@ -91,28 +91,26 @@ TEST(LoopAlignment, ALostKeyframeIsRelocalisedAgainstThePreviousSubmap) {
 
 TEST(LoopAlignment, FarOrPreviousOrDisabledGivesNone) {
   const LoopScene s;
-  const odometry::Tracker tracker;
+  const AlignmentVerifier verifier({}, s.camera());
   const auto v0 = s.submap(0, 5), v1 = s.submap(5, 5);
-  const auto pyramid = s.pyramid(s.poses[3], tracker);
+  const auto pyramid = s.pyramid(s.poses[3], verifier);
   std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[3]};
   LoopAlignmentConfig config;
   config.enabled = false;
-  EXPECT_TRUE(
-      align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, tracker, s.camera(), config).empty());
+  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, verifier, config).empty());
   // For keyframe 1 the only older sub-map is the previous one, which the odometry links: no candidate.
-  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0}, {s.poses[0], s.poses[3]}, tracker, s.camera(),
+  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0}, {s.poses[0], s.poses[3]}, verifier,
                                      LoopAlignmentConfig{})
                   .empty());
   // Keyframe 2 placed 3 m away from sub-map 0: not a candidate.
   estimate[2].translation() += Vec3(3.0, 0.0, 0.0);
-  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, tracker, s.camera(),
-                                     LoopAlignmentConfig{})
-                  .empty());
+  EXPECT_TRUE(
+      align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, verifier, LoopAlignmentConfig{}).empty());
 }
 
 TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
   const LoopScene s;
-  const odometry::Tracker tracker;
+  const AlignmentVerifier verifier({}, s.camera());
   const auto v0 = s.submap(0, 5), v1 = s.submap(5, 1);
   // The keyframe looks the other way from sub-map 0's position: the estimate claims it sees sub-map 0's view.
   Pose turned = s.poses[0];
@@ -120,9 +118,9 @@ TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
   const std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[0]};
   LoopAlignmentConfig config;
   config.max_angle_deg = 180.0;
-  EXPECT_TRUE(align_to_older_submaps(2, false, s.pyramid(turned, tracker), {v0, v1}, estimate, tracker,
-                                     s.camera(), config)
-                  .empty());
+  EXPECT_TRUE(
+      align_to_older_submaps(2, false, s.pyramid(turned, verifier), {v0, v1}, estimate, verifier, config)
+          .empty());
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ struct Loop {
 TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
   const Loop loop;
   const PinholeCamera camera = loop.config.camera();
-  const odometry::Tracker tracker;
+  const AlignmentVerifier verifier({}, camera);
   // Sub-maps by id: 0 and 2 see the loop's start (frames 0-9 and 20-29), 1 and 3 the far side (300-309
   // and 320-329). Sub-map 3's candidates are 0 (another place: never accepted) and 1.
   const std::size_t first[] = {0, 300, 20, 320};
@@ -50,9 +50,10 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
   for (int k = 0; k < 4; ++k) {
     volumes.push_back(loop.submap(first[k]));
     const RgbdFrame kf = loop.frame(first[k]);
-    const auto pyramid = odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
-                                                 cv::Size(camera.width, camera.height));
-    for (const auto& c : db.add_submap(k, {volumes, pyramid, {}, tracker, camera}, 0.005, 0.002, loop_log))
+    const auto pyramid =
+        odometry::build_pyramid(kf.depth, kf.colour, camera, verifier.tracker().config().levels,
+                                cv::Size(camera.width, camera.height));
+    for (const auto& c : db.add_submap(k, {volumes, pyramid, {}, verifier}, 0.005, 0.002, loop_log))
       found.push_back(c);
   }
   const std::vector<LoopCandidate> log = loop_log.entries();
@@ -86,14 +87,15 @@ TEST(PlaceRecognition, FindsAndAlignsASubmapOfAPlaceSeenBefore) {
 TEST(PlaceRecognition, ALoopIsVerifiedFromTheCandidatesKeyframeToo) {
   const Loop loop;
   const PinholeCamera camera = loop.config.camera();
-  const odometry::Tracker tracker;
+  const AlignmentVerifier verifier({}, camera);
   const std::size_t first[] = {0, 300, 540}, count[] = {10, 10, 60};
   VolumeHandles volumes;
   std::vector<odometry::FramePyramid> pyramids;
   for (int k = 0; k < 3; ++k) {
     volumes.push_back(loop.submap(first[k], count[k]));
     const RgbdFrame kf = loop.frame(first[k]);
-    pyramids.push_back(odometry::build_pyramid(kf.depth, kf.colour, camera, tracker.config().levels,
+    pyramids.push_back(odometry::build_pyramid(kf.depth, kf.colour, camera,
+                                               verifier.tracker().config().levels,
                                                cv::Size(camera.width, camera.height)));
   }
   const auto pyramid_of = [&](int j) { return pyramids[std::size_t(j)]; };
@@ -102,11 +104,11 @@ TEST(PlaceRecognition, ALoopIsVerifiedFromTheCandidatesKeyframeToo) {
     LoopLog loop_log;
     std::vector<backend::RelativePoseConstraint> found;
     for (int k = 0; k < 3; ++k)
-      for (const auto& c : db.add_submap(
-               k,
-               {volumes, pyramids[std::size_t(k)],
-                both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{}, tracker, camera},
-               0.005, 0.002, loop_log))
+      for (const auto& c :
+           db.add_submap(k,
+                         {volumes, pyramids[std::size_t(k)],
+                          both_ways ? pyramid_of : std::function<odometry::FramePyramid(int)>{}, verifier},
+                         0.005, 0.002, loop_log))
         found.push_back(c);
     const std::vector<LoopCandidate> log = loop_log.entries();
     ASSERT_EQ(log.size(), 1u) << "sub-map 2's only candidate is 0";

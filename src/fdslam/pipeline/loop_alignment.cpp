@@ -19,10 +19,12 @@ void LoopAlignmentConfig::validate() const {
     throw InputError("loops.sigma_translation and loops.sigma_rotation must be positive");
 }
 
-std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
-    int k, bool started_lost, const odometry::FramePyramid& keyframe, const VolumeHandles& volumes,
-    const std::vector<Pose>& T_world_keyframe, const odometry::Tracker& tracker,
-    const PinholeCamera& model_camera, const LoopAlignmentConfig& config) {
+std::vector<backend::RelativePoseConstraint> align_to_older_submaps(int k, bool started_lost,
+                                                                    const odometry::FramePyramid& keyframe,
+                                                                    const VolumeHandles& volumes,
+                                                                    const std::vector<Pose>& T_world_keyframe,
+                                                                    const AlignmentVerifier& verifier,
+                                                                    const LoopAlignmentConfig& config) {
   assert(static_cast<int>(volumes.size()) > k - 1 && static_cast<int>(T_world_keyframe.size()) > k);
   std::vector<backend::RelativePoseConstraint> out;
   if (!config.enabled) return out;
@@ -31,11 +33,10 @@ std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
   for (int j = 0; j < end; ++j) {
     const Pose T_j_guess = T_world_keyframe[j].inverse() * T_world_keyframe[k];
     if (!within(T_j_guess, config.max_distance, config.max_angle_deg)) continue;
-    volumes[j]->pin()->raycast(model_camera, T_j_guess, model);
-    const odometry::TrackingResult r = tracker.track(model, keyframe, Pose::Identity());
-    if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
-    out.push_back(
-        {j, k, compose(T_j_guess, r.T_model_camera), config.sigma_translation, config.sigma_rotation});
+    const AlignmentCheck check =
+        verifier.verify_alignment(*volumes[j], T_j_guess, keyframe, config.min_inlier_fraction, model);
+    if (!check.accepted) continue;
+    out.push_back({j, k, check.T_target_view, config.sigma_translation, config.sigma_rotation});
   }
   return out;
 }

@@ -11,8 +11,8 @@
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
 #include "fdslam/odometry/pyramid.hpp"
-#include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/submap.hpp"
+#include "fdslam/pipeline/verification.hpp"
 
 namespace fdslam::pipeline {
 
@@ -35,14 +35,17 @@ struct LoopAlignmentConfig {
   void validate() const;
 };
 
-/// Aligns keyframe `k` (its pyramid at `model_camera`'s resolution) to the volumes of sub-maps
+/// Aligns keyframe `k` (its pyramid at the verifier's model camera's resolution) to the volumes of sub-maps
 /// 0..k-2 (volumes[j], in sub-map j's frame) near it at T_world_keyframe (sizes >= k + 1); returns the
 /// constraints {from = j, to = k, T_j_k}. Sub-map k-1 is skipped (the odometry links it) unless the
 /// keyframe `started_lost`: then its link to k-1 is a guess, and aligning to k-1 relocalises it.
-/// Thread-safety: reads the volumes through const ray-casts only.
-std::vector<backend::RelativePoseConstraint> align_to_older_submaps(
-    int k, bool started_lost, const odometry::FramePyramid& keyframe, const VolumeHandles& volumes,
-    const std::vector<Pose>& T_world_keyframe, const odometry::Tracker& tracker,
-    const PinholeCamera& model_camera, const LoopAlignmentConfig& config);
+/// Each alignment is checked by verify_alignment from the guess. Thread-safety: reads the volumes through
+/// const ray-casts only.
+std::vector<backend::RelativePoseConstraint> align_to_older_submaps(int k, bool started_lost,
+                                                                    const odometry::FramePyramid& keyframe,
+                                                                    const VolumeHandles& volumes,
+                                                                    const std::vector<Pose>& T_world_keyframe,
+                                                                    const AlignmentVerifier& verifier,
+                                                                    const LoopAlignmentConfig& config);
 
 }  // namespace fdslam::pipeline

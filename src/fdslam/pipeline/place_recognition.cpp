@@ -107,32 +107,31 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
 void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const {
   const std::size_t j = std::size_t(c.candidate), k = std::size_t(c.submap);
   SurfaceImage model;
-  views.volumes[j]->pin()->raycast(views.model_camera, T_ransac, model);
-  const odometry::TrackingResult t = views.tracker.track(model, views.keyframe, Pose::Identity());
-  c.tracked = t.ok();
-  c.inlier_fraction = t.inlier_fraction;
-  const Pose T_j_k = compose(T_ransac, t.T_model_camera);
+  const AlignmentCheck there = views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe,
+                                                               config_.min_inlier_fraction, model);
+  c.tracked = there.tracked;
+  c.inlier_fraction = there.inlier_fraction;
+  const Pose T_j_k = there.T_target_view;
   c.T_candidate_submap = T_j_k;
-  if (!t.ok()) {
-    c.reason = "not tracked (" + odometry::to_string(t.reason) + ")";
+  if (!there.tracked) {
+    c.reason = "not tracked (" + odometry::to_string(there.reason) + ")";
     return;
   }
-  if (t.inlier_fraction >= config_.min_inlier_fraction) {
+  if (there.accepted) {
     c.accepted = true;
     return;
   }
   c.reason = "small overlap";
   if (!views.older_keyframe) return;
   // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
-  views.volumes[k]->pin()->raycast(views.model_camera, T_j_k.inverse(), model);
-  const odometry::TrackingResult back =
-      views.tracker.track(model, views.older_keyframe(int(j)), Pose::Identity());
-  const Pose T_k_j = compose(T_j_k.inverse(), back.T_model_camera);
-  if (!back.ok() ||
+  const AlignmentCheck back = views.verifier.verify_alignment(
+      *views.volumes[k], T_j_k.inverse(), views.older_keyframe(int(j)), config_.min_inlier_fraction, model);
+  const Pose T_k_j = back.T_target_view;
+  if (!back.tracked ||
       !within(T_j_k * T_k_j, config_.reverse_agree_translation, config_.reverse_agree_rotation_deg))
     return;
   c.reverse_inlier_fraction = back.inlier_fraction;
-  if (back.inlier_fraction < config_.min_inlier_fraction) return;
+  if (!back.accepted) return;
   c.accepted = true;
   c.reason.clear();
   c.T_candidate_submap = T_k_j.inverse();  // the alignment that overlaps more

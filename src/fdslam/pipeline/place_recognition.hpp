@@ -18,8 +18,8 @@
 #include "fdslam/core/camera.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/odometry/pyramid.hpp"
-#include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/submap.hpp"
+#include "fdslam/pipeline/verification.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/place/global_index.hpp"
 #include "fdslam/place/keypoints.hpp"
@@ -91,9 +91,8 @@ struct SubmapViews {
   const odometry::FramePyramid& keyframe;  ///< the query sub-map's keyframe
   /// Sub-map j's keyframe pyramid (empty: no verification the other way).
   std::function<odometry::FramePyramid(int)> older_keyframe;
-  const odometry::Tracker& tracker;
-  PinholeCamera model_camera;
-  std::vector<int> linked = {};  ///< candidates already constrained to the query: logged, not aligned
+  const AlignmentVerifier& verifier;  ///< the keyframes' pyramids are at its model camera's resolution
+  std::vector<int> linked = {};       ///< candidates already constrained to the query: logged, not aligned
 };
 
 /// The sub-maps' descriptors. Thread-safe: add_submap() runs on the back-end's worker (one call at a time),

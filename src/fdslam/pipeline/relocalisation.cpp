@@ -19,8 +19,7 @@ void RelocalisationConfig::validate() const {
 std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_orb,
                                                const odometry::FramePyramid& frame,
                                                const std::vector<RelocalisationTarget>& targets,
-                                               const odometry::Tracker& tracker,
-                                               const PinholeCamera& model_camera,
+                                               const AlignmentVerifier& verifier,
                                                const FeatureGuessConfig& features,
                                                const RelocalisationConfig& config) {
   FeatureGuessConfig f = features;
@@ -42,12 +41,11 @@ std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_o
   SurfaceImage model;
   for (const Candidate& c : candidates) {
     const RelocalisationTarget& target = targets[c.target];
-    target.volume->pin()->raycast(model_camera, c.T_submap_camera, model);
-    const odometry::TrackingResult r = tracker.track(model, frame, Pose::Identity());
-    if (!r.ok() || r.inlier_fraction < config.min_inlier_fraction) continue;
-    if (best && best->inlier_fraction >= r.inlier_fraction) continue;
-    best = Relocalisation{target.submap, compose(c.T_submap_camera, r.T_model_camera), c.inliers,
-                          r.inlier_fraction};
+    const AlignmentCheck check = verifier.verify_alignment(*target.volume, c.T_submap_camera, frame,
+                                                           config.min_inlier_fraction, model);
+    if (!check.accepted) continue;
+    if (best && best->inlier_fraction >= check.inlier_fraction) continue;
+    best = Relocalisation{target.submap, check.T_target_view, c.inliers, check.inlier_fraction};
   }
   return best;
 }

@@ -12,8 +12,8 @@
 #include "fdslam/core/types.hpp"
 #include "fdslam/map/volume_handle.hpp"
 #include "fdslam/odometry/pyramid.hpp"
-#include "fdslam/odometry/tracker.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
+#include "fdslam/pipeline/verification.hpp"
 
 namespace fdslam::pipeline {
 
@@ -45,13 +45,13 @@ struct Relocalisation {
   double inlier_fraction = 0.0;  ///< of the dense verification
 };
 
-/// The frame's pose in one of the targets, or nullopt when no candidate passes. Thread-safety: const
+/// The frame's pose in one of the targets, or nullopt when no candidate passes verify_alignment from its
+/// RANSAC pose. `frame`: its pyramid at the verifier's model camera's resolution. Thread-safety: const
 /// ray-casts of the volumes only.
 std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_orb,
                                                const odometry::FramePyramid& frame,
                                                const std::vector<RelocalisationTarget>& targets,
-                                               const odometry::Tracker& tracker,
-                                               const PinholeCamera& model_camera,
+                                               const AlignmentVerifier& verifier,
                                                const FeatureGuessConfig& features,
                                                const RelocalisationConfig& config);
 
