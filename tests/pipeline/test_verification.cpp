@@ -1,0 +1,96 @@
+// verify_alignment, the one check of loops and relocalisations: a view near its true pose in a sub-map is
+// aligned to it and accepted; the gate is the inlier fraction asked; a view of something else is not
+// accepted; the verifier's normal gate is never widened. Synthetic loop, exact ground truth, 320x240.
+#include <gtest/gtest.h>
+
+#include "fdslam/core/se3.hpp"
+#include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/pipeline/verification.hpp"
+#include "stage_scene.hpp"
+
+namespace fdslam::pipeline {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Pose perturbed(const Pose& T, double metres, double degrees) {
+  Pose d = Pose::Identity();
+  d.linear() = Eigen::AngleAxisd(degrees * kPi / 180.0, Vec3(0.3, 1.0, -0.2).normalized()).toRotationMatrix();
+  d.translation() = Vec3(metres, -0.5 * metres, 0.7 * metres);
+  return T * d;
+}
+
+odometry::FramePyramid view_of(const StageScene& s, const AlignmentVerifier& v, std::size_t i) {
+  const RgbdFrame f = s.seq.frame(i);
+  return odometry::build_pyramid(f.depth, f.colour, s.seq.camera(), v.tracker().config().levels);
+}
+
+TEST(Verification, AViewNearItsTruePoseIsAlignedAndAccepted) {
+  const StageScene s;
+  const AlignmentVerifier verifier({}, s.seq.camera());
+  const auto volume = s.submap(0, 10);
+  SurfaceImage scratch;
+  const AlignmentCheck check = verifier.verify_alignment(*volume, perturbed(s.T_a_b(0, 6), 0.03, 2.0),
+                                                         view_of(s, verifier, 6), 0.3, scratch);
+  EXPECT_TRUE(check.tracked);
+  EXPECT_TRUE(check.accepted);
+  EXPECT_GT(check.inlier_fraction, 0.3);
+  const PoseError error = pose_error(s.T_a_b(0, 6), check.T_target_view);
+  EXPECT_LT(error.translation, 0.003) << "the 3 cm perturbation is corrected";
+  EXPECT_LT(error.rotation_deg, 0.2);
+}
+
+// The same alignment is refused when the asked fraction is above what it matched, and nothing else
+// changes: the gate is the inlier fraction, not the tracker. (The tracker's parallel sums are not
+// bit-repeatable, hence the margins.)
+TEST(Verification, TheGateIsTheInlierFractionAsked) {
+  const StageScene s;
+  const AlignmentVerifier verifier({}, s.seq.camera());
+  const auto volume = s.submap(0, 10);
+  const odometry::FramePyramid view = view_of(s, verifier, 6);
+  const Pose guess = perturbed(s.T_a_b(0, 6), 0.03, 2.0);
+  SurfaceImage scratch;
+  const AlignmentCheck loose = verifier.verify_alignment(*volume, guess, view, 0.3, scratch);
+  ASSERT_TRUE(loose.accepted);
+  const AlignmentCheck strict =
+      verifier.verify_alignment(*volume, guess, view, loose.inlier_fraction + 0.01, scratch);
+  EXPECT_TRUE(strict.tracked);
+  EXPECT_FALSE(strict.accepted);
+  EXPECT_NEAR(strict.inlier_fraction, loose.inlier_fraction, 1e-3);
+  EXPECT_LT((strict.T_target_view.matrix() - loose.T_target_view.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_TRUE(
+      verifier.verify_alignment(*volume, guess, view, loose.inlier_fraction - 0.01, scratch).accepted);
+}
+
+// The view is claimed to see sub-map 0 from its keyframe, but looks the other way.
+TEST(Verification, AViewOfSomethingElseIsNotAccepted) {
+  const StageScene s;
+  const AlignmentVerifier verifier({}, s.seq.camera());
+  const auto volume = s.submap(0, 5);
+  Pose turned = s.seq.poses[0];
+  turned.linear() = turned.linear() * Eigen::AngleAxisd(kPi, Vec3::UnitY()).toRotationMatrix();
+  const RgbdFrame f = sim::render_frame(s.seq.scene, s.seq.camera(), turned, false, 7);
+  const odometry::FramePyramid view =
+      odometry::build_pyramid(f.depth, f.colour, s.seq.camera(), verifier.tracker().config().levels);
+  SurfaceImage scratch;
+  EXPECT_FALSE(verifier.verify_alignment(*volume, Pose::Identity(), view, 0.3, scratch).accepted);
+}
+
+// A gate widened to what matches would also let a wrong alignment pass: the verifier keeps it fixed
+// whatever the front-end's tracker does, and builds keyframe views at its model camera's resolution.
+TEST(Verification, TheVerifierKeepsItsNormalGateFixedAndViewsAtTheModelResolution) {
+  const StageScene s;
+  odometry::TrackerConfig c;
+  c.widen_normal_gate = true;
+  const AlignmentVerifier verifier(c, s.seq.camera().scaled(0.5));
+  EXPECT_FALSE(verifier.tracker().config().widen_normal_gate);
+  const RgbdFrame f = s.seq.frame(0);
+  const Keyframe kf{0, 0.0, std::make_shared<KeyframeImages>(f.colour, f.depth)};
+  const odometry::FramePyramid view = verifier.keyframe_pyramid(kf, s.seq.camera());
+  ASSERT_EQ(view.levels.size(), std::size_t(c.levels));
+  EXPECT_EQ(view.levels[0].points.cols, s.seq.camera().width / 2);
+  EXPECT_EQ(view.levels[0].points.rows, s.seq.camera().height / 2);
+}
+
+}  // namespace
+}  // namespace fdslam::pipeline
