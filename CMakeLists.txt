@@ -26,7 +26,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
-# place: libtorch (learned descriptors) and Open3D (FPFH baseline). Torch's config finds its own deps.
+# place, training: libtorch (learned descriptors). Torch's config finds its own deps.
+# fpfh and the TSDF bench: Open3D.
 find_package(Torch REQUIRED)
 find_package(Open3D 0.16.1 REQUIRED)
 # map: saved volumes are compressed (zstd, lz4) and checksummed (xxHash).
@@ -49,9 +50,13 @@ add_subdirectory(src/fdslam/map)
 add_subdirectory(src/fdslam/odometry)
 add_subdirectory(src/fdslam/features)
 add_subdirectory(src/fdslam/backend)
+add_subdirectory(src/fdslam/registration)
+add_subdirectory(src/fdslam/fpfh)
 add_subdirectory(src/fdslam/place)
 add_subdirectory(src/fdslam/pipeline)
 add_subdirectory(src/fdslam/eval)
+add_subdirectory(src/fdslam/training)
+add_subdirectory(src/fdslam/place_eval)
 add_subdirectory(src/fdslam/report)
 add_subdirectory(src/fdslam/app)
 

@@ -4,7 +4,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
-#include "fdslam/place/baselines.hpp"
+#include "fdslam/registration/orb_method.hpp"
 #include "fdslam/sim/render.hpp"
 #include "fdslam/sim/scene.hpp"
 #include "fdslam/sim/synth_config.hpp"
@@ -13,9 +13,9 @@
 namespace fdslam::pipeline {
 namespace {
 
-place::Keypoints3d orb_of(const sim::Scene& scene, const PinholeCamera& camera, const Pose& T_world_camera) {
+registration::Keypoints3d orb_of(const sim::Scene& scene, const PinholeCamera& camera, const Pose& T_world_camera) {
   const RgbdFrame f = sim::render_frame(scene, camera, T_world_camera, false, 1, {});
-  return place::OrbMethod().describe({f.colour, f.depth, camera});
+  return registration::OrbMethod().describe({f.colour, f.depth, camera});
 }
 
 TEST(FeatureGuess, RecoversTheRelativePoseOfTwoViews) {

@@ -78,7 +78,7 @@ TEST_F(ShippedModel, LearnedMethodGivesEveryPointWithTheKeypointsAmongThem) {
   const DescriptorModel model = DescriptorModel::load(default_model_path());
   const RgbdFrame f = room_frame(0);
   const LearnedMethod method(model, map::TsdfConfig{}, CloudConfig{}, /*every_point=*/true);
-  const Keypoints3d k = method.describe({f.colour, f.depth, room7().camera()});
+  const registration::Keypoints3d k = method.describe({f.colour, f.depth, room7().camera()});
   ASSERT_GT(k.size(), 100u);
   ASSERT_EQ(k.every_point.size(), std::size_t(k.every_descriptor.rows));
   ASSERT_GT(k.every_point.size(), k.size());
@@ -88,9 +88,9 @@ TEST_F(ShippedModel, LearnedMethodGivesEveryPointWithTheKeypointsAmongThem) {
     const int row = int(at - k.every_point.begin());
     EXPECT_EQ(cv::norm(k.descriptors.row(int(i)), k.every_descriptor.row(row)), 0.0);
   }
-  MatchConfig match;
+  registration::MatchConfig match;
   match.against_every_point = true;
-  const Correspondences c = match_mutual(k, k, match);
+  const registration::Correspondences c = registration::match_mutual(k, k, match);
   EXPECT_EQ(c.size(), k.size());
   for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(c.p_a[i], c.p_b[i]);
 }

@@ -10,11 +10,12 @@
 #include "fdslam/app/progress.hpp"
 #include "fdslam/app/report.hpp"
 #include "fdslam/core/error.hpp"
-#include "fdslam/eval/fragment_dataset.hpp"
-#include "fdslam/eval/reloc_benchmark.hpp"
-#include "fdslam/eval/retrieval_benchmark.hpp"
+#include "fdslam/place_eval/fragment_dataset.hpp"
+#include "fdslam/place_eval/reloc_benchmark.hpp"
+#include "fdslam/place_eval/retrieval_benchmark.hpp"
 #include "fdslam/io/text_parse.hpp"
-#include "fdslam/place/baselines.hpp"
+#include "fdslam/fpfh/fpfh.hpp"
+#include "fdslam/registration/orb_method.hpp"
 #include "fdslam/place/learned_method.hpp"
 
 namespace fdslam::app {
@@ -27,8 +28,8 @@ class MethodSet {
   MethodSet(const AppConfig& c, std::string model_path)
       : config_(c),
         model_path_(std::move(model_path)),
-        orb_(std::make_unique<place::OrbMethod>(c.place.orb)),
-        fpfh_(std::make_unique<place::FpfhMethod>(c.place.fpfh)) {}
+        orb_(std::make_unique<registration::OrbMethod>(c.place.orb)),
+        fpfh_(std::make_unique<registration::FpfhMethod>(c.place.fpfh)) {}
 
   eval::RelocMethod get(const std::string& name) {
     if (name == "orb") return {name, {orb_.get()}};
@@ -39,7 +40,7 @@ class MethodSet {
   }
 
  private:
-  const place::KeypointMethod* learned() {
+  const registration::KeypointMethod* learned() {
     if (!learned_) {
       model_ = std::make_unique<place::DescriptorModel>(place::DescriptorModel::load(model_path_));
       learned_ = std::make_unique<place::LearnedMethod>(
@@ -50,8 +51,8 @@ class MethodSet {
 
   const AppConfig& config_;
   std::string model_path_;
-  std::unique_ptr<place::OrbMethod> orb_;
-  std::unique_ptr<place::FpfhMethod> fpfh_;
+  std::unique_ptr<registration::OrbMethod> orb_;
+  std::unique_ptr<registration::FpfhMethod> fpfh_;
   std::unique_ptr<place::DescriptorModel> model_;
   std::unique_ptr<place::LearnedMethod> learned_;
 };

@@ -433,7 +433,7 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
 }
 
 template <class Io>
-void visit_place(Io& io, place::PlaceConfig& c) {
+void visit_place(Io& io, eval::PlaceConfig& c) {
   io.section("ransac", [&](auto& s) {
     s.field("inlier_threshold", c.ransac.inlier_threshold);
     s.field("max_iterations", c.ransac.max_iterations);

@@ -3,14 +3,14 @@
 // command-line flags. Only the app layer reads files and flags.
 #include <string>
 
-#include "fdslam/eval/fragment_dataset.hpp"
+#include "fdslam/place_eval/fragment_dataset.hpp"
 #include "fdslam/eval/reconstruction_error.hpp"
 #include "fdslam/eval/reloc_protocol.hpp"
 #include "fdslam/eval/trajectory_error.hpp"
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/pipeline/system.hpp"
-#include "fdslam/place/place_config.hpp"
-#include "fdslam/place/training.hpp"
+#include "fdslam/place_eval/place_config.hpp"
+#include "fdslam/training/training.hpp"
 #include "fdslam/sim/synth_config.hpp"
 
 namespace fdslam::app {
@@ -19,7 +19,7 @@ struct AppConfig {
   io::DatasetConfig dataset;
   pipeline::PipelineConfig pipeline;
   sim::SynthConfig synth;
-  place::PlaceConfig place;
+  eval::PlaceConfig place;
   place::TrainConfig train;  ///< fdslam train
   eval::FragmentConfig
       fragments;  ///< fdslam dataset (its TSDF is pipeline.tsdf, its overlaps eval.reloc.covisibility)

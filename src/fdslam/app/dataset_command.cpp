@@ -8,7 +8,7 @@
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
 #include "fdslam/core/error.hpp"
-#include "fdslam/eval/fragment_dataset.hpp"
+#include "fdslam/place_eval/fragment_dataset.hpp"
 
 namespace fdslam::app {
 namespace {

@@ -11,8 +11,8 @@
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
 #include "fdslam/core/error.hpp"
-#include "fdslam/eval/fragment_dataset.hpp"
-#include "fdslam/place/training.hpp"
+#include "fdslam/place_eval/fragment_dataset.hpp"
+#include "fdslam/training/training.hpp"
 
 namespace fdslam::app {
 namespace {

@@ -1,1 +1,1 @@
-fdslam_module(eval PUBLIC fdslam::core fdslam::io fdslam::place PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json)
+fdslam_module(eval PUBLIC fdslam::core fdslam::io PRIVATE nanoflann::nanoflann nlohmann_json::nlohmann_json)

@@ -3,7 +3,7 @@
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/pipeline/feature_guess.hpp"
-#include "fdslam/place/baselines.hpp"
+#include "fdslam/registration/orb_method.hpp"
 
 namespace fdslam::pipeline {
 
@@ -118,11 +118,11 @@ Frontend::FeatureCheck Frontend::feature_pose(const RgbdFrame& frame, const Atla
   return check;
 }
 
-place::Keypoints3d Frontend::orb_of(const cv::Mat& colour, const cv::Mat& depth) const {
-  return place::OrbMethod(config_.backend.orb).describe({colour, depth, camera_});
+registration::Keypoints3d Frontend::orb_of(const cv::Mat& colour, const cv::Mat& depth) const {
+  return registration::OrbMethod(config_.backend.orb).describe({colour, depth, camera_});
 }
 
-const place::Keypoints3d& Frontend::current_keypoints(const RgbdFrame& frame) {
+const registration::Keypoints3d& Frontend::current_keypoints(const RgbdFrame& frame) {
   if (!current_keypoints_) current_keypoints_ = orb_of(frame.colour, frame.depth);
   return *current_keypoints_;
 }

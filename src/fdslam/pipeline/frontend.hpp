@@ -29,7 +29,7 @@
 #include "fdslam/pipeline/atlas.hpp"
 #include "fdslam/pipeline/config.hpp"
 #include "fdslam/pipeline/frame_record.hpp"
-#include "fdslam/place/keypoints.hpp"
+#include "fdslam/registration/keypoints.hpp"
 
 namespace fdslam::pipeline {
 
@@ -61,11 +61,11 @@ class Frontend {
   void end_frame(const RgbdFrame& frame, const Atlas& atlas);
 
   /// ORB keypoints of the current frame, computed once per frame (the feature check's, or relocalisation's).
-  const place::Keypoints3d& current_keypoints(const RgbdFrame& frame);
+  const registration::Keypoints3d& current_keypoints(const RgbdFrame& frame);
   /// The previous frame with depth, when it was tracked into an anchored sub-map: its ORB, its sub-map and
   /// its pose there (what a segment that starts with the current frame's loss can be relocalised against).
   struct TrackedView {
-    place::Keypoints3d orb;
+    registration::Keypoints3d orb;
     std::size_t submap = 0;
     Pose T_submap_camera = Pose::Identity();
   };
@@ -101,7 +101,7 @@ class Frontend {
   /// its result replaces `result` when it is good and matches more of the frame.
   void search_wider(const Atlas& atlas, const Pose& T_world_guess, odometry::TrackingResult& result,
                     Pose& T_world_model, FrameRecord& record) const;
-  place::Keypoints3d orb_of(const cv::Mat& colour, const cv::Mat& depth) const;
+  registration::Keypoints3d orb_of(const cv::Mat& colour, const cv::Mat& depth) const;
   /// The sub-map to track against: the previous one during a hand-over, else the active one.
   std::size_t preferred_model_submap(const Atlas& atlas) const;
   bool model_reusable(const Atlas& atlas, std::size_t submap, const Pose& T_world_camera) const;
@@ -125,7 +125,7 @@ class Frontend {
   /// The previous frame with depth: its images (copied into reused buffers) and its index in the atlas.
   cv::Mat previous_colour_, previous_depth_;
   /// ORB keypoints of the previous frame (computed when first needed) and of the current frame.
-  std::optional<place::Keypoints3d> previous_keypoints_, current_keypoints_;
+  std::optional<registration::Keypoints3d> previous_keypoints_, current_keypoints_;
   std::size_t previous_ = 0;
   bool have_previous_ = false;
 };

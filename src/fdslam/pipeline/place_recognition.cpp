@@ -6,7 +6,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
-#include "fdslam/place/keypoints.hpp"
+#include "fdslam/registration/keypoints.hpp"
 #include "fdslam/place/learned_method.hpp"
 
 namespace fdslam::pipeline {
@@ -59,7 +59,7 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
   Stopwatch clock;
   // The nearest stored sub-maps that may be candidates; their keypoints copied out of the lock.
   std::vector<place::IndexHit> hits;
-  std::vector<place::Keypoints3d> stored;
+  std::vector<registration::Keypoints3d> stored;
   {
     std::lock_guard lock(data_mutex_);
     hits = index_.nearest(query.global, index_.size());
@@ -71,9 +71,9 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
   }
   timing.retrieval_ms = clock.elapsed_ms();
   clock.reset();
-  const place::Keypoints3d keypoints = place::keypoints_of(query);
-  place::MatchConfig match;
-  place::RansacConfig ransac;
+  const registration::Keypoints3d keypoints = place::keypoints_of(query);
+  registration::MatchConfig match;
+  registration::RansacConfig ransac;
   ransac.inlier_threshold = config_.inlier_threshold;
   ransac.min_inliers = config_.min_inliers;
   std::vector<LoopCandidate> out;
@@ -88,7 +88,7 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
       out.push_back(c);
       continue;
     }
-    const place::Registration r = place::register_keypoints({{&stored[rank], &keypoints}}, match, ransac);
+    const registration::Registration r = registration::register_keypoints({{&stored[rank], &keypoints}}, match, ransac);
     c.matches = r.correspondences;
     c.inliers = r.estimate.inliers.size();
     if (!r.estimate.found) {

@@ -22,7 +22,7 @@
 #include "fdslam/pipeline/verification.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/place/global_index.hpp"
-#include "fdslam/place/keypoints.hpp"
+#include "fdslam/registration/keypoints.hpp"
 #include "fdslam/place/point_cloud.hpp"
 
 namespace fdslam::pipeline {
@@ -127,7 +127,7 @@ class PlaceDatabase {
   mutable std::mutex model_mutex_;  // one describe() at a time
   mutable std::mutex data_mutex_;   // guards index_, keypoints_, timings_
   place::GlobalIndex index_;
-  std::vector<place::Keypoints3d> keypoints_;  ///< local descriptors by sub-map id (none for one too small)
+  std::vector<registration::Keypoints3d> keypoints_;  ///< local descriptors by sub-map id (none for one too small)
   std::vector<PlaceTiming> timings_;
 };
 

@@ -16,7 +16,7 @@ void RelocalisationConfig::validate() const {
     throw InputError("relocalisation.min_inlier_fraction must be in (0, 1]");
 }
 
-std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_orb,
+std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& frame_orb,
                                                const odometry::FramePyramid& frame,
                                                const std::vector<RelocalisationTarget>& targets,
                                                const AlignmentVerifier& verifier,

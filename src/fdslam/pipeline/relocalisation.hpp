@@ -33,7 +33,7 @@ struct RelocalisationConfig {
 /// frame tracked before the loss.
 struct RelocalisationTarget {
   int submap = 0;
-  const place::Keypoints3d* view_orb = nullptr;  ///< ORB of the view
+  const registration::Keypoints3d* view_orb = nullptr;  ///< ORB of the view
   Pose T_submap_view = Pose::Identity();         ///< the view's pose in the sub-map (keyframe: identity)
   const map::VolumeHandle* volume = nullptr;     ///< pinned only when verified
 };
@@ -48,7 +48,7 @@ struct Relocalisation {
 /// The frame's pose in one of the targets, or nullopt when no candidate passes verify_alignment from its
 /// RANSAC pose. `frame`: its pyramid at the verifier's model camera's resolution. Thread-safety: const
 /// ray-casts of the volumes only.
-std::optional<Relocalisation> relocalise_frame(const place::Keypoints3d& frame_orb,
+std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& frame_orb,
                                                const odometry::FramePyramid& frame,
                                                const std::vector<RelocalisationTarget>& targets,
                                                const AlignmentVerifier& verifier,

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "fdslam/place/baselines.hpp"
+#include "fdslam/registration/orb_method.hpp"
 
 namespace fdslam::pipeline {
 
@@ -16,12 +16,12 @@ Relocaliser::~Relocaliser() {
   if (task_.valid()) task_.wait();
 }
 
-const place::Keypoints3d& Relocaliser::keyframe_orb(const Atlas& atlas, std::size_t submap) {
+const registration::Keypoints3d& Relocaliser::keyframe_orb(const Atlas& atlas, std::size_t submap) {
   if (keyframe_orb_.size() < atlas.submaps().size()) keyframe_orb_.resize(atlas.submaps().size());
-  std::optional<place::Keypoints3d>& k = keyframe_orb_[submap];
+  std::optional<registration::Keypoints3d>& k = keyframe_orb_[submap];
   if (!k) {
     const KeyframeImages::Images kf = atlas.submap(submap).keyframe.images->get();
-    k = place::OrbMethod(config_.backend.orb).describe({kf.colour, kf.depth, camera_});
+    k = registration::OrbMethod(config_.backend.orb).describe({kf.colour, kf.depth, camera_});
   }
   return *k;
 }

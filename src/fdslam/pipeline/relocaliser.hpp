@@ -77,7 +77,7 @@ class Relocaliser {
  private:
   /// Relocalisation targets: the keyframes of the anchored sub-maps among the first `end`.
   std::vector<RelocalisationTarget> keyframe_targets(const Atlas& atlas, std::size_t end);
-  const place::Keypoints3d& keyframe_orb(const Atlas& atlas, std::size_t submap);
+  const registration::Keypoints3d& keyframe_orb(const Atlas& atlas, std::size_t submap);
   std::optional<Relocalisation> relocalise(const RgbdFrame& frame, Frontend& frontend,
                                            const std::vector<RelocalisationTarget>& targets) const;
   void start_task(const Atlas& atlas, std::size_t submap);
@@ -87,7 +87,7 @@ class Relocaliser {
   std::shared_ptr<const AlignmentVerifier> verifier_;
   std::shared_ptr<PlaceDatabase> places_;
 
-  std::vector<std::optional<place::Keypoints3d>> keyframe_orb_;  ///< per sub-map, computed when first needed
+  std::vector<std::optional<registration::Keypoints3d>> keyframe_orb_;  ///< per sub-map, computed when first needed
   std::optional<Frontend::TrackedView> before_loss_;  ///< the last frame tracked before the segment's loss
   int frames_unanchored_ = 0;                         ///< tracked frames of the segment so far
 

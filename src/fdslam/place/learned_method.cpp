@@ -7,14 +7,14 @@
 
 namespace fdslam::place {
 
-Keypoints3d LearnedMethod::describe(const RgbdView& view) const {
+registration::Keypoints3d LearnedMethod::describe(const registration::RgbdView& view) const {
   if (view.depth.type() != CV_32FC1 || view.depth.cols != view.camera.width ||
       view.depth.rows != view.camera.height)
     throw InputError("learned: the depth image must be CV_32FC1 of the camera's size");
   map::TsdfVolume volume(tsdf_);
   volume.integrate(view.depth, view.colour, view.camera, Pose::Identity());
   const CloudExtraction e = extract_cloud(volume, cloud_);
-  Keypoints3d k;
+  registration::Keypoints3d k;
   if (e.status != CloudStatus::Ok || e.cloud.size() < std::size_t(model_.config().k_local)) return k;
   const CloudDescriptors d = model_.describe(e.cloud, every_point_);
   k = keypoints_of(d);
@@ -25,8 +25,8 @@ Keypoints3d LearnedMethod::describe(const RgbdView& view) const {
   return k;
 }
 
-Keypoints3d keypoints_of(const CloudDescriptors& d) {
-  Keypoints3d k;
+registration::Keypoints3d keypoints_of(const CloudDescriptors& d) {
+  registration::Keypoints3d k;
   for (const Vec3f& p : d.keypoints) k.points.push_back(p.cast<double>());
   cv::eigen2cv(d.local, k.descriptors);
   return k;

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "fdslam/core/error.hpp"
-#include "fdslam/place/training.hpp"
+#include "fdslam/training/training.hpp"
 #include "place/place_test_util.hpp"
 #include "test_data.hpp"
 

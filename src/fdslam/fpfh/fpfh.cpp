@@ -1,31 +1,10 @@
-#include "fdslam/place/baselines.hpp"
+#include "fdslam/fpfh/fpfh.hpp"
 
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/Feature.h>
 
-#include "fdslam/core/error.hpp"
-#include "fdslam/core/rgbd_frame.hpp"
-
-namespace fdslam::place {
-
-Keypoints3d OrbMethod::describe(const RgbdView& view) const {
-  if (view.depth.type() != CV_32FC1 || view.depth.cols != view.camera.width ||
-      view.depth.rows != view.camera.height)
-    throw InputError("orb: the depth image must be CV_32FC1 of the camera's size");
-  const features::KeyframeFeatures f =
-      features::extract_features(view.colour, points_from_depth(view.depth, view.camera), config_);
-  Keypoints3d k;
-  std::vector<int> rows;
-  for (std::size_t i = 0; i < f.size(); ++i)
-    if (f.has_depth(i)) {
-      k.points.push_back(f.p_camera[i]);
-      rows.push_back(static_cast<int>(i));
-    }
-  k.descriptors.create(static_cast<int>(rows.size()), f.descriptors.cols, CV_8UC1);
-  for (std::size_t r = 0; r < rows.size(); ++r) f.descriptors.row(rows[r]).copyTo(k.descriptors.row(int(r)));
-  return k;
-}
+namespace fdslam::registration {
 
 Keypoints3d FpfhMethod::describe(const RgbdView& view) const {
   open3d::geometry::PointCloud dense;
@@ -53,4 +32,4 @@ Keypoints3d FpfhMethod::describe(const RgbdView& view) const {
   return k;
 }
 
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fdslam/place/descriptor_model.hpp"
-#include "fdslam/place/training.hpp"
+#include "fdslam/training/training.hpp"
 
 namespace fdslam::eval {
 

@@ -1,4 +1,4 @@
-#include "fdslam/eval/fragment_dataset.hpp"
+#include "fdslam/place_eval/fragment_dataset.hpp"
 
 #include <filesystem>
 #include <map>

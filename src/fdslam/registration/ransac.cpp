@@ -1,4 +1,4 @@
-#include "fdslam/place/ransac.hpp"
+#include "fdslam/registration/ransac.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -9,7 +9,7 @@
 
 #include "fdslam/core/error.hpp"
 
-namespace fdslam::place {
+namespace fdslam::registration {
 
 namespace {
 
@@ -113,4 +113,4 @@ RigidEstimate estimate_rigid_ransac(const Correspondences& c, const RansacConfig
   return best;
 }
 
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

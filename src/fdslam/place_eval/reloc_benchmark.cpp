@@ -1,4 +1,4 @@
-#include "fdslam/eval/reloc_benchmark.hpp"
+#include "fdslam/place_eval/reloc_benchmark.hpp"
 
 #include <set>
 
@@ -10,7 +10,7 @@ namespace fdslam::eval {
 namespace {
 
 struct Described {
-  place::Keypoints3d keypoints;
+  registration::Keypoints3d keypoints;
   double ms = 0.0;
 };
 
@@ -21,7 +21,7 @@ void report(const ProgressFn& progress, const char* stage, std::size_t done, std
 }  // namespace
 
 RelocBenchmarkResult run_reloc_benchmark(const io::Dataset& dataset, const std::vector<RelocMethod>& methods,
-                                         const place::PlaceConfig& place, const RelocProtocol& protocol,
+                                         const eval::PlaceConfig& place, const RelocProtocol& protocol,
                                          const ProgressFn& progress) {
   protocol.validate("relocalisation protocol");
   RelocBenchmarkResult result;
@@ -48,14 +48,14 @@ RelocBenchmarkResult run_reloc_benchmark(const io::Dataset& dataset, const std::
   // Describe each paired frame once per keypoint kind.
   std::set<std::size_t> frames;
   for (const FramePair& p : pairs) frames.insert({p.a, p.b});
-  std::set<const place::KeypointMethod*> kinds;
+  std::set<const registration::KeypointMethod*> kinds;
   for (const RelocMethod& m : methods) kinds.insert(m.parts.begin(), m.parts.end());
-  std::map<std::pair<std::size_t, const place::KeypointMethod*>, Described> described;
+  std::map<std::pair<std::size_t, const registration::KeypointMethod*>, Described> described;
   std::size_t done = 0;
   for (std::size_t s : frames) {
     const RgbdFrame f = dataset.frame(with_pose[s]);
-    const place::RgbdView view{f.colour, f.depth, dataset.camera()};
-    for (const place::KeypointMethod* k : kinds) {
+    const registration::RgbdView view{f.colour, f.depth, dataset.camera()};
+    for (const registration::KeypointMethod* k : kinds) {
       Stopwatch clock;
       Described d;
       d.keypoints = k->describe(view);
@@ -70,15 +70,15 @@ RelocBenchmarkResult run_reloc_benchmark(const io::Dataset& dataset, const std::
     std::vector<PairOutcome> outcomes;
     for (const FramePair& p : pairs) {
       double ms = 0.0;
-      std::vector<place::KeypointPair> kp;
-      for (const place::KeypointMethod* k : m.parts) {
+      std::vector<registration::KeypointPair> kp;
+      for (const registration::KeypointMethod* k : m.parts) {
         const Described& da = described.at({p.a, k});
         const Described& db = described.at({p.b, k});
         kp.push_back({&da.keypoints, &db.keypoints});
         ms += da.ms + db.ms;
       }
       Stopwatch clock;
-      const place::Registration r = place::register_keypoints(kp, place.match, place.ransac);
+      const registration::Registration r = registration::register_keypoints(kp, place.match, place.ransac);
       ms += clock.elapsed_ms();
       PairOutcome o = score_pair(r.estimate.T_a_b, poses[p.a].inverse() * poses[p.b], r.estimate.found);
       o.ms = ms;

@@ -1,23 +1,10 @@
 #pragma once
-// The relocalisation baselines: ORB on the colour image with points from depth, and FPFH (Rusu et al.
-// 2009, Open3D's implementation) on the depth image's point cloud.
-#include <memory>
+// The FPFH relocalisation baseline (Rusu et al. 2009, Open3D's implementation) on the depth image's point
+// cloud. Its own library, so that only what compares against it (the relocalisation benchmark) links
+// Open3D.
+#include "fdslam/registration/keypoints.hpp"
 
-#include "fdslam/features/orb_features.hpp"
-#include "fdslam/place/keypoints.hpp"
-
-namespace fdslam::place {
-
-/// ORB keypoints (features::extract_features) that have a reliable depth.
-class OrbMethod : public KeypointMethod {
- public:
-  explicit OrbMethod(const features::OrbConfig& config = {}) : config_(config) {}
-  std::string name() const override { return "orb"; }
-  Keypoints3d describe(const RgbdView& view) const override;
-
- private:
-  features::OrbConfig config_;
-};
+namespace fdslam::registration {
 
 struct FpfhConfig {
   double voxel = 0.05;           ///< m; the depth cloud is voxel-downsampled to this, every point a keypoint
@@ -37,4 +24,4 @@ class FpfhMethod : public KeypointMethod {
   FpfhConfig config_;
 };
 
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

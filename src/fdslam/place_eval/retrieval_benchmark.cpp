@@ -1,4 +1,4 @@
-#include "fdslam/eval/retrieval_benchmark.hpp"
+#include "fdslam/place_eval/retrieval_benchmark.hpp"
 
 #include <algorithm>
 #include <random>

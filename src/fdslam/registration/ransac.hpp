@@ -8,7 +8,7 @@
 
 #include "fdslam/core/types.hpp"
 
-namespace fdslam::place {
+namespace fdslam::registration {
 
 /// Point pairs p_a[i] <-> p_b[i] (metres), each in its own frame.
 struct Correspondences {
@@ -53,4 +53,4 @@ RigidEstimate estimate_rigid_ransac(const Correspondences& c, const RansacConfig
 /// Least-squares rigid T_a_b over the listed pairs (Horn / Umeyama); requires >= 3 indices (asserted).
 Pose fit_rigid(const Correspondences& c, const std::vector<std::size_t>& indices);
 
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

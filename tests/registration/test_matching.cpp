@@ -1,13 +1,13 @@
-// Descriptor matching (place/keypoints.hpp): mutual nearest neighbours among keypoints, and the keypoints of
+// Descriptor matching (registration/keypoints.hpp): mutual nearest neighbours among keypoints, and the keypoints of
 // both views matched against every described point of the other.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <vector>
 
-#include "fdslam/place/keypoints.hpp"
+#include "fdslam/registration/keypoints.hpp"
 
-namespace fdslam::place {
+namespace fdslam::registration {
 namespace {
 
 /// Unit descriptor rows (CV_32F).
@@ -92,4 +92,4 @@ TEST(Matching, ViewsWithoutEveryPointAreMatchedAmongKeypoints) {
 }
 
 }  // namespace
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

@@ -1,4 +1,4 @@
-#include "fdslam/place/keypoints.hpp"
+#include "fdslam/registration/keypoints.hpp"
 
 #include <opencv2/features2d.hpp>
 
@@ -8,7 +8,7 @@
 
 #include "fdslam/core/error.hpp"
 
-namespace fdslam::place {
+namespace fdslam::registration {
 
 namespace {
 
@@ -86,4 +86,4 @@ Registration register_keypoints(const std::vector<KeypointPair>& kinds, const Ma
   return r;
 }
 
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

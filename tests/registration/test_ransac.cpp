@@ -4,9 +4,9 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
-#include "fdslam/place/ransac.hpp"
+#include "fdslam/registration/ransac.hpp"
 
-namespace fdslam::place {
+namespace fdslam::registration {
 namespace {
 
 Pose random_pose(std::mt19937_64& rng) {
@@ -93,4 +93,4 @@ TEST(Ransac, RejectsBadConfigs) {
 }
 
 }  // namespace
-}  // namespace fdslam::place
+}  // namespace fdslam::registration

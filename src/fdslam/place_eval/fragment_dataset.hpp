@@ -14,7 +14,7 @@
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/map/tsdf_config.hpp"
 #include "fdslam/place/point_cloud.hpp"
-#include "fdslam/place/training.hpp"
+#include "fdslam/training/training.hpp"
 
 namespace fdslam::eval {
 

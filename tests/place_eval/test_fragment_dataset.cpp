@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fdslam/core/error.hpp"
-#include "fdslam/eval/fragment_dataset.hpp"
+#include "fdslam/place_eval/fragment_dataset.hpp"
 #include "fdslam/io/ply.hpp"
 #include "fdslam/sim/sequence.hpp"
 #include "test_data.hpp"

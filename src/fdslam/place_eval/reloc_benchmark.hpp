@@ -8,7 +8,7 @@
 
 #include "fdslam/eval/reloc_protocol.hpp"
 #include "fdslam/io/dataset.hpp"
-#include "fdslam/place/place_config.hpp"
+#include "fdslam/place_eval/place_config.hpp"
 
 namespace fdslam::eval {
 
@@ -16,7 +16,7 @@ namespace fdslam::eval {
 /// for a plain method, several for a combined one). The methods are not owned.
 struct RelocMethod {
   std::string name;
-  std::vector<const place::KeypointMethod*> parts;
+  std::vector<const registration::KeypointMethod*> parts;
 };
 
 struct RelocBenchmarkResult {
@@ -34,7 +34,7 @@ using ProgressFn = std::function<void(const std::string& stage, std::size_t done
 /// is the description of both frames by the method's kinds, the matching and the RANSAC. Throws InputError
 /// when the data set has fewer than two frames with ground truth.
 RelocBenchmarkResult run_reloc_benchmark(const io::Dataset& dataset, const std::vector<RelocMethod>& methods,
-                                         const place::PlaceConfig& place, const RelocProtocol& protocol,
+                                         const eval::PlaceConfig& place, const RelocProtocol& protocol,
                                          const ProgressFn& progress = {});
 
 }  // namespace fdslam::eval

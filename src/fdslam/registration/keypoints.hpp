@@ -10,9 +10,9 @@
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
-#include "fdslam/place/ransac.hpp"
+#include "fdslam/registration/ransac.hpp"
 
-namespace fdslam::place {
+namespace fdslam::registration {
 
 /// One RGB-D view: images of `camera`'s size.
 struct RgbdView {
@@ -69,4 +69,4 @@ class KeypointMethod {
   virtual Keypoints3d describe(const RgbdView& view) const = 0;
 };
 
-}  // namespace fdslam::place
+}  // namespace fdslam::registration
