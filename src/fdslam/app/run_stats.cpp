@@ -127,9 +127,7 @@ nlohmann::json relocalisations_json(const pipeline::System& system) {
                    {"feature_inliers", r.feature_inliers},
                    {"inlier_fraction", r.inlier_fraction},
                    {"T_target_submap", pose_json(r.T_target_submap)},
-                   {"by", r.by == pipeline::RelocalisationEvent::By::Loop          ? "loop"
-                          : r.by == pipeline::RelocalisationEvent::By::Descriptors ? "descriptors"
-                                                                                   : "frame"}});
+                   {"by", pipeline::to_string(r.by)}});
   }
   return out;
 }

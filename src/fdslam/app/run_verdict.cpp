@@ -2,6 +2,8 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "fdslam/core/name_table.hpp"
+
 namespace fdslam::app {
 
 int RunVerdict::exit_code() const {
@@ -17,15 +19,9 @@ int RunVerdict::exit_code() const {
 }
 
 std::string to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::Ok:
-      return "ok";
-    case RunStatus::Failed:
-      return "failed";
-    case RunStatus::Interrupted:
-      return "interrupted";
-  }
-  return "unknown";
+  static constexpr NameTable<RunStatus, 3> kNames{
+      {{RunStatus::Ok, "ok"}, {RunStatus::Failed, "failed"}, {RunStatus::Interrupted, "interrupted"}}};
+  return name_of(kNames, status);
 }
 
 RunVerdict judge_run(const RunFacts& f, const VerdictConfig& c) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/name_table.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/io/association.hpp"
 
@@ -121,23 +122,17 @@ RpeResult evaluate_rpe(const std::vector<io::StampedPose>& groundtruth,
   return {compute_stats(std::move(trans_errors)), compute_stats(std::move(rot_errors))};
 }
 
+namespace {
+constexpr NameTable<DeltaUnit, 3> kDeltaUnitNames{
+    {{DeltaUnit::Seconds, "s"}, {DeltaUnit::Frames, "f"}, {DeltaUnit::Metres, "m"}}};
+}  // namespace
+
 std::string to_string(DeltaUnit unit) {
-  switch (unit) {
-    case DeltaUnit::Seconds:
-      return "s";
-    case DeltaUnit::Frames:
-      return "f";
-    case DeltaUnit::Metres:
-      return "m";
-  }
-  return "?";
+  return name_of(kDeltaUnitNames, unit);
 }
 
 DeltaUnit parse_delta_unit(const std::string& name) {
-  if (name == "s") return DeltaUnit::Seconds;
-  if (name == "f") return DeltaUnit::Frames;
-  if (name == "m") return DeltaUnit::Metres;
-  throw InputError("delta unit '" + name + "' is not one of s, f, m");
+  return value_of(kDeltaUnitNames, name, "delta unit");
 }
 
 }  // namespace fdslam::eval

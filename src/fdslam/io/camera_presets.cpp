@@ -7,30 +7,24 @@
 #include <regex>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/name_table.hpp"
 
 namespace fdslam::io {
 
+namespace {
+constexpr NameTable<CameraPreset, 5> kPresetNames{{{CameraPreset::Auto, "auto"},
+                                                   {CameraPreset::None, "none"},
+                                                   {CameraPreset::TumFr1, "tum-fr1"},
+                                                   {CameraPreset::TumFr2, "tum-fr2"},
+                                                   {CameraPreset::TumFr3, "tum-fr3"}}};
+}  // namespace
+
 std::string to_string(CameraPreset preset) {
-  switch (preset) {
-    case CameraPreset::Auto:
-      return "auto";
-    case CameraPreset::None:
-      return "none";
-    case CameraPreset::TumFr1:
-      return "tum-fr1";
-    case CameraPreset::TumFr2:
-      return "tum-fr2";
-    case CameraPreset::TumFr3:
-      return "tum-fr3";
-  }
-  return "unknown";
+  return name_of(kPresetNames, preset);
 }
 
 CameraPreset parse_camera_preset(const std::string& name) {
-  for (const CameraPreset p : {CameraPreset::Auto, CameraPreset::None, CameraPreset::TumFr1,
-                               CameraPreset::TumFr2, CameraPreset::TumFr3})
-    if (name == to_string(p)) return p;
-  throw InputError("camera preset '" + name + "' is not one of auto, none, tum-fr1, tum-fr2, tum-fr3");
+  return value_of(kPresetNames, name, "camera preset");
 }
 
 CameraModel tum_camera(CameraPreset preset) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/name_table.hpp"
 #include "fdslam/io/indexed_dataset.hpp"
 #include "fdslam/io/scannet_dataset.hpp"
 #include "fdslam/io/seven_scenes_dataset.hpp"
@@ -24,26 +25,20 @@ bool looks_like_tum(const std::string& folder) {
 
 }  // namespace
 
+namespace {
+constexpr NameTable<Layout, 5> kLayoutNames{{{Layout::Auto, "auto"},
+                                             {Layout::Tum, "tum"},
+                                             {Layout::IclNuim, "icl"},
+                                             {Layout::SevenScenes, "7scenes"},
+                                             {Layout::ScanNet, "scannet"}}};
+}  // namespace
+
 std::string to_string(Layout layout) {
-  switch (layout) {
-    case Layout::Auto:
-      return "auto";
-    case Layout::Tum:
-      return "tum";
-    case Layout::IclNuim:
-      return "icl";
-    case Layout::SevenScenes:
-      return "7scenes";
-    case Layout::ScanNet:
-      return "scannet";
-  }
-  return "unknown";
+  return name_of(kLayoutNames, layout);
 }
 
 Layout parse_layout(const std::string& name) {
-  for (Layout l : {Layout::Auto, Layout::Tum, Layout::IclNuim, Layout::SevenScenes, Layout::ScanNet})
-    if (name == to_string(l)) return l;
-  throw InputError("unknown data-set layout '" + name + "' (expected auto, tum, icl, 7scenes or scannet)");
+  return value_of(kLayoutNames, name, "data-set layout");
 }
 
 Layout detect_layout(const std::string& folder) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/name_table.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/odometry/linearize.hpp"
 #include "fdslam/odometry/motion.hpp"
@@ -318,25 +319,15 @@ void WideSearchConfig::validate() const {
 }
 
 std::string to_string(LostReason reason) {
-  switch (reason) {
-    case LostReason::None:
-      return "none";
-    case LostReason::NoDepth:
-      return "no depth";
-    case LostReason::TooFewInliers:
-      return "too few inliers";
-    case LostReason::LargeResidual:
-      return "large residual";
-    case LostReason::IllConditioned:
-      return "ill-conditioned";
-    case LostReason::Diverged:
-      return "diverged";
-    case LostReason::Unconfirmed:
-      return "unconfirmed";
-    case LostReason::NotLocalised:
-      return "not localised";
-  }
-  return "unknown";
+  static constexpr NameTable<LostReason, 8> kNames{{{LostReason::None, "none"},
+                                                    {LostReason::NoDepth, "no depth"},
+                                                    {LostReason::TooFewInliers, "too few inliers"},
+                                                    {LostReason::LargeResidual, "large residual"},
+                                                    {LostReason::IllConditioned, "ill-conditioned"},
+                                                    {LostReason::Diverged, "diverged"},
+                                                    {LostReason::Unconfirmed, "unconfirmed"},
+                                                    {LostReason::NotLocalised, "not localised"}}};
+  return name_of(kNames, reason);
 }
 
 Tracker::Tracker(const TrackerConfig& config) : config_(config) {

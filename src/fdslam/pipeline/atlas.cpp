@@ -2,10 +2,18 @@
 
 #include <algorithm>
 
+#include "fdslam/core/name_table.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/odometry/motion.hpp"
 
 namespace fdslam::pipeline {
+
+std::string to_string(RelocalisationEvent::By by) {
+  using By = RelocalisationEvent::By;
+  static constexpr NameTable<By, 3> kNames{
+      {{By::Frame, "frame"}, {By::Descriptors, "descriptors"}, {By::Loop, "loop"}}};
+  return name_of(kNames, by);
+}
 
 std::size_t Atlas::adopt(MapArchive map) {
   const map::TsdfConfig tsdf = with_map_geometry(tsdf_, map);

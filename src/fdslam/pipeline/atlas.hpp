@@ -14,6 +14,7 @@
 // Thread-safety: not thread-safe; one thread (the caller of System::process) reads and writes it. Other
 // threads get the closed sub-maps' volume handles (volumes()), never the atlas.
 #include <cstddef>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -42,6 +43,8 @@ struct RelocalisationEvent {
   /// between the sub-map and an anchored one (its pose is then the bundle adjustment's).
   enum class By { Frame, Descriptors, Loop } by = By::Frame;
 };
+/// "frame", "descriptors", "loop" (stats.json `relocalisations[].by`).
+std::string to_string(RelocalisationEvent::By by);
 
 /// Sub-maps [first, end) that share one anchoring: from the loss that started them to the next loss.
 struct Segment {

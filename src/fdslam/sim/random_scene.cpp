@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/core/name_table.hpp"
 #include "fdslam/sim/random_materials.hpp"
 #include "fdslam/sim/scene.hpp"
 
@@ -113,22 +114,20 @@ void add_centre(Scene& s, Draws& r, double free_radius, Texturing t) {
 
 }  // namespace
 
+namespace {
+constexpr NameTable<Texturing, 3> kTexturingNames{{{Texturing::Textured, "textured"},
+                                                   {Texturing::Textureless, "textureless"},
+                                                   {Texturing::Mixed, "mixed"}}};
+constexpr NameTable<SceneKind, 3> kSceneKindNames{
+    {{SceneKind::Default, "default"}, {SceneKind::Random, "random"}, {SceneKind::Building, "building"}}};
+}  // namespace
+
 std::string to_string(Texturing t) {
-  switch (t) {
-    case Texturing::Textured:
-      return "textured";
-    case Texturing::Textureless:
-      return "textureless";
-    case Texturing::Mixed:
-      return "mixed";
-  }
-  return "?";
+  return name_of(kTexturingNames, t);
 }
 
 Texturing parse_texturing(const std::string& name) {
-  for (const Texturing t : {Texturing::Textured, Texturing::Textureless, Texturing::Mixed})
-    if (name == to_string(t)) return t;
-  throw InputError("texturing '" + name + "' is none of textured, textureless, mixed");
+  return value_of(kTexturingNames, name, "texturing");
 }
 
 void RandomSceneConfig::validate(const std::string& what) const {
@@ -176,14 +175,11 @@ SceneAndLoop make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
 }
 
 std::string to_string(SceneKind kind) {
-  return kind == SceneKind::Random ? "random" : kind == SceneKind::Building ? "building" : "default";
+  return name_of(kSceneKindNames, kind);
 }
 
 SceneKind parse_scene_kind(const std::string& name) {
-  if (name == "default") return SceneKind::Default;
-  if (name == "random") return SceneKind::Random;
-  if (name == "building") return SceneKind::Building;
-  throw InputError("scene '" + name + "' is none of default, random, building");
+  return value_of(kSceneKindNames, name, "scene");
 }
 
 SceneAndLoop make_synth_scene(const SynthConfig& config) {
