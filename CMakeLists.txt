@@ -58,6 +58,7 @@ add_subdirectory(src/fdslam/eval)
 add_subdirectory(src/fdslam/training)
 add_subdirectory(src/fdslam/place_eval)
 add_subdirectory(src/fdslam/report)
+add_subdirectory(src/fdslam/session)
 add_subdirectory(src/fdslam/app)
 
 if(FDSLAM_BUILD_TESTS)

@@ -33,7 +33,7 @@ report() {  # prints the figures of a stats.json without needing python or jq
 for seq in 7scenes_redkitchen tum_fr1_rpy; do
   if [[ ! -d "$data/$seq" ]]; then echo "skipping $seq: $data/$seq not found"; continue; fi
   # fr1/rpy is read with TUM's fr1 calibration and its lens distortion removed (dataset.camera_preset auto
-  # picks it from the folder name; docs/camera.md has the measurements).
+  # picks it from the folder name; docs/records/camera.md has the measurements).
   echo "== fdslam run $seq"
   run_fdslam run "$data/$seq" --out "$out/$seq"
   report "$out/$seq/stats.json"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bounded memory on the building-scale synthetic sequence (docs/map_storage.md): the same run with every
+# Bounded memory on the building-scale synthetic sequence (docs/records/map_storage.md): the same run with every
 # sub-map kept in memory (map_memory.compact: false), with the default budget, and with a small budget that
 # makes sub-maps go to disk. Prints, for each: fps (1000 / the mean ms per frame), peak RSS, sub-map memory
 # at the end, ATE, the sub-maps' final states, then the largest difference between each bounded run's trajectory and the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The place-recognition tables of docs/place/README.md: `fdslam bench reloc` with all four methods on fr1/rpy
+# The place-recognition tables of docs/records/place/README.md: `fdslam bench reloc` with all four methods on fr1/rpy
 # (never trained on), RedKitchen (a training scene) and held-out random rooms (seeds 1-3, textured and
 # textureless, 300 frames at 320x240; the training rooms are seeds 1001-1024), then `fdslam bench retrieval`
 # on 10-frame fragments of the rooms and of fr1/rpy.

@@ -3,7 +3,7 @@
 # run on every sequence we have: RedKitchen, TUM fr1/rpy and six synthetic random rooms (textured and
 # low-texture, with camera effects, lens distortion, or clean). Prints a table of ATE (m) and tracked
 # fraction and each candidate's worst case over all sequences (below), and the pick: the smallest worst
-# case (docs/tracker.md keeps the tables). CROSSVAL_REUSE=1 reads the runs already in out/crossval instead of
+# case (docs/records/tracker.md keeps the tables). CROSSVAL_REUSE=1 reads the runs already in out/crossval instead of
 # running them again (only for the same build). Run on an otherwise idle machine; about 3.5 minutes per
 # candidate here.
 #   scripts/crossval.sh [BUILD] [CANDIDATE.yaml ...]

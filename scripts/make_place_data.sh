@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The descriptor network's training data (docs/place/model.md): random rooms rendered by `fdslam synth`
+# The descriptor network's training data (docs/records/place/README.md): random rooms rendered by `fdslam synth`
 # (seeds 1001.., disjoint from the evaluation rooms 1..99) and RedKitchen, cut into 5-frame fragments by
 # `fdslam dataset`.
 #   scripts/make_place_data.sh FDSLAM OUT_DIR [ROOMS] [REDKITCHEN_DIR]

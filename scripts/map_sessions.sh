@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 19's two-session measurement on RedKitchen (docs/map_storage.md). A single run of all 1000 frames;
+# Issue 19's two-session measurement on RedKitchen (docs/records/map_storage.md). A single run of all 1000 frames;
 # frames 0:500 saved as a map; frames 500:1000 run in it (extending it), and localised in it only. Prints a
 # markdown table: ATE (the two sessions' trajectories together, one alignment), tracked fraction, the first
 # relocalised frame, the map on disk, and each mesh against the fusion of the ground-truth poses (fdslam

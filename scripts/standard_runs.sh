@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The standard runs that a tracker or map default must not make worse (docs/tracker.md): RedKitchen whole,
+# The standard runs that a tracker or map default must not make worse (docs/records/tracker.md): RedKitchen whole,
 # strided (--stride 10/20/30) and kidnapped (--frames 0:400,650:1000), TUM fr1/rpy, and three 600-frame
 # synthetic sequences at 320x240 (the default loop, the same with a blackout of frames 200-299, the random
 # room of seed 1). For each config (a partial config over the defaults; none: the defaults) it prints one

@@ -27,7 +27,7 @@ struct Stats {
   }
 };
 
-/// What a renderer that splats surface points would have to redo per ray-cast (docs/rendering.md, forward
+/// What a renderer that splats surface points would have to redo per ray-cast (docs/records/rendering.md, forward
 /// splatting): the surface points of the map (extract_point_cloud: the zero crossings on voxel edges with
 /// colour and normal) and their cost per block, and the blocks one frame writes (frames integrated alone).
 void print_splatting_inputs(const fdslam::io::Dataset& dataset, const fdslam::PinholeCamera& camera,

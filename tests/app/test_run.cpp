@@ -487,7 +487,7 @@ TEST(RunCommand, RedKitchenBackEnd600Frames) {
 // second run relocalises into the first one's frame, so the two trajectories together fit the ground truth
 // with one alignment (ATE <= 0.05 m), no relocalisation or loop is false, and the extended map's mesh is
 // close to the reference fused at the ground-truth poses (scripts/map_sessions.sh compares it with a
-// single run's: docs/map_storage.md).
+// single run's: docs/records/map_storage.md).
 TEST(RunCommand, RedKitchenSecondSessionInTheSavedMap) {
   FDSLAM_REQUIRE_DATA(dir, "7scenes_redkitchen");
   fdslam::testing::TempDir tmp;

@@ -12,13 +12,15 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.hpp"
-#include "fdslam/app/run_verdict.hpp"
-#include "fdslam/app/signals.hpp"
 #include "fdslam/io/trajectory_io.hpp"
+#include "fdslam/session/run_verdict.hpp"
+#include "fdslam/session/signals.hpp"
 #include "test_data.hpp"
 
 namespace fdslam::app {
 namespace {
+
+using namespace fdslam::session;  // NOLINT: the verdict and the stop request are the session library's
 
 TEST(RunVerdict, FailsUnderHalfThePosesOrWithoutDepthAndInterruptedTakesPrecedence) {
   RunFacts f;

@@ -108,7 +108,7 @@ TEST(InfoCommand, UnknownLayoutAndMissingFolderNameTheFolder) {
   EXPECT_NE(err.find("kinect"), std::string::npos) << err;
 }
 
-// Random room 36 (docs/tracker.md's cross-validation) sees far walls: more than a quarter of its depth lies
+// Random room 36 (docs/records/tracker.md's cross-validation) sees far walls: more than a quarter of its depth lies
 // beyond the TSDF's 4 m, which info says; with the range raised to 8 m it says nothing.
 TEST(InfoCommand, WarnsWhenMuchOfTheDepthLiesBeyondTheMap) {
   fdslam::testing::TempDir tmp;

@@ -15,7 +15,7 @@ namespace {
 using testing::cli;
 
 // A tiny network trained for one short epoch per stage on a synthetic sequence's fragments, then used by
-// the relocalisation benchmark: the commands fit together (what the model is worth is docs/place's).
+// the relocalisation benchmark: the commands fit together (what the model is worth is docs/records/place's).
 TEST(TrainCommand, TrainsATinyModelThatBenchRelocUses) {
   fdslam::testing::TempDir tmp;
   std::string out, err;

@@ -31,7 +31,7 @@ TEST(VolumeHandle, ACompactOrSpilledVolumeComesBackBitForBit) {
   std::cout << "resident " << resident << " bytes (payload " << raw.size() << "), compact "
             << handle.memory_bytes() << "\n";
   // The analytic scene's smooth voxels hardly repeat byte for byte (lz4: ~1.0x of the payload); RedKitchen
-  // sub-maps compact to ~0.28x (docs/map_storage.md). Here only the unused pool capacity goes.
+  // sub-maps compact to ~0.28x (docs/records/map_storage.md). Here only the unused pool capacity goes.
   EXPECT_LT(handle.memory_bytes(), resident);
   // What it holds is the encoded bytes, not the compressor's worst-case buffer.
   EXPECT_EQ(handle.memory_bytes(), encode_volume(reference, VolumeHandle::default_codec()).size());

@@ -132,7 +132,7 @@ TEST(DescriptorModel, BadModelFilesAreNamedWithTheirProblem) {
   EXPECT_NE(message(tmp / "text.pt").find("not a readable model file"), std::string::npos);
 }
 
-// The measured alternatives (docs/place/README.md): the seed's 1x1 local branch and a global branch over
+// The measured alternatives (docs/records/place/README.md): the seed's 1x1 local branch and a global branch over
 // every point. Each keeps the outputs' shapes, has its own tensors, and survives a save and load.
 TEST(DescriptorModel, TheVariantsBuildDescribeAndRoundTrip) {
   fdslam::testing::TempDir tmp;

@@ -50,7 +50,7 @@ class ShippedModel : public ::testing::Test {
 };
 
 // The network sees coordinates, so it is not invariant by construction; training rotates clouds about the
-// camera's vertical by up to 45 degrees. Measured (docs/place/model.md): the global descriptor moves less
+// camera's vertical by up to 45 degrees. Measured (docs/records/place/README.md): the global descriptor moves less
 // under such a motion than between two places of the same room.
 TEST_F(ShippedModel, GlobalDescriptorNearlyKeepsUnderARigidMotion) {
   const DescriptorModel model = DescriptorModel::load(default_model_path());

@@ -8,17 +8,20 @@
 
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
-#include "fdslam/app/report.hpp"
 #include "fdslam/core/error.hpp"
+#include "fdslam/fpfh/fpfh.hpp"
+#include "fdslam/io/text_parse.hpp"
+#include "fdslam/place/learned_method.hpp"
 #include "fdslam/place_eval/fragment_dataset.hpp"
 #include "fdslam/place_eval/reloc_benchmark.hpp"
 #include "fdslam/place_eval/retrieval_benchmark.hpp"
-#include "fdslam/io/text_parse.hpp"
-#include "fdslam/fpfh/fpfh.hpp"
 #include "fdslam/registration/orb_method.hpp"
-#include "fdslam/place/learned_method.hpp"
+#include "fdslam/session/eval_json.hpp"
 
 namespace fdslam::app {
+
+using session::format_stats;
+using session::to_json;
 namespace {
 
 /// The methods by name; "combined" pools the learned and ORB correspondences in one RANSAC. The model is

@@ -134,7 +134,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   std::optional<tbb::global_control> thread_limit;
   if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
-  // libtorch starts with one thread here and runs 7-9x slower (docs/place/README.md).
+  // libtorch starts with one thread here and runs 7-9x slower (docs/records/place/README.md).
   place::set_inference_threads(threads > 0 ? int(threads)
                                            : int(std::max(1u, std::thread::hardware_concurrency())));
 

@@ -4,11 +4,14 @@
 #include <ostream>
 
 #include "fdslam/app/command.hpp"
-#include "fdslam/app/report.hpp"
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
+#include "fdslam/session/eval_json.hpp"
 
 namespace fdslam::app {
+
+using session::format_stats;
+using session::to_json;
 namespace {
 
 struct Outputs {

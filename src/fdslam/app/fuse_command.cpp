@@ -7,12 +7,12 @@
 
 #include "fdslam/app/command.hpp"
 #include "fdslam/app/progress.hpp"
-#include "fdslam/app/run_outputs.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/io/frame_selection.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
+#include "fdslam/session/run_outputs.hpp"
 
 namespace fdslam::app {
 namespace {
@@ -44,7 +44,7 @@ class FuseCommand : public Command {
   void apply_flags(AppConfig& c) const override { flags_.apply(c.dataset); }
 
   int run(const AppConfig& config, std::ostream& out) override {
-    check_mesh_output(out_);
+    session::check_mesh_output(out_);
     const auto dataset = io::open_dataset(folder_, config.dataset);
     const std::vector<std::size_t> frames = io::select_frames(selection_, dataset->size());
     const Stopwatch clock;
@@ -66,7 +66,7 @@ class FuseCommand : public Command {
     bar.finish();
     if (fused == 0) throw InputError(folder_ + ": none of the selected frames has a ground-truth pose");
     const TriangleMesh mesh = volume.extract_mesh();
-    write_mesh_output(out_, mesh);
+    session::write_mesh_output(out_, mesh);
     out << "fused " << fused << " frames at their ground-truth poses"
         << (without_pose ? " (" + std::to_string(without_pose) + " without one skipped)" : std::string())
         << " in " << clock.elapsed_ms() / 1000.0 << " s\nmesh: " << mesh.vertices.size() << " vertices, "

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "fdslam/app/command.hpp"
-#include "fdslam/app/plausibility.hpp"
 #include "fdslam/app/progress.hpp"
 #include "fdslam/eval/stats.hpp"
+#include "fdslam/session/plausibility.hpp"
 
 namespace fdslam::app {
 namespace {
@@ -88,7 +88,8 @@ class InfoCommand : public Command {
     const DepthSummary depth = summarise_depth(*dataset, stride, map_max_depth);
     const PinholeCamera cam = dataset->camera();
     std::vector<std::string> warnings = dataset->warnings();
-    for (std::string& w : plausibility_warnings({cam, dataset->depth_scale(), depth.median_of_medians}))
+    for (std::string& w :
+         session::plausibility_warnings({cam, dataset->depth_scale(), depth.median_of_medians}))
       warnings.push_back(std::move(w));
     nlohmann::json j = {{"folder", folder_},
                         {"layout", io::to_string(dataset->layout())},
@@ -144,12 +145,12 @@ class InfoCommand : public Command {
     if (depth.frames_without_depth > 0)
       out << "warning       " << depth.frames_without_depth
           << " scanned frame(s) have no valid depth at all\n";
-    // The threshold and the fractions measured on every sequence: docs/tracker.md, cross-validation.
+    // The threshold and the fractions measured on every sequence: docs/records/tracker.md, cross-validation.
     if (depth.beyond_map_fraction > kBeyondMapWarning)
       out << "warning       " << std::setprecision(0) << 100.0 * depth.beyond_map_fraction
           << "% of the valid depth lies beyond pipeline.tsdf.max_depth = " << std::setprecision(1)
           << map_max_depth << " m: the map holds none of it, and views of mostly far surfaces lose "
-          << "tracking (docs/tracker.md); consider raising pipeline.tsdf.max_depth\n";
+          << "tracking (docs/records/tracker.md); consider raising pipeline.tsdf.max_depth\n";
     return 0;
   }
 

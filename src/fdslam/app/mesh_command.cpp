@@ -5,9 +5,9 @@
 #include <spdlog/spdlog.h>
 
 #include "fdslam/app/command.hpp"
-#include "fdslam/app/run_outputs.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
+#include "fdslam/session/run_outputs.hpp"
 
 namespace fdslam::app {
 namespace {
@@ -29,7 +29,7 @@ class MeshCommand : public Command {
   void apply_flags(AppConfig&) const override {}
 
   int run(const AppConfig& config, std::ostream& out) override {
-    check_mesh_output(out_);
+    session::check_mesh_output(out_);
     Stopwatch clock;
     pipeline::MapArchive map = pipeline::load_map(folder_, config.pipeline.tsdf);
     const double load_s = clock.elapsed_ms() / 1000.0;
@@ -39,7 +39,7 @@ class MeshCommand : public Command {
     const map::TsdfVolume global =
         pipeline::fuse_and_release(map.submaps, config.pipeline.tsdf, include_unanchored_);
     const TriangleMesh mesh = global.extract_mesh();
-    write_mesh_output(out_, mesh);
+    session::write_mesh_output(out_, mesh);
     out << "loaded " << map.submaps.size() << " sub-maps from " << folder_ << " in " << load_s << " s; fused "
         << fused << (fused < map.submaps.size() ? " (the others are unanchored)" : "") << " and meshed in "
         << clock.elapsed_ms() / 1000.0 << " s\n"

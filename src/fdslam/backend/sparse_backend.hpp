@@ -33,12 +33,12 @@ struct SparseBackendConfig {
   bool final_global_ba = true;  ///< the pipeline runs a global BA at the end of a sequence
   /// Sigmas of the dense odometry's relative pose between consecutive keyframes (sub-maps ~1 m apart).
   /// Dense odometry is far better conditioned than ~100-400 ORB matches between keyframes 1 m apart, so
-  /// the sigmas are tight (measurements: docs/defaults.md).
+  /// the sigmas are tight (measurements: docs/records/defaults.md).
   double odometry_sigma_translation = 0.005;  ///< m
   double odometry_sigma_rotation = 0.002;     ///< rad (0.11 deg)
   /// Bundle adjustment weighs keypoint observations with sigma_px = feature_sigma_scale * 1.2^octave (and
   /// the depth sigma, which grows with it): a keyframe's points come from one sub-map's surface, so their
-  /// errors are correlated and count for less than their spread says (docs/defaults.md).
+  /// errors are correlated and count for less than their spread says (docs/records/defaults.md).
   double feature_sigma_scale = 10.0;
 
   void validate() const;

@@ -53,7 +53,7 @@ struct CullingConfig {
 
 /// fuse_loop's search. The loop's pose is a dense alignment (~1 cm), so the 3-D test is tighter than the
 /// association's; the descriptor tests are the fine pass's (stricter ones lose true pairs, not wrong ones;
-/// measured in docs/relocalisation.md).
+/// measured in docs/records/relocalisation.md).
 struct LoopFusionConfig {
   SearchPass search{4.0, 100, 0.9};
   double max_point_distance = 0.03;  ///< m, in the other keyframe's frame

@@ -31,7 +31,7 @@ CameraModel tum_camera(CameraPreset preset) {
   // TUM RGB-D, "Intrinsic Camera Calibration of the Kinect" (the colour cameras; d0..d4 = k1 k2 p1 p2 k3).
   switch (preset) {
     case CameraPreset::TumFr1:
-      // TUM's published depth correction 1.035 is left out (docs/camera.md).
+      // TUM's published depth correction 1.035 is left out (docs/records/camera.md).
       return {{640, 480, 517.3, 516.5, 318.6, 255.3},
               {0.2624, -0.9531, -0.0054, 0.0026, 1.1633},
               1.0,

@@ -30,7 +30,7 @@ struct CameraModel {
 /// to it): fr1 fx 517.3 fy 516.5 cx 318.6 cy 255.3, d 0.2624 -0.9531 -0.0054 0.0026 1.1633; fr2 520.9 521.0
 /// 325.1 249.7, d 0.2312 -0.7849 -0.0033 -0.0001 0.9172; fr3 535.4 539.2 320.1 247.6 without distortion (its
 /// images are undistorted already). Depth correction 1 (TUM publishes 1.035 for fr1, left out:
-/// docs/camera.md; DatasetConfig::depth_correction sets it). `preset` must be TumFr1..3.
+/// docs/records/camera.md; DatasetConfig::depth_correction sets it). `preset` must be TumFr1..3.
 CameraModel tum_camera(CameraPreset preset);
 
 /// The TUM camera that a folder's last path component names ("freiburg1", "fr1", "freiburg_1" ..., in any

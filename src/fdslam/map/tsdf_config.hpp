@@ -13,7 +13,7 @@ struct TsdfConfig {
   /// Truncation distance mu (m). 3 voxels = 3 cm: 5 sigma of the depth noise at 2 m and 2.5 sigma at 2.9 m,
   /// so a noisy measurement still lands in the band and averages out, yet thin (>= 3 cm) objects keep both
   /// sides. A narrower band also blurs less of the surface into the model the tracker aligns to
-  /// (measurements: docs/defaults.md). Integration and allocation cost grow with it
+  /// (measurements: docs/records/defaults.md). Integration and allocation cost grow with it
   /// (the band is 2 mu thick); ray-casting steps ~mu in free space. Must be >= 2 voxels so a zero crossing
   /// always has observed voxels on both sides.
   double truncation = 0.03;

@@ -22,7 +22,7 @@ namespace fdslam::map {
 enum class VolumeCodec : std::uint32_t { None = 0, Lz4 = 1, Zstd = 2 };
 
 struct VolumeCodecConfig {
-  VolumeCodec codec = VolumeCodec::Zstd;  ///< see docs/map_storage.md for the measurements
+  VolumeCodec codec = VolumeCodec::Zstd;  ///< see docs/records/map_storage.md for the measurements
   int level = 1;                          ///< zstd level (1-19; negative: faster); ignored otherwise
   bool shuffle = true;                    ///< voxels as byte planes before compression
 };

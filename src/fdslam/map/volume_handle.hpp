@@ -1,6 +1,6 @@
 #pragma once
 // A sub-map's volume that may be kept compact (its volume_codec bytes in memory) or on disk while nothing
-// reads it, and comes back whole when read (bounded memory, docs/map_storage.md). The map layer only
+// reads it, and comes back whole when read (bounded memory, docs/records/map_storage.md). The map layer only
 // provides the states; when to compact or spill is the pipeline's policy (pipeline/map_memory.hpp).
 //
 //   resident  the TsdfVolume (with, when it has not changed since, the compact bytes or the file too)

@@ -4,7 +4,7 @@
 // A frame normal is a difference of neighbouring depths, so its noise grows with the depth noise (Kinect-like
 // sensors: sigma_z ~ z^2) and shrinks with the pixel footprint (~ z / f): far surfaces of a low-resolution or
 // noisy sensor give normals that a fixed 20 deg gate mostly rejects, although the points lie on the model
-// (docs/tracker.md: a room seen at 4-6 m matched 16 % of its on-model pixels). How noisy depends on the
+// (docs/records/tracker.md: a room seen at 4-6 m matched 16 % of its on-model pixels). How noisy depends on the
 // sensor (real Kinect depth is spatially correlated, the simulated noise is not), so the spread is measured,
 // not modelled: the angles between R n_c and n_m of the pixels within the distance gate, binned by the frame
 // point's depth, and each bin's gate widened to spread_factor times its median angle.

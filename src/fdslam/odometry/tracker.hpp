@@ -43,7 +43,7 @@ struct TrackerConfig {
   std::array<int, kMaxLevels> iterations{10, 5, 4, 4};
   double geometric_weight = 1.0;  ///< w_geo of Eq. (1); 0 = photometric only
   /// w_rgb of Eq. (2); 0 = geometric only (ICP). Colour must be registered to depth (see the app's run).
-  /// Measurements: docs/tracker.md.
+  /// Measurements: docs/records/tracker.md.
   double photometric_weight = 2.0;
   /// Level l weighs Eq. (2) by photometric_weight * factor^l: the photometric basin is narrower than the
   /// geometric one, and at full weight on the coarse levels it locks a 5 cm / 3 deg start into a wrong
@@ -53,7 +53,7 @@ struct TrackerConfig {
   double huber_photometric = 0.05;  ///< intensity units ([0, 1]); Huber threshold and scale of Eq. (2)
   /// Exponent of the inverse-depth weight (1 m / z)^power of the geometric term in the normal equations.
   /// Kinect noise grows as z^2 (std), so maximum likelihood would be power 4, but 4 lets the nearest ~20 %
-  /// of the points dominate and loses the far structure that constrains rotation (docs/tracker.md).
+  /// of the points dominate and loses the far structure that constrains rotation (docs/records/tracker.md).
   double inverse_depth_power = 3.0;
   /// The same for the photometric term (its residual's sensitivity to depth error also grows with z).
   double photometric_inverse_depth_power = 2.0;
@@ -61,12 +61,12 @@ struct TrackerConfig {
   /// [0.5, 2]) re-estimated after every linearisation as the ratio of the Huber-weighted means of I_m and
   /// I_f over the photometric pairs (alternating with the pose). The pipeline then fuses the frame's colour
   /// times the gain, so that the model keeps one exposure. Off by default; the variants tried and what
-  /// they measured: docs/camera.md.
+  /// they measured: docs/records/camera.md.
   bool photometric_affine = false;
   /// Normalise each term by its own residual spread, re-measured every linearisation (residual_scale.hpp
   /// Eq. 3): the Huber thresholds become residual_scale.huber_k sigmas and each term is divided by its mean
   /// depth weight, so photometric_weight / geometric_weight weighs a residual against a residual; the
-  /// fixed huber_geometric / huber_photometric then only start the coarsest level. Measured: docs/tracker.md.
+  /// fixed huber_geometric / huber_photometric then only start the coarsest level. Measured: docs/records/tracker.md.
   bool robust_term_scales = false;
   ResidualScaleConfig residual_scale;  ///< used with robust_term_scales
   /// m; association gate on |T p_c - q_m| at level 0; level l allows this * coarse_distance_factor^l
@@ -74,7 +74,7 @@ struct TrackerConfig {
   double max_correspondence_distance = 0.05;
   double coarse_distance_factor = 1.5;
   /// Gate on the angle between R n_c and n_m at level 0. 20 deg against 30: it drops more associations
-  /// across depth edges and between neighbouring surfaces (docs/tracker.md).
+  /// across depth edges and between neighbouring surfaces (docs/records/tracker.md).
   double max_normal_angle_deg = 20.0;
   /// Level l gates at max_normal_angle_deg * this^l (at most 89 deg): coarse levels start farther from the
   /// optimum, where the normals of true matches still disagree (cf. coarse_distance_factor).
@@ -82,18 +82,18 @@ struct TrackerConfig {
   /// A frame that level 0 leaves below min_inlier_fraction is solved at level 0 again from there, normals
   /// gated per depth bin at normal_spread_factor x the median angle between the matched normals there,
   /// between max_normal_angle_deg and max_widened_normal_angle_deg (normal_gate.hpp): far, noisy depth then
-  /// still counts, while every frame the fixed gate tracks keeps it (docs/tracker.md).
+  /// still counts, while every frame the fixed gate tracks keeps it (docs/records/tracker.md).
   bool widen_normal_gate = true;
   double normal_spread_factor = 2.0;
   double max_widened_normal_angle_deg = 60.0;
 
-  /// A level stops when |upsilon| (m) and |omega| (rad) are below these (docs/tracker.md).
+  /// A level stops when |upsilon| (m) and |omega| (rad) are below these (docs/records/tracker.md).
   double convergence_translation = 3e-4;
   double convergence_rotation = 3e-4;
 
   // Failure detection (checked on the final, level-0 system unless noted).
   std::size_t min_inliers = 100;  ///< absolute, at level 0 (level l: / 4^l, at least 12; every iteration)
-  /// Inliers / valid frame pixels at level 0 (docs/tracker.md); the residual, conditioning and divergence
+  /// Inliers / valid frame pixels at level 0 (docs/records/tracker.md); the residual, conditioning and divergence
   /// checks still apply.
   double min_inlier_fraction = 0.1;
   double max_geometric_rmse = 0.03;   ///< m, over the inliers
@@ -117,7 +117,7 @@ struct TrackerConfig {
 /// through every level. 1 + 12 * rings coarse solves (80x60 pixels at the default 320x240 model).
 struct WideSearchConfig {
   /// Used by the pipeline's check of a fast or failed frame. Off by default: what it measured with and
-  /// without the ORB check is in docs/relocalisation.md, section 1.
+  /// without the ORB check is in docs/records/relocalisation.md, section 1.
   bool enabled = false;
   double translation_step = 0.05;  ///< m
   double rotation_step_deg = 4.0;  ///< degrees

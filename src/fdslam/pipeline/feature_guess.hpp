@@ -29,11 +29,11 @@ struct FeatureGuessConfig {
   /// A checked frame whose feature pose cannot be found (too few ORB inliers) keeps its dense pose only
   /// when at least this fraction of its valid pixels matched the model; otherwise it is lost
   /// (LostReason::Unconfirmed). A kidnapped camera can lock onto a wrong wall with 0.1-0.2 of its pixels,
-  /// a fast one converge 0.33 m off with 0.36 (docs/relocalisation.md: 0.3 against 0.4).
+  /// a fast one converge 0.33 m off with 0.36 (docs/records/relocalisation.md: 0.3 against 0.4).
   double unconfirmed_min_fraction = 0.4;
   /// ORB keypoints with depth that both frames need for a missing feature pose to count against the dense
   /// result. With fewer (a textureless scene) the features say nothing, and the dense result is kept
-  /// (docs/relocalisation.md, "Textureless frames").
+  /// (docs/records/relocalisation.md, "Textureless frames").
   std::size_t informative_keypoints = 100;
   std::size_t min_inliers = 20;    ///< RANSAC inliers for a usable pose
   double inlier_threshold = 0.03;  ///< m, RANSAC inlier distance

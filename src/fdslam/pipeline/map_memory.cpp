@@ -119,7 +119,7 @@ double MapMemory::over_budget_bytes() const {
   // Room for what may run at once around a sub-map change, each holding up to twice the largest volume:
   // the back-end decoding a sub-map for a loop check and the relocalisation task decoding another (the
   // volume and its raw payload), and this task encoding one (the raw payload and the compressed bytes).
-  // The measurements behind it: docs/map_storage.md, "Bounded memory".
+  // The measurements behind it: docs/records/map_storage.md, "Bounded memory".
   const double headroom = 6.0 * static_cast<double>(largest_volume_);
   return static_cast<double>(current_rss_bytes()) + headroom - config_.budget_mb * 1024.0 * 1024.0;
 }

@@ -31,7 +31,7 @@ struct NetConfig {
   int global_dim = 256;       ///< global descriptor length
   float offset_scale = 0.1f;  ///< m; neighbour offsets are divided by this before the layers see them
   /// Local branch: edge + flex convolutions over the k_local neighbours (true), or the seed's 1x1 layers on
-  /// each point's (x, y, z, r, g, b) alone (false; docs/place/README.md measures both).
+  /// each point's (x, y, z, r, g, b) alone (false; docs/records/place/README.md measures both).
   bool neighbourhood_local = true;
   /// Global branch over the M keypoints (true), or over every point of the cloud as DH3D does (false).
   bool global_on_keypoints = true;

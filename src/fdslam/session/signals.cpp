@@ -1,9 +1,9 @@
-#include "fdslam/app/signals.hpp"
+#include "fdslam/session/signals.hpp"
 
 #include <cassert>
 #include <csignal>
 
-namespace fdslam::app {
+namespace fdslam::session {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
@@ -43,4 +43,4 @@ int StopRequest::signal() const {
   return static_cast<int>(g_signal);
 }
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -1,4 +1,4 @@
-#include "fdslam/app/run_outputs.hpp"
+#include "fdslam/session/run_outputs.hpp"
 
 #include <unistd.h>
 
@@ -13,7 +13,7 @@
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/pipeline/map_archive.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 namespace fs = std::filesystem;
 
 const std::vector<std::string>& run_output_files() {
@@ -156,4 +156,4 @@ std::string lost_frames_text(const pipeline::System& system) {
   return out.str();
 }
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 /// What a finished (or stopped) run did.
 struct RunFacts {
@@ -38,4 +38,4 @@ std::string to_string(RunStatus status);  ///< "ok", "failed", "interrupted" (st
 /// first; reasons name the numbers.
 RunVerdict judge_run(const RunFacts& facts, const VerdictConfig& config = {});
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

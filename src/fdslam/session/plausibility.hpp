@@ -11,7 +11,7 @@
 #include "fdslam/core/camera.hpp"
 #include "fdslam/map/tsdf_config.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 /// What the checks look at: the camera and the depth (m) of the frames scanned.
 struct SensorSample {
@@ -43,4 +43,4 @@ void refuse_exploding_map(const cv::Mat& depth, const PinholeCamera& camera, con
 /// for the frames, the back-end and the mesh of a run stopped there.
 double default_max_map_memory();
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -1,10 +1,10 @@
-#include "fdslam/app/run_verdict.hpp"
+#include "fdslam/session/run_verdict.hpp"
 
 #include <spdlog/fmt/fmt.h>
 
 #include "fdslam/core/name_table.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 int RunVerdict::exit_code() const {
   switch (status) {
@@ -55,4 +55,4 @@ RunVerdict judge_run(const RunFacts& f, const VerdictConfig& c) {
   return v;
 }
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

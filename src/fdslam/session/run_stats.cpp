@@ -1,13 +1,13 @@
-#include "fdslam/app/run_stats.hpp"
+#include "fdslam/session/run_stats.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "fdslam/app/report.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/eval/stats.hpp"
+#include "fdslam/session/eval_json.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 namespace {
 
 std::vector<double> column(const std::vector<pipeline::FrameRecord>& frames,
@@ -268,4 +268,4 @@ void add_evaluation(const eval::RunEvaluation& e, nlohmann::json& stats) {
   if (e.reconstruction) stats["reconstruction"] = to_json(*e.reconstruction);
 }
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

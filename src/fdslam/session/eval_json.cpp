@@ -1,9 +1,9 @@
-#include "fdslam/app/report.hpp"
+#include "fdslam/session/eval_json.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 nlohmann::json to_json(const eval::ErrorStats& s, double f) {
   return {{"count", s.count}, {"rmse", s.rmse * f}, {"mean", s.mean * f}, {"median", s.median * f},
@@ -58,4 +58,4 @@ nlohmann::json to_json(const eval::MethodSummary& s) {
           {"median_inliers", s.median_inliers}};
 }
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -2,10 +2,10 @@
 
 #include <string>
 
-#include "fdslam/app/plausibility.hpp"
 #include "fdslam/core/error.hpp"
+#include "fdslam/session/plausibility.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 namespace {
 
 bool has(const std::vector<std::string>& warnings, const std::string& text) {
@@ -72,4 +72,4 @@ TEST(Plausibility, ExplodingMapSettingsAreRefused) {
 }
 
 }  // namespace
-}  // namespace fdslam::app
+}  // namespace fdslam::session

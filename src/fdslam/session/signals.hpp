@@ -2,7 +2,7 @@
 // A stop request by SIGINT (Ctrl-C) or SIGTERM (a timeout, a job scheduler) while a long command runs: the
 // command finishes the current item and writes what it has. A second signal kills the process as usual.
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 /// While alive, SIGINT and SIGTERM set a flag instead of killing the process (once each; the handlers
 /// reset to the default on delivery). Restores the previous handlers when destroyed. One at a time.
@@ -16,4 +16,4 @@ class StopRequest {
   int signal() const;      ///< which (0 when none)
 };
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -7,7 +7,7 @@
 #include "fdslam/core/triangle_mesh.hpp"
 #include "fdslam/pipeline/system.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 /// The files a run writes; prepare_output_folder removes exactly these.
 const std::vector<std::string>& run_output_files();
@@ -38,4 +38,4 @@ std::string submaps_text(const pipeline::System& system);
 /// lost_frames.txt: frames the tracker lost and frames of sub-maps never anchored.
 std::string lost_frames_text(const pipeline::System& system);
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -9,7 +9,7 @@
 #include "fdslam/io/dataset.hpp"
 #include "fdslam/pipeline/system.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 /// The sub-maps never relocalised into the map (their frames are left out of the outputs).
 std::size_t unanchored_submaps(const pipeline::System& system);
@@ -32,4 +32,4 @@ int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entri
 /// reconstruction, or ate_not_computed.
 void add_evaluation(const eval::RunEvaluation& evaluation, nlohmann::json& stats);
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

@@ -1,4 +1,4 @@
-#include "fdslam/app/plausibility.hpp"
+#include "fdslam/session/plausibility.hpp"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 #include "fdslam/eval/stats.hpp"
 #include "fdslam/map/voxel.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 namespace {
 
 constexpr double kNearestMedian = 0.5, kFarthestMedian = 8.0;  // m; what RGB-D cameras see indoors
@@ -109,4 +109,4 @@ double default_max_map_memory() {
   return pages > 0 && page > 0 ? 0.25 * double(pages) * double(page) : 4e9;
 }
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session

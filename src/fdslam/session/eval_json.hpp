@@ -9,7 +9,7 @@
 #include "fdslam/eval/stats.hpp"
 #include "fdslam/eval/trajectory_error.hpp"
 
-namespace fdslam::app {
+namespace fdslam::session {
 
 nlohmann::json to_json(const eval::ErrorStats& stats, double factor = 1.0);
 nlohmann::json to_json(const eval::AteResult& ate);
@@ -22,4 +22,4 @@ nlohmann::json to_json(const eval::MethodSummary& summary);
 /// Lines "  rmse  0.013473 unit" etc., values multiplied by `factor`.
 std::string format_stats(const eval::ErrorStats& stats, const std::string& unit, double factor = 1.0);
 
-}  // namespace fdslam::app
+}  // namespace fdslam::session
