@@ -22,8 +22,6 @@ pipeline:
     voxel_size: 0.01
     truncation: 0.03
     max_weight: 64
-    depth_weight_power: 0
-    depth_weight_near: 1
     min_depth: 0.2
     max_depth: 4
     raycast_max_depth: 6
@@ -40,13 +38,6 @@ pipeline:
     huber_photometric: 0.05
     inverse_depth_power: 3
     photometric_inverse_depth_power: 2
-    photometric_affine: false
-    robust_term_scales: false
-    residual_scale:
-      huber_k: 1.345
-      min_geometric: 0.001
-      min_photometric: 0.004
-      min_samples: 50
     max_correspondence_distance: 0.05
     coarse_distance_factor: 1.5
     max_normal_angle_deg: 20
@@ -123,12 +114,10 @@ pipeline:
     enabled: true
     max_distance: 1.5
     max_angle_deg: 90
-    min_inlier_fraction: 0.3
     sigma_translation: 0.005
     sigma_rotation: 0.002
   recovery:
     enabled: true
-    use_features: true
     check_translation: 0.04
     check_rotation_deg: 5
     agree_translation: 0.03
@@ -138,12 +127,6 @@ pipeline:
     min_inliers: 20
     inlier_threshold: 0.03
     max_hamming: 64
-  wide_search:
-    enabled: false
-    translation_step: 0.05
-    rotation_step_deg: 4
-    rings: 2
-    gate_factor: 2
   place_recognition:
     enabled: true
     model: ""
@@ -152,15 +135,33 @@ pipeline:
     skip_recent: 1
     min_inliers: 12
     inlier_threshold: 0.05
-    min_inlier_fraction: 0.3
-    reverse_agree_translation: 0.03
-    reverse_agree_rotation_deg: 2
   relocalisation:
     enabled: true
     every_frames: 5
     min_inliers: 25
     verify_candidates: 2
+  verification:
     min_inlier_fraction: 0.3
+    agree_translation: 0.03
+    agree_rotation_deg: 2
+  experimental:
+# EXPERIMENTAL: A/B switches measured and left at these values (docs/records/); not for production
+    photometric_affine: false
+    robust_term_scales: false
+    residual_scale:
+      huber_k: 1.345
+      min_geometric: 0.001
+      min_photometric: 0.004
+      min_samples: 50
+    depth_weight_power: 0
+    depth_weight_near: 1
+    recovery_use_features: true
+    wide_search:
+      enabled: false
+      translation_step: 0.05
+      rotation_step_deg: 4
+      rings: 2
+      gate_factor: 2
 synth:
   scene: default
   random:

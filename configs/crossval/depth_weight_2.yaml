@@ -1,4 +1,4 @@
 pipeline:
-  tsdf:
+  experimental:
     depth_weight_power: 2
     depth_weight_near: 1.0

@@ -1,3 +1,3 @@
 pipeline:
-  tracker:
+  experimental:
     photometric_affine: true

@@ -1,4 +1,5 @@
 pipeline:
   tracker:
-    robust_term_scales: true
     photometric_weight: 1
+  experimental:
+    robust_term_scales: true

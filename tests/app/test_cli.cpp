@@ -172,6 +172,47 @@ TEST(Cli, DefaultConfigFileMatchesTheDefaults) {
       << "configs/default.yaml lacks or adds fields: compare it with 'fdslam config --print'";
 }
 
+// The switches that were measured and left off live in one section that --print marks, and nowhere else;
+// a config file of an earlier version that sets one where it was is told where it went.
+TEST(Cli, ExperimentalSwitchesLiveInTheirMarkedSectionAndMovedKeysAreNamed) {
+  const auto printed = cli({"config", "--print"});
+  ASSERT_EQ(printed.code, 0);
+  const auto section = printed.out.find("  experimental:\n");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_EQ(printed.out.find("# EXPERIMENTAL", section), printed.out.find('\n', section) + 1)
+      << "the comment opens the section";
+  std::vector<std::string> keys;
+  key_paths(YAML::Load(printed.out), "", keys);
+  for (const char* name :
+       {"photometric_affine", "robust_term_scales", "depth_weight_power", "use_features", "wide_search"})
+    for (const std::string& k : keys) {
+      if (k.find(name) != std::string::npos) {
+        EXPECT_EQ(k.rfind("pipeline.experimental.", 0), 0u) << k << " outside pipeline.experimental";
+      }
+    }
+  fdslam::testing::TempDir tmp;
+  write(tmp / "old.yaml", "pipeline:\n  loops:\n    min_inlier_fraction: 0.4\n");
+  const auto old = cli({"-c", tmp / "old.yaml", "config", "--print"});
+  EXPECT_EQ(old.code, 2);
+  EXPECT_NE(
+      old.err.find(
+          "'pipeline.loops.min_inlier_fraction' has moved to 'pipeline.verification.min_inlier_fraction'"),
+      std::string::npos)
+      << old.err;
+}
+
+// Every config file the repository ships (configs/, the cross-validation variants among them) still reads.
+TEST(Cli, EveryShippedConfigFileLoads) {
+  int n = 0;
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(std::filesystem::path(FDSLAM_SOURCE_DIR) / "configs")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    EXPECT_NO_THROW(load_config(e.path().string())) << e.path();
+  }
+  EXPECT_GE(n, 3);
+}
+
 TEST(Cli, IntrinsicsParsing) {
   const auto k = parse_intrinsics("517.3,516.5,318.6,255.3");
   EXPECT_DOUBLE_EQ(k.fx, 517.3);

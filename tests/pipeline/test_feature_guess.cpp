@@ -13,7 +13,8 @@
 namespace fdslam::pipeline {
 namespace {
 
-registration::Keypoints3d orb_of(const sim::Scene& scene, const PinholeCamera& camera, const Pose& T_world_camera) {
+registration::Keypoints3d orb_of(const sim::Scene& scene, const PinholeCamera& camera,
+                                 const Pose& T_world_camera) {
   const RgbdFrame f = sim::render_frame(scene, camera, T_world_camera, false, 1, {});
   return registration::OrbMethod().describe({f.colour, f.depth, camera});
 }

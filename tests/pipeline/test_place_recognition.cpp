@@ -145,9 +145,6 @@ TEST(PlaceRecognition, AMissingModelIsNamed) {
   c = {};
   c.candidates = 0;
   EXPECT_THROW(c.validate(), InputError);
-  c = {};
-  c.reverse_agree_rotation_deg = 0.0;
-  EXPECT_THROW(c.validate(), InputError);
 }
 
 }  // namespace

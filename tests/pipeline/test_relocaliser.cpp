@@ -70,7 +70,7 @@ TEST(Relocaliser, AnUnanchoredSegmentIsRelocalisedOnItsFirstFramesThenEveryFew) 
   EXPECT_EQ(a.by, RelocalisationEvent::By::Frame);
   EXPECT_EQ(a.frame_index, 19u);
   EXPECT_GE(a.relocalisation.feature_inliers, c.relocalisation.min_inliers);
-  EXPECT_GE(a.relocalisation.inlier_fraction, c.relocalisation.min_inlier_fraction);
+  EXPECT_GE(a.relocalisation.inlier_fraction, c.verification.min_inlier_fraction);
   const PoseError error = pose_error(s.T_a_b(0, 3), a.relocalisation.T_submap_camera);
   EXPECT_LT(error.translation, 0.005);
   EXPECT_LT(error.rotation_deg, 0.3);

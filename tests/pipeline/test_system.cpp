@@ -517,8 +517,8 @@ TEST(System, BadConfigIsAnInputError) {
   c.submaps.max_translation = -1.0;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
   c = PipelineConfig{};
-  c.loops.min_inlier_fraction = 1.5;  // a fraction above 1
-  expect_error_naming(c, "loops.min_inlier_fraction");
+  c.verification.min_inlier_fraction = 1.5;  // a fraction above 1
+  expect_error_naming(c, "verification.min_inlier_fraction");
   c = PipelineConfig{};
   c.loops.sigma_rotation = 0.0;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);

@@ -3,6 +3,7 @@
 // accepted; the verifier's normal gate is never widened. Synthetic loop, exact ground truth, 320x240.
 #include <gtest/gtest.h>
 
+#include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/odometry/pyramid.hpp"
 #include "fdslam/pipeline/verification.hpp"
@@ -31,7 +32,7 @@ TEST(Verification, AViewNearItsTruePoseIsAlignedAndAccepted) {
   const auto volume = s.submap(0, 10);
   SurfaceImage scratch;
   const AlignmentCheck check = verifier.verify_alignment(*volume, perturbed(s.T_a_b(0, 6), 0.03, 2.0),
-                                                         view_of(s, verifier, 6), 0.3, scratch);
+                                                         view_of(s, verifier, 6), scratch);
   EXPECT_TRUE(check.tracked);
   EXPECT_TRUE(check.accepted);
   EXPECT_GT(check.inlier_fraction, 0.3);
@@ -50,16 +51,40 @@ TEST(Verification, TheGateIsTheInlierFractionAsked) {
   const odometry::FramePyramid view = view_of(s, verifier, 6);
   const Pose guess = perturbed(s.T_a_b(0, 6), 0.03, 2.0);
   SurfaceImage scratch;
-  const AlignmentCheck loose = verifier.verify_alignment(*volume, guess, view, 0.3, scratch);
+  const AlignmentCheck loose = verifier.verify_alignment(*volume, guess, view, scratch);
   ASSERT_TRUE(loose.accepted);
+  VerificationConfig above;
+  above.min_inlier_fraction = loose.inlier_fraction + 0.01;
   const AlignmentCheck strict =
-      verifier.verify_alignment(*volume, guess, view, loose.inlier_fraction + 0.01, scratch);
+      AlignmentVerifier({}, s.seq.camera(), above).verify_alignment(*volume, guess, view, scratch);
   EXPECT_TRUE(strict.tracked);
   EXPECT_FALSE(strict.accepted);
   EXPECT_NEAR(strict.inlier_fraction, loose.inlier_fraction, 1e-3);
   EXPECT_LT((strict.T_target_view.matrix() - loose.T_target_view.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  VerificationConfig below;
+  below.min_inlier_fraction = loose.inlier_fraction - 0.01;
   EXPECT_TRUE(
-      verifier.verify_alignment(*volume, guess, view, loose.inlier_fraction - 0.01, scratch).accepted);
+      AlignmentVerifier({}, s.seq.camera(), below).verify_alignment(*volume, guess, view, scratch).accepted);
+}
+
+// Two alignments of one pair agree when T_a_b * T_b_a is within the agreement thresholds; thresholds that
+// cannot work are refused.
+TEST(Verification, AlignmentsAgreeWithinTheThresholdsAndBadThresholdsAreRefused) {
+  const AlignmentVerifier verifier({}, PinholeCamera{});
+  Pose T_a_b = Pose::Identity();
+  T_a_b.translation() = Vec3(0.5, 0.1, 0.0);
+  Pose T_b_a = T_a_b.inverse();
+  EXPECT_TRUE(verifier.agree(T_a_b, T_b_a));
+  T_b_a.translation() += Vec3(0.02, 0.0, 0.0);
+  EXPECT_TRUE(verifier.agree(T_a_b, T_b_a)) << "2 cm of 3";
+  T_b_a.translation() += Vec3(0.02, 0.0, 0.0);
+  EXPECT_FALSE(verifier.agree(T_a_b, T_b_a)) << "4 cm of 3";
+  VerificationConfig c;
+  c.min_inlier_fraction = 1.5;
+  EXPECT_THROW(AlignmentVerifier({}, PinholeCamera{}, c), InputError);
+  c = {};
+  c.agree_rotation_deg = 0.0;
+  EXPECT_THROW(AlignmentVerifier({}, PinholeCamera{}, c), InputError);
 }
 
 // The view is claimed to see sub-map 0 from its keyframe, but looks the other way.
@@ -73,7 +98,7 @@ TEST(Verification, AViewOfSomethingElseIsNotAccepted) {
   const odometry::FramePyramid view =
       odometry::build_pyramid(f.depth, f.colour, s.seq.camera(), verifier.tracker().config().levels);
   SurfaceImage scratch;
-  EXPECT_FALSE(verifier.verify_alignment(*volume, Pose::Identity(), view, 0.3, scratch).accepted);
+  EXPECT_FALSE(verifier.verify_alignment(*volume, Pose::Identity(), view, scratch).accepted);
 }
 
 // A gate widened to what matches would also let a wrong alignment pass: the verifier keeps it fixed

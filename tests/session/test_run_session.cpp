@@ -103,6 +103,23 @@ TEST(RunSession, AnObserverCanStopTheRunAndItsOutputsAreKept) {
   EXPECT_EQ(r.stats["status"], "interrupted");
 }
 
+// A run that wrote its report can be run again into the same folder: the report is one of its outputs.
+TEST(RunSession, ARunWithItsReportIsReplacedByTheNext) {
+  const fdslam::testing::TempDir tmp;
+  RunSettings settings;
+  settings.dataset = synthetic_sequence(tmp, 10);
+  settings.out_dir = tmp / "out";
+  settings.mesh = false;
+  settings.report = true;
+  const RunResult first = run_session(settings, coarse_config());
+  ASSERT_FALSE(first.report_path.empty());
+  EXPECT_TRUE(std::filesystem::exists(first.report_path));
+  settings.report = false;
+  const RunResult second = run_session(settings, coarse_config());
+  EXPECT_EQ(second.verdict.status, RunStatus::Ok);
+  EXPECT_FALSE(std::filesystem::exists(settings.out_dir + "/report.html")) << "the earlier run's report went";
+}
+
 TEST(RunSession, BadInputIsRefusedBeforeAnyOutput) {
   const fdslam::testing::TempDir tmp;
   RunSettings settings;
@@ -113,6 +130,9 @@ TEST(RunSession, BadInputIsRefusedBeforeAnyOutput) {
   RunConfig localise = coarse_config();
   localise.pipeline.localise_only = true;
   EXPECT_THROW(run_session(settings, localise), InputError) << "localising without a map";
+  RunConfig coarse_voxels = coarse_config();
+  coarse_voxels.pipeline.tsdf.voxel_size = -0.01;
+  EXPECT_THROW(run_session(settings, coarse_voxels), InputError) << "a TSDF setting that cannot work";
   settings.dataset = tmp / "missing";
   EXPECT_THROW(run_session(settings, coarse_config()), InputError);
   EXPECT_FALSE(std::filesystem::exists(settings.out_dir));

@@ -20,6 +20,27 @@ std::string join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
+// Keys of earlier versions that now live elsewhere (a config file that uses one is told where).
+const char* moved_to(const std::string& key) {
+  static const std::pair<const char*, const char*> kMoved[] = {
+      {"pipeline.tracker.photometric_affine", "pipeline.experimental.photometric_affine"},
+      {"pipeline.tracker.robust_term_scales", "pipeline.experimental.robust_term_scales"},
+      {"pipeline.tracker.residual_scale", "pipeline.experimental.residual_scale"},
+      {"pipeline.tsdf.depth_weight_power", "pipeline.experimental.depth_weight_power"},
+      {"pipeline.tsdf.depth_weight_near", "pipeline.experimental.depth_weight_near"},
+      {"pipeline.recovery.use_features", "pipeline.experimental.recovery_use_features"},
+      {"pipeline.wide_search", "pipeline.experimental.wide_search"},
+      {"pipeline.loops.min_inlier_fraction", "pipeline.verification.min_inlier_fraction"},
+      {"pipeline.relocalisation.min_inlier_fraction", "pipeline.verification.min_inlier_fraction"},
+      {"pipeline.place_recognition.min_inlier_fraction", "pipeline.verification.min_inlier_fraction"},
+      {"pipeline.place_recognition.reverse_agree_translation", "pipeline.verification.agree_translation"},
+      {"pipeline.place_recognition.reverse_agree_rotation_deg", "pipeline.verification.agree_rotation_deg"},
+  };
+  for (const auto& [from, to] : kMoved)
+    if (key == from) return to;
+  return nullptr;
+}
+
 // Reads a YAML mapping into fields; every key of the mapping must be visited (typos are errors).
 class Reader {
  public:
@@ -53,11 +74,16 @@ class Reader {
     visit(child);
     child.finish();
   }
+  void comment(const std::string&) {}
   void finish() const {
     if (!node_ || !node_.IsMap()) return;
-    for (const auto& kv : node_)
-      if (!known_.count(kv.first.as<std::string>()))
-        fail(join(path_, kv.first.as<std::string>()), "is an unknown key");
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (known_.count(key)) continue;
+      if (const char* moved = moved_to(join(path_, key)))
+        fail(join(path_, key), std::string("has moved to '") + moved + "'");
+      fail(join(path_, key), "is an unknown key");
+    }
   }
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
     throw InputError(source_ + ": '" + key + "' " + problem);
@@ -101,6 +127,7 @@ class Writer {
     for (std::size_t i = 0; i < used; ++i) scalar(value[i]);
     out_ << YAML::EndSeq;
   }
+  void comment(const std::string& text) { out_ << YAML::Comment(text); }
   template <class F>
   void section(const std::string& key, F&& visit) {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
@@ -248,8 +275,6 @@ void visit_tsdf(Io& io, map::TsdfConfig& c) {
   io.field("voxel_size", c.voxel_size);
   io.field("truncation", c.truncation);
   io.field("max_weight", c.max_weight);
-  io.field("depth_weight_power", c.depth_weight_power);
-  io.field("depth_weight_near", c.depth_weight_near);
   io.field("min_depth", c.min_depth);
   io.field("max_depth", c.max_depth);
   io.field("raycast_max_depth", c.raycast_max_depth);
@@ -270,14 +295,6 @@ void visit_tracker(Io& io, odometry::TrackerConfig& c) {
   io.field("huber_photometric", c.huber_photometric);
   io.field("inverse_depth_power", c.inverse_depth_power);
   io.field("photometric_inverse_depth_power", c.photometric_inverse_depth_power);
-  io.field("photometric_affine", c.photometric_affine);
-  io.field("robust_term_scales", c.robust_term_scales);
-  io.section("residual_scale", [&](auto& s) {
-    s.field("huber_k", c.residual_scale.huber_k);
-    s.field("min_geometric", c.residual_scale.min_geometric);
-    s.field("min_photometric", c.residual_scale.min_photometric);
-    s.field("min_samples", c.residual_scale.min_samples);
-  });
   io.field("max_correspondence_distance", c.max_correspondence_distance);
   io.field("coarse_distance_factor", c.coarse_distance_factor);
   io.field("max_normal_angle_deg", c.max_normal_angle_deg);
@@ -358,6 +375,30 @@ void visit_backend(Io& io, backend::SparseBackendConfig& c) {
   });
 }
 
+// Switches that were measured and left off (or on); their records say what each did.
+template <class Io>
+void visit_experimental(Io& io, pipeline::PipelineConfig& c) {
+  io.comment("EXPERIMENTAL: A/B switches measured and left at these values (docs/records/); not for production");
+  io.field("photometric_affine", c.tracker.photometric_affine);  // docs/records/camera.md
+  io.field("robust_term_scales", c.tracker.robust_term_scales);  // docs/records/tracker.md
+  io.section("residual_scale", [&](auto& s) {
+    s.field("huber_k", c.tracker.residual_scale.huber_k);
+    s.field("min_geometric", c.tracker.residual_scale.min_geometric);
+    s.field("min_photometric", c.tracker.residual_scale.min_photometric);
+    s.field("min_samples", c.tracker.residual_scale.min_samples);
+  });
+  io.field("depth_weight_power", c.tsdf.depth_weight_power);  // docs/records/defaults.md
+  io.field("depth_weight_near", c.tsdf.depth_weight_near);
+  io.field("recovery_use_features", c.recovery.use_features);  // docs/records/relocalisation.md
+  io.section("wide_search", [&](auto& s) {
+    s.field("enabled", c.wide_search.enabled);
+    s.field("translation_step", c.wide_search.translation_step);
+    s.field("rotation_step_deg", c.wide_search.rotation_step_deg);
+    s.field("rings", c.wide_search.rings);
+    s.field("gate_factor", c.wide_search.gate_factor);
+  });
+}
+
 template <class Io>
 void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.field("model_downscale", c.model_downscale);
@@ -387,13 +428,11 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("enabled", c.loops.enabled);
     s.field("max_distance", c.loops.max_distance);
     s.field("max_angle_deg", c.loops.max_angle_deg);
-    s.field("min_inlier_fraction", c.loops.min_inlier_fraction);
     s.field("sigma_translation", c.loops.sigma_translation);
     s.field("sigma_rotation", c.loops.sigma_rotation);
   });
   io.section("recovery", [&](auto& s) {
     s.field("enabled", c.recovery.enabled);
-    s.field("use_features", c.recovery.use_features);
     s.field("check_translation", c.recovery.check_translation);
     s.field("check_rotation_deg", c.recovery.check_rotation_deg);
     s.field("agree_translation", c.recovery.agree_translation);
@@ -404,13 +443,6 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("inlier_threshold", c.recovery.inlier_threshold);
     s.field("max_hamming", c.recovery.max_hamming);
   });
-  io.section("wide_search", [&](auto& s) {
-    s.field("enabled", c.wide_search.enabled);
-    s.field("translation_step", c.wide_search.translation_step);
-    s.field("rotation_step_deg", c.wide_search.rotation_step_deg);
-    s.field("rings", c.wide_search.rings);
-    s.field("gate_factor", c.wide_search.gate_factor);
-  });
   io.section("place_recognition", [&](auto& s) {
     s.field("enabled", c.place_recognition.enabled);
     s.field("model", c.place_recognition.model);
@@ -419,17 +451,19 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("skip_recent", c.place_recognition.skip_recent);
     s.field("min_inliers", c.place_recognition.min_inliers);
     s.field("inlier_threshold", c.place_recognition.inlier_threshold);
-    s.field("min_inlier_fraction", c.place_recognition.min_inlier_fraction);
-    s.field("reverse_agree_translation", c.place_recognition.reverse_agree_translation);
-    s.field("reverse_agree_rotation_deg", c.place_recognition.reverse_agree_rotation_deg);
   });
   io.section("relocalisation", [&](auto& s) {
     s.field("enabled", c.relocalisation.enabled);
     s.field("every_frames", c.relocalisation.every_frames);
     s.field("min_inliers", c.relocalisation.min_inliers);
     s.field("verify_candidates", c.relocalisation.verify_candidates);
-    s.field("min_inlier_fraction", c.relocalisation.min_inlier_fraction);
   });
+  io.section("verification", [&](auto& s) {
+    s.field("min_inlier_fraction", c.verification.min_inlier_fraction);
+    s.field("agree_translation", c.verification.agree_translation);
+    s.field("agree_rotation_deg", c.verification.agree_rotation_deg);
+  });
+  io.section("experimental", [&](auto& s) { visit_experimental(s, c); });
 }
 
 template <class Io>

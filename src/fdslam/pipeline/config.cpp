@@ -7,12 +7,14 @@
 namespace fdslam::pipeline {
 
 void PipelineConfig::validate() const {
+  tsdf.validate("pipeline.tsdf");  // before a run writes anything, not at its first sub-map
   tracker.validate();
   backend.validate();  // also without the back-end: a bad value is an error where it is written
   loops.validate();
   recovery.validate();
   wide_search.validate();
   relocalisation.validate();
+  verification.validate();
   place_recognition.validate();
   map_memory.validate();
   if (model_downscale != 1 && model_downscale != 2 && model_downscale != 4)

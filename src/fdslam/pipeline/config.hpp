@@ -8,6 +8,7 @@
 #include "fdslam/pipeline/map_memory.hpp"
 #include "fdslam/pipeline/place_recognition.hpp"
 #include "fdslam/pipeline/relocalisation.hpp"
+#include "fdslam/pipeline/verification.hpp"
 
 namespace fdslam::pipeline {
 
@@ -17,7 +18,7 @@ struct SubmapConfig {
   /// Hand-over: for this many frames after a sub-map starts (from a keyframe, not after a loss), tracking
   /// still uses the previous sub-map's model, while the frames already go into the new one. A fresh sub-map's
   /// model is a single frame; tracking against it at once costs accuracy at every switch
-  /// (docs/defaults.md).
+  /// (docs/records/defaults.md).
   int handover_frames = 20;
   /// During the hand-over the previous sub-map's model is used only while it covers at least this fraction
   /// of the frame's valid depth pixels; otherwise (the camera has turned away from it, as in fast rotations)
@@ -30,7 +31,7 @@ struct SubmapConfig {
 /// same sub-map, was rendered within max_translation and max_rotation_deg of the camera, and no check has
 /// ray-cast another pose into the buffer since. The next frame is then tracked against that model, which
 /// lacks the newest frames' fusion. 1 = after every frame, as KinectFusion does. The defaults save about
-/// two ray-casts in three on a slow camera at no cost in ATE (docs/rendering.md).
+/// two ray-casts in three on a slow camera at no cost in ATE (docs/records/rendering.md).
 struct ModelRefreshConfig {
   int max_frames = 3;             ///< frames one ray-cast may serve (1: ray-cast after every frame)
   double max_translation = 0.05;  ///< m between the model's pose and the camera, at most
@@ -55,6 +56,8 @@ struct PipelineConfig {
   odometry::WideSearchConfig wide_search;
   /// A sub-map started after a loss is unanchored until a frame in it is relocalised against an older one.
   RelocalisationConfig relocalisation;
+  /// The thresholds of every check of a loop or relocalisation (verify_alignment).
+  VerificationConfig verification;
   /// The model is ray-cast and tracked at the input size divided by this (1, 2 or 4). 2 (320x240 for
   /// 640x480 input) keeps tracking accurate to well under a voxel and costs a quarter of the ray-cast.
   int model_downscale = 2;

@@ -16,8 +16,8 @@ struct DatasetFit {
 
 /// `config` for `dataset`. The photometric term compares colour at pixels found through depth, so with colour
 /// not registered to depth (7-Scenes, ScanNet) it pulls the pose toward the misregistration: tracking is then
-/// geometric only (docs/records/defaults.md has the measurement), unless it is photometric only, which is kept and
-/// warned of. `dataset.colour_registered: true` keeps the term.
+/// geometric only (docs/records/defaults.md has the measurement), unless it is photometric only, which is
+/// kept and warned of. `dataset.colour_registered: true` keeps the term.
 DatasetFit fit_to_dataset(PipelineConfig config, const io::Dataset& dataset);
 
 }  // namespace fdslam::pipeline

@@ -18,8 +18,9 @@ void FeatureGuessConfig::validate() const {
   if (max_hamming < 1 || max_hamming > 256) throw InputError("recovery.max_hamming must be in [1, 256]");
 }
 
-std::optional<Pose> feature_guess(const registration::Keypoints3d& reference, const registration::Keypoints3d& current,
-                                  const FeatureGuessConfig& config, std::size_t* inliers) {
+std::optional<Pose> feature_guess(const registration::Keypoints3d& reference,
+                                  const registration::Keypoints3d& current, const FeatureGuessConfig& config,
+                                  std::size_t* inliers) {
   if (inliers) *inliers = 0;
   if (reference.size() < config.min_inliers || current.size() < config.min_inliers) return std::nullopt;
   registration::MatchConfig match;
@@ -27,7 +28,8 @@ std::optional<Pose> feature_guess(const registration::Keypoints3d& reference, co
   registration::RansacConfig ransac;
   ransac.inlier_threshold = config.inlier_threshold;
   ransac.min_inliers = config.min_inliers;
-  const registration::Registration r = registration::register_keypoints({{&reference, &current}}, match, ransac);
+  const registration::Registration r =
+      registration::register_keypoints({{&reference, &current}}, match, ransac);
   if (inliers) *inliers = r.estimate.inliers.size();
   if (!r.estimate.found) return std::nullopt;
   return r.estimate.T_a_b;

@@ -1,8 +1,8 @@
 #pragma once
 // A coarse pose from ORB features for the dense tracker where the constant-velocity guess is too far off
 // (a fast camera): ORB keypoints with depth of the last tracked frame and of the current one, mutual
-// nearest matches, and RANSAC absolute orientation (registration::estimate_rigid_ransac). The dense tracker then
-// starts from it. The same test relocalises a frame against a keyframe.
+// nearest matches, and RANSAC absolute orientation (registration::estimate_rigid_ransac). The dense tracker
+// then starts from it. The same test relocalises a frame against a keyframe.
 #include <cstddef>
 #include <optional>
 
@@ -45,7 +45,8 @@ struct FeatureGuessConfig {
 
 /// T_reference_current from ORB keypoints (registration::OrbMethod) of two views, or nullopt with fewer than
 /// config.min_inliers inliers. `inliers` (optional) receives the inlier count. Deterministic.
-std::optional<Pose> feature_guess(const registration::Keypoints3d& reference, const registration::Keypoints3d& current,
-                                  const FeatureGuessConfig& config, std::size_t* inliers = nullptr);
+std::optional<Pose> feature_guess(const registration::Keypoints3d& reference,
+                                  const registration::Keypoints3d& current, const FeatureGuessConfig& config,
+                                  std::size_t* inliers = nullptr);
 
 }  // namespace fdslam::pipeline

@@ -1,8 +1,8 @@
 #pragma once
 // A sub-map's keyframe images (colour and depth at the camera's resolution, ~2 MB at 640x480), kept
 // compact in memory or on disk while the sub-map is cold, like its volume (map/volume_handle.hpp): the
-// map's memory must not grow by a keyframe per sub-map however long the run (docs/records/map_storage.md). The
-// compact form is lossless: zstd over the images' byte planes, with zstd's checksum.
+// map's memory must not grow by a keyframe per sub-map however long the run (docs/records/map_storage.md).
+// The compact form is lossless: zstd over the images' byte planes, with zstd's checksum.
 //
 // Old keyframes are read rarely (a loop's verification the other way, relocalisation's ORB features,
 // saving the map), so a cold keyframe is decoded for each read and not kept.

@@ -13,8 +13,6 @@ void LoopAlignmentConfig::validate() const {
   if (!positive(max_distance)) throw InputError("loops.max_distance must be positive");
   if (!positive(max_angle_deg) || max_angle_deg > 180.0)
     throw InputError("loops.max_angle_deg must be in (0, 180]");
-  if (!positive(min_inlier_fraction) || min_inlier_fraction > 1.0)
-    throw InputError("loops.min_inlier_fraction must be in (0, 1]");
   if (!positive(sigma_translation) || !positive(sigma_rotation))
     throw InputError("loops.sigma_translation and loops.sigma_rotation must be positive");
 }
@@ -33,8 +31,7 @@ std::vector<backend::RelativePoseConstraint> align_to_older_submaps(int k, bool 
   for (int j = 0; j < end; ++j) {
     const Pose T_j_guess = T_world_keyframe[j].inverse() * T_world_keyframe[k];
     if (!within(T_j_guess, config.max_distance, config.max_angle_deg)) continue;
-    const AlignmentCheck check =
-        verifier.verify_alignment(*volumes[j], T_j_guess, keyframe, config.min_inlier_fraction, model);
+    const AlignmentCheck check = verifier.verify_alignment(*volumes[j], T_j_guess, keyframe, model);
     if (!check.accepted) continue;
     out.push_back({j, k, check.T_target_view, config.sigma_translation, config.sigma_rotation});
   }

@@ -20,18 +20,14 @@ struct LoopAlignmentConfig {
   bool enabled = true;
   /// Older keyframes within this distance (m) and angle (deg) of the new one are candidates; the overlap
   /// test below decides. The guess comes from the back-end's poses, and the tracker corrects up to
-  /// 0.3 m / 30 deg of it (its divergence limits; measurements: docs/defaults.md).
+  /// 0.3 m / 30 deg of it (its divergence limits; measurements: docs/records/defaults.md).
   double max_distance = 1.5;
   double max_angle_deg = 90.0;
-  /// An alignment counts when at least this fraction of the keyframe's valid pixels match the older
-  /// sub-map (tracking itself asks for 0.1; measurements: docs/defaults.md).
-  double min_inlier_fraction = 0.3;
   /// Sigmas of the constraint (m, rad per axis): a frame-to-model alignment like the odometry's.
   double sigma_translation = 0.005;
   double sigma_rotation = 0.002;
 
-  /// Throws InputError naming the field for a non-positive distance or sigma, an angle outside (0, 180] or
-  /// a fraction outside (0, 1].
+  /// Throws InputError naming the field for a non-positive distance or sigma, an angle outside (0, 180].
   void validate() const;
 };
 

@@ -6,8 +6,8 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
-#include "fdslam/registration/keypoints.hpp"
 #include "fdslam/place/learned_method.hpp"
+#include "fdslam/registration/keypoints.hpp"
 
 namespace fdslam::pipeline {
 
@@ -17,12 +17,6 @@ void PlaceRecognitionConfig::validate() const {
   if (min_inliers < 3) throw InputError("place_recognition.min_inliers must be at least 3");
   if (!(inlier_threshold > 0.0) || !std::isfinite(inlier_threshold))
     throw InputError("place_recognition.inlier_threshold must be positive");
-  if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
-    throw InputError("place_recognition.min_inlier_fraction must be in (0, 1]");
-  if (!(reverse_agree_translation > 0.0) || !(reverse_agree_rotation_deg > 0.0))
-    throw InputError(
-        "place_recognition.reverse_agree_translation and reverse_agree_rotation_deg must be "
-        "positive");
 }
 
 namespace {
@@ -88,7 +82,8 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
       out.push_back(c);
       continue;
     }
-    const registration::Registration r = registration::register_keypoints({{&stored[rank], &keypoints}}, match, ransac);
+    const registration::Registration r =
+        registration::register_keypoints({{&stored[rank], &keypoints}}, match, ransac);
     c.matches = r.correspondences;
     c.inliers = r.estimate.inliers.size();
     if (!r.estimate.found) {
@@ -107,8 +102,8 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
 void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const {
   const std::size_t j = std::size_t(c.candidate), k = std::size_t(c.submap);
   SurfaceImage model;
-  const AlignmentCheck there = views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe,
-                                                               config_.min_inlier_fraction, model);
+  const AlignmentCheck there =
+      views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe, model);
   c.tracked = there.tracked;
   c.inlier_fraction = there.inlier_fraction;
   const Pose T_j_k = there.T_target_view;
@@ -124,12 +119,10 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
   c.reason = "small overlap";
   if (!views.older_keyframe) return;
   // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
-  const AlignmentCheck back = views.verifier.verify_alignment(
-      *views.volumes[k], T_j_k.inverse(), views.older_keyframe(int(j)), config_.min_inlier_fraction, model);
+  const AlignmentCheck back = views.verifier.verify_alignment(*views.volumes[k], T_j_k.inverse(),
+                                                              views.older_keyframe(int(j)), model);
   const Pose T_k_j = back.T_target_view;
-  if (!back.tracked ||
-      !within(T_j_k * T_k_j, config_.reverse_agree_translation, config_.reverse_agree_rotation_deg))
-    return;
+  if (!back.tracked || !views.verifier.agree(T_j_k, T_k_j)) return;
   c.reverse_inlier_fraction = back.inlier_fraction;
   if (!back.accepted) return;
   c.accepted = true;

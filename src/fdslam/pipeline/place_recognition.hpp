@@ -22,8 +22,8 @@
 #include "fdslam/pipeline/verification.hpp"
 #include "fdslam/place/descriptor_model.hpp"
 #include "fdslam/place/global_index.hpp"
-#include "fdslam/registration/keypoints.hpp"
 #include "fdslam/place/point_cloud.hpp"
+#include "fdslam/registration/keypoints.hpp"
 
 namespace fdslam::pipeline {
 
@@ -35,13 +35,6 @@ struct PlaceRecognitionConfig {
   int skip_recent = 1;             ///< sub-maps k-1 .. k-skip_recent are no candidates (odometry links them)
   std::size_t min_inliers = 12;    ///< RANSAC inliers among the mutual local-descriptor matches
   double inlier_threshold = 0.05;  ///< m, RANSAC
-  double min_inlier_fraction = 0.3;  ///< dense verification: keyframe pixels matching the candidate
-  /// A candidate whose keyframe sees little of the closed sub-map from its side is verified the other way
-  /// too: the candidate's keyframe tracked against the closed sub-map's ray-cast. That result counts when
-  /// it agrees with the first within this (m, degrees). At the end of a loop the closed sub-map's keyframe
-  /// (its first frame) is still short of the start, whose keyframe sees what the sub-map holds.
-  double reverse_agree_translation = 0.03;
-  double reverse_agree_rotation_deg = 2.0;
 
   /// Throws InputError naming the field for values that cannot work.
   void validate() const;
@@ -127,7 +120,8 @@ class PlaceDatabase {
   mutable std::mutex model_mutex_;  // one describe() at a time
   mutable std::mutex data_mutex_;   // guards index_, keypoints_, timings_
   place::GlobalIndex index_;
-  std::vector<registration::Keypoints3d> keypoints_;  ///< local descriptors by sub-map id (none for one too small)
+  std::vector<registration::Keypoints3d>
+      keypoints_;  ///< local descriptors by sub-map id (none for one too small)
   std::vector<PlaceTiming> timings_;
 };
 

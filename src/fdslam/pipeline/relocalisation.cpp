@@ -12,8 +12,6 @@ void RelocalisationConfig::validate() const {
   if (every_frames < 1) throw InputError("relocalisation.every_frames must be at least 1");
   if (min_inliers < 3) throw InputError("relocalisation.min_inliers must be at least 3");
   if (verify_candidates < 1) throw InputError("relocalisation.verify_candidates must be at least 1");
-  if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
-    throw InputError("relocalisation.min_inlier_fraction must be in (0, 1]");
 }
 
 std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& frame_orb,
@@ -41,8 +39,7 @@ std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& 
   SurfaceImage model;
   for (const Candidate& c : candidates) {
     const RelocalisationTarget& target = targets[c.target];
-    const AlignmentCheck check = verifier.verify_alignment(*target.volume, c.T_submap_camera, frame,
-                                                           config.min_inlier_fraction, model);
+    const AlignmentCheck check = verifier.verify_alignment(*target.volume, c.T_submap_camera, frame, model);
     if (!check.accepted) continue;
     if (best && best->inlier_fraction >= check.inlier_fraction) continue;
     best = Relocalisation{target.submap, check.T_target_view, c.inliers, check.inlier_fraction};

@@ -21,9 +21,8 @@ struct RelocalisationConfig {
   bool enabled = true;
   /// An unanchored sub-map tries each of its first every_frames tracked frames, then every every_frames-th.
   int every_frames = 5;
-  std::size_t min_inliers = 25;      ///< ORB + RANSAC inliers for a candidate keyframe
-  int verify_candidates = 2;         ///< the candidates with most inliers that are verified densely
-  double min_inlier_fraction = 0.3;  ///< of the frame's valid pixels matching the sub-map's ray-cast
+  std::size_t min_inliers = 25;  ///< ORB + RANSAC inliers for a candidate keyframe
+  int verify_candidates = 2;     ///< the candidates with most inliers that are verified densely
 
   /// Throws InputError naming the field for values that cannot work.
   void validate() const;
@@ -34,8 +33,8 @@ struct RelocalisationConfig {
 struct RelocalisationTarget {
   int submap = 0;
   const registration::Keypoints3d* view_orb = nullptr;  ///< ORB of the view
-  Pose T_submap_view = Pose::Identity();         ///< the view's pose in the sub-map (keyframe: identity)
-  const map::VolumeHandle* volume = nullptr;     ///< pinned only when verified
+  Pose T_submap_view = Pose::Identity();      ///< the view's pose in the sub-map (keyframe: identity)
+  const map::VolumeHandle* volume = nullptr;  ///< pinned only when verified
 };
 
 struct Relocalisation {

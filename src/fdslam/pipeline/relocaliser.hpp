@@ -87,7 +87,8 @@ class Relocaliser {
   std::shared_ptr<const AlignmentVerifier> verifier_;
   std::shared_ptr<PlaceDatabase> places_;
 
-  std::vector<std::optional<registration::Keypoints3d>> keyframe_orb_;  ///< per sub-map, computed when first needed
+  std::vector<std::optional<registration::Keypoints3d>>
+      keyframe_orb_;                                  ///< per sub-map, computed when first needed
   std::optional<Frontend::TrackedView> before_loss_;  ///< the last frame tracked before the segment's loss
   int frames_unanchored_ = 0;                         ///< tracked frames of the segment so far
 

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& run_output_files() {
   static const std::vector<std::string> files{"config.yaml", "trajectory.txt", "lost_frames.txt",
                                               "submaps.txt", "timing.csv",     "stats.json",
-                                              "mesh.ply",    "groundtruth.txt"};
+                                              "mesh.ply",    "groundtruth.txt", "report.html"};
   return files;
 }
 
