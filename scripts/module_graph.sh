@@ -13,5 +13,5 @@ for f in src/fdslam/*/CMakeLists.txt; do
   heavy=$(grep -oE 'TORCH_LIBRARIES|Open3D::Open3D|Ceres::ceres' <<< "$call" | sed 's/\${TORCH_LIBRARIES}/libtorch/; s/TORCH_LIBRARIES/libtorch/; s/Open3D::Open3D/Open3D/; s/Ceres::ceres/Ceres/' | tr '\n' ' ' || true)
   printf '%-13s -> %s%s\n' "$name" "${deps:-(none)}" "${heavy:+ [${heavy% }]}"
 done
-app=$(grep -oE 'fdslam::[a-z_]+' src/fdslam/app/CMakeLists.txt | sed 's/fdslam:://' | sort -u | tr '\n' ' ' || true)
+app=$(grep -oE 'fdslam::[a-z_]+' src/fdslam/app/CMakeLists.txt | sed 's/fdslam:://' | sort -u | grep -vx app | tr '\n' ' ' || true)
 printf '%-13s -> %s\n' app "$app"

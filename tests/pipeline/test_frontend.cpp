@@ -13,6 +13,20 @@
 namespace fdslam::pipeline {
 namespace {
 
+/// What System does with a frame placed at T_world_camera in the active sub-map: integrate it, ray-cast
+/// the model for the next frame, keep the record, end the frame.
+void integrate(Frontend& frontend, Atlas& atlas, const StageScene& s, const RgbdFrame& f,
+               const Pose& T_world_camera, FrameRecord& record) {
+  const Pose T_submap_camera = atlas.active().T_world_submap.inverse() * T_world_camera;
+  atlas.integrate(f, f.colour, s.seq.camera(), T_submap_camera);
+  frontend.refresh_model(atlas, T_world_camera, f.depth, record);
+  atlas.extend_active(f.index);
+  record.submap = atlas.active().id;
+  record.T_submap_camera = T_submap_camera;
+  atlas.add_frame(record);
+  frontend.end_frame(f, atlas);
+}
+
 // While a sub-map started from a keyframe is young, the model is the previous sub-map's (the new one holds
 // a frame or two): for the keyframe and the handover_frames frames after it (the frame count is the
 // sub-map's range before the current frame). A sub-map started by a loss is tracked against at once.
@@ -33,14 +47,7 @@ TEST(Frontend, TheHandOverTracksAgainstThePreviousSubmapForItsFrames) {
     frontend.begin_frame(f, record);
     const Pose T_world_camera = s.T_a_b(0, i);
     if (i == 0 || i == 5 || i == 12) atlas.start_submap(f, T_world_camera, /*lost=*/i == 12);
-    const Pose T_submap_camera = atlas.active().T_world_submap.inverse() * T_world_camera;
-    atlas.integrate(f, f.colour, s.seq.camera(), T_submap_camera);
-    frontend.refresh_model(atlas, T_world_camera, f.depth, record);
-    atlas.extend_active(i);
-    record.submap = atlas.active().id;
-    record.T_submap_camera = T_submap_camera;
-    atlas.add_frame(record);
-    frontend.end_frame(f, atlas);
+    integrate(frontend, atlas, s, f, T_world_camera, record);
     model_submap.push_back(frontend.model_submap());
     EXPECT_EQ(record.model_raycasts, 1) << "frame " << i;
   }
@@ -76,14 +83,7 @@ TEST(Frontend, FramesAreTrackedAgainstTheModelToMillimetres) {
       EXPECT_LT(error.translation, 0.01) << "frame " << i;
       EXPECT_LT(error.rotation_deg, 0.2) << "frame " << i;
     }
-    const Pose T_submap_camera = atlas.active().T_world_submap.inverse() * T_world_camera;
-    atlas.integrate(f, f.colour, s.seq.camera(), T_submap_camera);
-    frontend.refresh_model(atlas, T_world_camera, f.depth, record);
-    atlas.extend_active(i);
-    record.submap = atlas.active().id;
-    record.T_submap_camera = T_submap_camera;
-    atlas.add_frame(record);
-    frontend.end_frame(f, atlas);
+    integrate(frontend, atlas, s, f, T_world_camera, record);
   }
 }
 
