@@ -1,0 +1,73 @@
+// The loop closer on its own: what it searches for a closed sub-map (nothing for the second, which the
+// odometry links, unless it started lost), and a loop near the pose guess found, verified and logged.
+// Synthetic loop, exact ground truth, 320x240.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "fdslam/core/se3.hpp"
+#include "fdslam/pipeline/atlas.hpp"
+#include "fdslam/pipeline/loop_closer.hpp"
+#include "stage_scene.hpp"
+
+namespace fdslam::pipeline {
+namespace {
+
+/// Sub-maps keyed at frames 0, 10 and 6 (the third revisits the first's view), each holding a few frames,
+/// at their true poses; the second is started lost when asked.
+Atlas revisiting_atlas(const StageScene& s, const map::TsdfConfig& tsdf, bool second_lost) {
+  Atlas atlas(tsdf);
+  for (const auto& [key, count] : std::vector<std::pair<std::size_t, std::size_t>>{{0, 8}, {10, 3}, {6, 1}}) {
+    atlas.start_submap(s.seq.frame(key), s.T_a_b(0, key), /*lost=*/second_lost && key == 10);
+    for (std::size_t i = key; i < key + count; ++i) {
+      const RgbdFrame f = s.seq.frame(i);
+      atlas.integrate(f, f.colour, s.seq.camera(), s.T_a_b(key, i));
+    }
+  }
+  return atlas;
+}
+
+TEST(LoopCloser, NothingIsSearchedForASubmapTheOdometryLinksAlone) {
+  const StageScene s;
+  const auto verifier = std::make_shared<const AlignmentVerifier>(odometry::TrackerConfig{}, s.seq.camera());
+  const LoopCloser loops(LoopAlignmentConfig{}, s.seq.camera(), verifier, nullptr);
+  EXPECT_FALSE(loops.search(revisiting_atlas(s, s.tsdf, false), 1))
+      << "sub-map 1 has only sub-map 0 before it";
+  EXPECT_TRUE(loops.search(revisiting_atlas(s, s.tsdf, true), 1))
+      << "a lost sub-map 1 is aligned to sub-map 0";
+  LoopAlignmentConfig off;
+  off.enabled = false;
+  EXPECT_FALSE(
+      LoopCloser(off, s.seq.camera(), verifier, nullptr).search(revisiting_atlas(s, s.tsdf, false), 2))
+      << "dense loops off and no place database";
+}
+
+// Sub-map 2's keyframe sees sub-map 0's view: from the back-end's (slightly wrong) poses, the search finds
+// the loop, corrects it to the true relative pose, and logs it as found near the pose guess.
+TEST(LoopCloser, ALoopNearThePoseGuessIsFoundVerifiedAndLogged) {
+  const StageScene s;
+  const Atlas atlas = revisiting_atlas(s, s.tsdf, false);
+  const auto verifier = std::make_shared<const AlignmentVerifier>(odometry::TrackerConfig{}, s.seq.camera());
+  const LoopCloser loops(LoopAlignmentConfig{}, s.seq.camera(), verifier, nullptr);
+  const LoopCloser::Search search = loops.search(atlas, 2);
+  ASSERT_TRUE(search);
+  Pose off = Pose::Identity();
+  off.translation() = Vec3(0.02, -0.01, 0.015);
+  const std::vector<Pose> poses = {atlas.submap(0).T_world_submap, atlas.submap(1).T_world_submap,
+                                   atlas.submap(2).T_world_submap * off};
+  const std::vector<backend::RelativePoseConstraint> found = search(poses);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].from, 0);
+  EXPECT_EQ(found[0].to, 2);
+  const PoseError error = pose_error(s.T_a_b(0, 6), found[0].T_from_to);
+  EXPECT_LT(error.translation, 0.005) << "the 2.7 cm offset is corrected";
+  EXPECT_LT(error.rotation_deg, 0.3);
+  const std::vector<LoopCandidate> logged = loops.candidates();
+  ASSERT_EQ(logged.size(), 1u);
+  EXPECT_EQ(logged[0].rank, -1) << "found near the pose guess";
+  EXPECT_TRUE(logged[0].accepted);
+  EXPECT_TRUE(loops.timings().empty()) << "no learned path without a place database";
+}
+
+}  // namespace
+}  // namespace fdslam::pipeline
