@@ -55,6 +55,7 @@ pipeline:
     max_translation_from_guess: 0.3
     max_rotation_from_guess_deg: 30
   use_backend: true
+  synchronous_backend: false
   localise_only: false
   map_memory:
     compact: true

@@ -3,11 +3,15 @@
 # `fdslam run` with --no-backend and with the back-end on RedKitchen, TUM fr1/rpy, fr1/rpy_b and a 300-frame
 # synthetic loop, each into OUT_DIR/<name>[_nobackend]/. Compare two snapshots with
 # scripts/compare_runs.py A B (trajectories byte for byte, stats.json key by key apart from timings).
-# Run it for the build before a change and the one after, one after the other. ~4 minutes a build.
-#   scripts/behaviour_snapshot.sh FDSLAM_BINARY OUT_DIR
+# Run it for the build before a change and the one after, one after the other. ~2-4 minutes a build.
+# CONFIG.yaml (optional) is given to every run with -c: with `pipeline: {synchronous_backend: true}` the
+# runs with the back-end are repeatable too, so that they compare exactly (builds from before that key
+# existed refuse it).
+#   scripts/behaviour_snapshot.sh FDSLAM_BINARY OUT_DIR [CONFIG.yaml]
 set -euo pipefail
 fdslam=${1:?usage: behaviour_snapshot.sh FDSLAM_BINARY OUT_DIR}
 out=${2:?usage: behaviour_snapshot.sh FDSLAM_BINARY OUT_DIR}
+config=${3:-}
 data=${FDSLAM_DATA_DIR:-../shared/data}
 # shellcheck source=scripts/lib.sh
 source "$(dirname "$0")/lib.sh"
@@ -23,6 +27,7 @@ for s in "${seqs[@]}"; do
   for mode in nobackend backend; do
     dir=$out/${name}_$mode
     opts=(--no-mesh)
+    [[ -n $config ]] && opts+=(-c "$config")
     [[ $mode == nobackend ]] && opts+=(--no-backend)
     echo "behaviour_snapshot: $name ($mode)" >&2
     run_fdslam run "$seq" "${opts[@]}" --out "$dir" > "$dir.log" 2>&1 || echo "  failed: see $dir.log" >&2

@@ -6,9 +6,10 @@ by key, leaving out the figures that measure time or the process (names with ms,
 timing, ...). Prints one line per run (with its ATE and accepted loops and relocalisations in A and B) and
 every difference; exits 1 when any run differs or is missing.
 
-Runs with the back-end are not repeatable bit for bit: when the worker's poses arrive depends on thread
-timing, so two snapshots of one build differ in them too. Judge those against the spread of two snapshots
-of the build before (compare_runs.py BEFORE BEFORE_AGAIN); the --no-backend runs must be identical.
+Runs with the back-end are not repeatable bit for bit by default: when the worker's poses arrive depends on
+thread timing, so two snapshots of one build differ in them too. Take both snapshots with
+pipeline.synchronous_backend (behaviour_snapshot.sh's CONFIG argument) to compare them exactly, or judge
+them against the spread of two snapshots of the build before; the --no-backend runs must be identical.
   scripts/compare_runs.py SNAPSHOT_A SNAPSHOT_B
 """
 import json

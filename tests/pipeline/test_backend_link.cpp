@@ -49,6 +49,24 @@ TEST(BackendLink, AnUnanchoredSubmapWaitsUnlessItsSegmentIsGivenUp) {
   EXPECT_EQ(submitted(s, /*force=*/true), (std::vector<int>{0, 1, 2}));
 }
 
+// Synchronous (PipelineConfig::synchronous_backend): submit_closed returns once the worker has done the jobs,
+// so their reports and poses are there at once, whatever the threads' timing.
+TEST(BackendLink, ASynchronousLinkReturnsWhenTheWorkerIsDone) {
+  const StageScene s;
+  PipelineConfig c = small_config();
+  c.loops.enabled = false;
+  c.synchronous_backend = true;
+  Atlas atlas = four_submaps(s, c);
+  const auto verifier = std::make_shared<const AlignmentVerifier>(c.tracker, s.seq.camera());
+  const LoopCloser loops(c.loops, s.seq.camera(), verifier, nullptr);
+  BackendLink link(c, s.seq.camera());
+  link.submit_closed(atlas, 1, loops);
+  EXPECT_EQ(link.reports().size(), 2u) << "both jobs done before submit_closed returned";
+  const Pose before = atlas.submap(1).T_world_submap;
+  link.apply_poses(atlas);
+  EXPECT_NE(atlas.submap(1).T_world_submap.matrix(), before.matrix()) << "bundle adjustment's poses, applied";
+}
+
 TEST(BackendLink, WithoutABackEndNothingGoes) {
   const StageScene s;
   PipelineConfig c = small_config();

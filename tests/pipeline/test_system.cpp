@@ -370,6 +370,40 @@ TEST(System, BackEndOptimisesSubmapPosesWithoutLosingAccuracy) {
   EXPECT_LT(ate[1], ate[0] + 0.002);  // not worse beyond 2 mm
 }
 
+// With the back-end waited for after each keyframe (and each descriptor relocalisation), a run does not
+// depend on thread timing: two runs of the kidnap (a relocalisation, loops, bundle adjustment) agree. (On
+// this small case the runs without the mode differ by only ~1e-13, when the worker's poses arrive; with it
+// no difference was seen in 6 runs. BackendLink.ASynchronousLink... tests the mode's contract itself.)
+TEST(System, ASynchronousBackEndMakesARunRepeatable) {
+  const SyntheticSequence seq(/*noise=*/false);
+  const std::vector<std::size_t> frames = kidnap_frames();
+  PipelineConfig c = small_config();
+  c.synchronous_backend = true;
+  c.submaps.max_translation = 0.5;  // closed sub-maps in the second part: descriptor relocalisations too
+  std::vector<std::vector<io::StampedPose>> trajectories;
+  std::vector<std::size_t> relocalisations, loops;
+  for (int run = 0; run < 2; ++run) {
+    System system(c, seq.camera());
+    for (const std::size_t i : frames) system.process(seq.frame(i));
+    system.finish();
+    EXPECT_TRUE(system.backend_errors().empty());
+    trajectories.push_back(system.trajectory());
+    relocalisations.push_back(system.relocalisations().size());
+    loops.push_back(system.loop_candidates().size());
+  }
+  EXPECT_GE(relocalisations[0], 1u) << "the kidnap is relocalised";
+  EXPECT_EQ(relocalisations[0], relocalisations[1]);
+  EXPECT_EQ(loops[0], loops[1]);
+  ASSERT_EQ(trajectories[0].size(), trajectories[1].size());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < trajectories[0].size(); ++i)
+    largest = std::max(
+        largest, (trajectories[0][i].T_world_camera.matrix() - trajectories[1][i].T_world_camera.matrix())
+                     .cwiseAbs()
+                     .maxCoeff());
+  EXPECT_LT(largest, 1e-9) << "the two runs' poses";
+}
+
 // A run stopped early (Finish::Prompt) does not hand the open sub-map to the back-end nor run the final
 // global bundle adjustment; the keyframes submitted before are done and their poses applied.
 TEST(System, APromptFinishSkipsTheLastKeyframeAndTheGlobalBundleAdjustment) {

@@ -416,6 +416,7 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
   io.section("tsdf", [&](auto& s) { visit_tsdf(s, c.tsdf); });
   io.section("tracker", [&](auto& s) { visit_tracker(s, c.tracker); });
   io.field("use_backend", c.use_backend);
+  io.field("synchronous_backend", c.synchronous_backend);
   io.field("localise_only", c.localise_only);
   io.section("map_memory", [&](auto& s) {
     s.field("compact", c.map_memory.compact);

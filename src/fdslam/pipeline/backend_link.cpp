@@ -3,7 +3,9 @@
 namespace fdslam::pipeline {
 
 BackendLink::BackendLink(const PipelineConfig& config, const PinholeCamera& camera)
-    : camera_(camera), final_global_ba_(config.backend.final_global_ba) {
+    : camera_(camera),
+      final_global_ba_(config.backend.final_global_ba),
+      synchronous_(config.synchronous_backend) {
   if (config.use_backend) backend_ = std::make_unique<backend::SparseBackend>(camera, config.backend);
 }
 
@@ -39,6 +41,7 @@ void BackendLink::submit_closed(const Atlas& atlas, std::size_t last, const Loop
     }
     backend_->submit(std::move(job));
     submitted_ = index + 1;
+    if (synchronous_) backend_->finish();  // the job's poses are published before the next frame
   }
 }
 

@@ -36,7 +36,8 @@ class BackendLink {
   bool enabled() const { return backend_ != nullptr; }
 
   /// Submits the closed sub-maps up to `last` in order; an unanchored one (and those after it) waits until
-  /// it is anchored, unless `force` (its segment was given up, or the sequence ended).
+  /// it is anchored, unless `force` (its segment was given up, or the sequence ended). Synchronous
+  /// (PipelineConfig::synchronous_backend): returns once the worker has done them.
   void submit_closed(const Atlas& atlas, std::size_t last, const LoopCloser& loops, bool force = false);
   /// The relocalisation that anchored the active sub-map's segment (from = the target, to = the active
   /// sub-map), for that sub-map's job.
@@ -55,6 +56,7 @@ class BackendLink {
  private:
   PinholeCamera camera_;
   bool final_global_ba_ = true;
+  bool synchronous_ = false;  ///< PipelineConfig::synchronous_backend
   std::size_t submitted_ = 0;  ///< sub-maps [0, submitted_) are submitted
   std::uint64_t version_ = 0;  ///< of the poses last applied
   std::optional<backend::RelativePoseConstraint> pending_reloc_;

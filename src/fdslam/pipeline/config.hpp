@@ -44,6 +44,10 @@ struct PipelineConfig {
   SubmapConfig submaps;
   /// Sparse feature map + bundle adjustment over sub-map poses in a background thread.
   bool use_backend = true;
+  /// The caller waits for the back-end after each keyframe it submits, and for each descriptor
+  /// relocalisation it starts, instead of picking their results up when they are ready: a run with the
+  /// back-end is then repeatable, for comparing two builds or settings (slower; off in production).
+  bool synchronous_backend = false;
   backend::SparseBackendConfig backend;
   /// Dense loop constraints from each closed keyframe to the older sub-maps near it (with the back-end).
   LoopAlignmentConfig loops;

@@ -98,6 +98,7 @@ void Relocaliser::start_task(const Atlas& atlas, std::size_t submap) {
 
 std::optional<SegmentAnchor> Relocaliser::collect(const Atlas& atlas, bool wait) {
   if (!task_.valid()) return std::nullopt;
+  wait = wait || config_.synchronous_backend;  // repeatable: the result does not depend on thread timing
   if (!wait && task_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return std::nullopt;
   const std::vector<LoopCandidate> found = task_.get();
   candidates_.insert(candidates_.end(), found.begin(), found.end());

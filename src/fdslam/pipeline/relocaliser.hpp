@@ -64,8 +64,9 @@ class Relocaliser {
   /// Closed sub-map `submap` of the unanchored segment: starts its descriptor relocalisation (or queues it
   /// behind the running one).
   void submap_closed(const Atlas& atlas, std::size_t submap);
-  /// The descriptor relocalisation's best accepted candidate, once its task is done (`wait`: blocks for
-  /// it), when the segment is still unanchored; otherwise the queued sub-map's task starts.
+  /// The descriptor relocalisation's best accepted candidate, once its task is done (`wait`, or
+  /// PipelineConfig::synchronous_backend: blocks for it), when the segment is still unanchored; otherwise
+  /// the queued sub-map's task starts.
   std::optional<SegmentAnchor> collect(const Atlas& atlas, bool wait);
   /// A descriptor relocalisation runs (collect(wait = true) until false to drain it).
   bool busy() const { return task_.valid(); }
