@@ -54,17 +54,17 @@ class RunCommand : public Command {
   explicit RunCommand(CLI::App& app) {
     sub_ = app.add_subcommand("run",
                               "Run SLAM on a data set; writes trajectory, mesh, sub-maps, timing and stats");
-    sub_->add_option("DATASET", folder_,
+    sub_->add_option("DATASET", settings_.dataset,
                      "Data-set folder (TUM, ICL-NUIM, 7-Scenes, ScanNet or 'fdslam synth' output)")
         ->required();
-    sub_->add_option("--out", out_dir_, "Output folder (default out/run)");
-    sub_->add_option("--frames", selection_.ranges,
+    sub_->add_option("--out", settings_.out_dir, "Output folder (default out/run)");
+    sub_->add_option("--frames", settings_.selection.ranges,
                      "Frame index ranges to run, half-open and in order, e.g. 0:400,650:1000 (a kidnapped "
                      "camera); END may be left out (default all)");
-    sub_->add_option("--stride", selection_.stride,
+    sub_->add_option("--stride", settings_.selection.stride,
                      "Keep every N-th frame of the selection (a fast camera; default 1)")
         ->check(positive_number());
-    sub_->add_option("--max-frames", selection_.max_frames,
+    sub_->add_option("--max-frames", settings_.selection.max_frames,
                      "Process at most this many frames of the selection (default all)")
         ->check(positive_number());
     sub_->add_option("--max-map-memory", max_map_gb_,
@@ -72,21 +72,21 @@ class RunCommand : public Command {
                      "a first frame whose map alone would take half of it is refused (default a quarter "
                      "of the physical memory)")
         ->check(positive_number());
-    sub_->add_option("--save-map", save_map_dir_,
+    sub_->add_option("--save-map", settings_.save_map_dir,
                      "Also save the map into this folder (sub-map TSDFs, poses, keyframes; an earlier saved "
                      "map there is replaced), for a later session");
-    sub_->add_option("--map", map_dir_,
+    sub_->add_option("--map", settings_.map_dir,
                      "Start inside a map saved by --save-map: the run relocalises into it (from its first "
                      "frames, or when it sees a known place) and extends it; --save-map saves the extended "
                      "map (into another folder)");
     sub_->add_flag("--localise-only", localise_only_,
                    "With --map: track in the saved map without changing it (no integration, no new "
                    "sub-maps, no back-end); lost frames are relocalised against its keyframes");
-    sub_->add_flag("--report", report_,
+    sub_->add_flag("--report", settings_.report,
                    "Also write report.html into --out at the end (as 'fdslam report'): plots, figures and a "
                    "3-D view of the mesh, in one page that opens from disk");
     sub_->add_flag("--no-mesh", no_mesh_, "Skip global fusion and mesh export");
-    sub_->add_flag("--skip-bad-frames", skip_bad_frames_,
+    sub_->add_flag("--skip-bad-frames", settings_.skip_bad_frames,
                    "Skip (and count) frames whose images cannot be read, instead of stopping there");
     sub_->add_flag("--no-backend", no_backend_,
                    "Dense odometry and sub-maps only: no feature map, no bundle adjustment");
@@ -101,16 +101,9 @@ class RunCommand : public Command {
   }
 
   int run(const AppConfig& config, std::ostream& out) override {
-    session::RunSettings settings;
-    settings.dataset = folder_;
-    settings.out_dir = out_dir_;
-    settings.selection = selection_;
-    settings.save_map_dir = save_map_dir_;
-    settings.map_dir = map_dir_;
+    session::RunSettings settings = settings_;
     settings.max_map_bytes = max_map_gb_ * 1e9;
     settings.mesh = !no_mesh_;
-    settings.skip_bad_frames = skip_bad_frames_;
-    settings.report = report_;
     session::RunConfig run_config{config.dataset, config.pipeline, config.ate, config.rpe, config.recon, {}};
     run_config.config_text = [&config](const pipeline::PipelineConfig& resolved) {
       AppConfig c = config;
@@ -164,21 +157,16 @@ class RunCommand : public Command {
     if (stats.contains("reconstruction"))
       out << "reconstruction mean distance " << stats["reconstruction"]["mean"].get<double>()
           << " m, completeness " << stats["reconstruction"]["completeness"].get<double>() << "\n";
-    out << "outputs in " << out_dir_ << ": trajectory.txt lost_frames.txt " << (with_mesh ? "mesh.ply " : "")
-        << "submaps.txt timing.csv stats.json config.yaml\n";
+    out << "outputs in " << settings_.out_dir << ": trajectory.txt lost_frames.txt "
+        << (with_mesh ? "mesh.ply " : "") << "submaps.txt timing.csv stats.json config.yaml\n";
   }
 
   CLI::App* sub_ = nullptr;
-  std::string folder_, out_dir_ = "out/run";
-  io::FrameSelection selection_;
-  std::string save_map_dir_;  ///< --save-map ("": none)
-  std::string map_dir_;       ///< --map ("": none)
-  double max_map_gb_ = 0.0;   ///< --max-map-memory (GB); 0: default_max_map_memory()
+  session::RunSettings settings_;  ///< the flags that are the run's settings as they are
+  double max_map_gb_ = 0.0;        ///< --max-map-memory (GB); 0: default_max_map_memory()
   bool no_mesh_ = false;
-  bool skip_bad_frames_ = false;
-  bool no_backend_ = false;
-  bool localise_only_ = false;
-  bool report_ = false;
+  bool no_backend_ = false;     ///< into the config (pipeline.use_backend)
+  bool localise_only_ = false;  ///< into the config (pipeline.localise_only)
   DatasetFlags flags_;
 };
 

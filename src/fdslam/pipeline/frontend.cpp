@@ -26,8 +26,7 @@ Pose Frontend::track(const RgbdFrame& frame, const Atlas& atlas, FrameRecord& re
   const Pose T_world_guess = atlas.predict_T_world_camera();
   Stopwatch stage;
   Pose T_world_model = this->T_world_model(atlas);
-  odometry::TrackingResult result =
-      tracker_.track(prepared_model(), pyramid_, T_world_model.inverse() * T_world_guess);
+  odometry::TrackingResult result = track_model(T_world_model.inverse() * T_world_guess);
   if (needs_feature_check(result, T_world_guess, T_world_model, atlas))
     check_with_features(frame, atlas, T_world_guess, result, T_world_model, record);
   record.timing.tracking = stage.elapsed_ms();
@@ -70,7 +69,7 @@ void Frontend::check_with_features(const RgbdFrame& frame, const Atlas& atlas, c
     const std::size_t submap = model_submap_;
     const Pose T_submap_model = T_submap_model_;
     raycast_model(atlas, submap, *T_world_feature);
-    const odometry::TrackingResult retry = tracker_.track(prepared_model(), pyramid_, Pose::Identity());
+    const odometry::TrackingResult retry = track_model(Pose::Identity());
     if (retry.ok() && (!result.ok() || retry.inlier_fraction > result.inlier_fraction)) {
       result = retry;
       T_world_model = *T_world_feature;
@@ -192,8 +191,8 @@ const odometry::PreparedModel& Frontend::prepared_model() const {
   return prepared_model_;
 }
 
-odometry::TrackingResult Frontend::track_model(const Atlas& atlas, const Pose& T_world_guess) const {
-  return tracker_.track(prepared_model(), pyramid_, T_world_model(atlas).inverse() * T_world_guess);
+odometry::TrackingResult Frontend::track_model(const Pose& T_model_guess) const {
+  return tracker_.track(prepared_model(), pyramid_, T_model_guess);
 }
 
 void Frontend::raycast_model(const Atlas& atlas, std::size_t submap, const Pose& T_world_camera) {

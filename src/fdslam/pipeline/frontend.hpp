@@ -71,9 +71,10 @@ class Frontend {
   };
   std::optional<TrackedView> last_tracked_view(const Atlas& atlas) const;
 
-  /// The model and its ray-casts, for the localiser (--localise-only).
-  /// Tracks the current frame's pyramid against the model from T_world_guess.
-  odometry::TrackingResult track_model(const Atlas& atlas, const Pose& T_world_guess) const;
+  /// The model and its ray-casts (the localiser uses them too).
+  /// Tracks the current frame's pyramid against the model from T_model_guess (the guess in the model's
+  /// camera frame: T_world_model(atlas)^-1 T_world_guess).
+  odometry::TrackingResult track_model(const Pose& T_model_guess) const;
   /// Ray-casts sub-map `submap`'s volume at T_world_camera (m) into the model.
   void raycast_model(const Atlas& atlas, std::size_t submap, const Pose& T_world_camera);
   /// The model holds SubmapConfig::handover_min_coverage of the frame's valid depth pixels (at the model's

@@ -18,7 +18,8 @@ void Localiser::process(const RgbdFrame& frame, FrameRecord& record, Frontend& f
   // guess.
   if (!atlas.frames().empty() && atlas.frames().back().submap >= 0) {
     const Pose T_world_model = frontend.T_world_model(atlas);
-    const odometry::TrackingResult result = frontend.track_model(atlas, atlas.predict_T_world_camera());
+    const odometry::TrackingResult result =
+        frontend.track_model(T_world_model.inverse() * atlas.predict_T_world_camera());
     keep_figures(result, record);
     if (result.ok()) {
       T_world_camera = compose(T_world_model, result.T_model_camera);
