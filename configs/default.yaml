@@ -117,6 +117,12 @@ pipeline:
     max_angle_deg: 90
     sigma_translation: 0.005
     sigma_rotation: 0.002
+    robust_scale: 0
+    odometry_bound:
+      translation: 0.1
+      translation_per_metre: 0.2
+      rotation_deg: 5
+      rotation_deg_per_metre: 7
   recovery:
     enabled: true
     check_translation: 0.04
@@ -145,6 +151,14 @@ pipeline:
     min_inlier_fraction: 0.3
     agree_translation: 0.03
     agree_rotation_deg: 2
+    second_look: true
+    agree_distance: 0.02
+    min_agreement: 0
+    free_space_margin: 0.05
+    max_free_space_violation: 0.05
+    max_volume_violation: 0.05
+    max_sigma_translation: 0.02
+    max_sigma_rotation_deg: 1
   experimental:
 # EXPERIMENTAL: A/B switches measured and left at these values (docs/records/); not for production
     photometric_affine: false
@@ -163,6 +177,11 @@ pipeline:
       rotation_step_deg: 4
       rings: 2
       gate_factor: 2
+    inject_loops:
+      every: 0
+      translation: 0.5
+      rotation_deg: 15
+      skip_verification: false
 synth:
   scene: default
   random:
@@ -186,6 +205,7 @@ synth:
     wall_thickness: 0.12
     revisit: true
     max_step: 0.03
+    identical_rooms: false
   frames: 600
   first_frames: 0
   blackout_begin: 0

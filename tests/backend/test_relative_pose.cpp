@@ -71,5 +71,47 @@ TEST(RelativePose, SigmasWeighTwoConflictingMeasurements) {
   EXPECT_NEAR(p.T_world_keyframe[2].translation().x(), 1.02, 1e-6);  // Levenberg-Marquardt tolerances
 }
 
+/// A pose graph: 24 keyframes on a 3 m circle with exact odometry between neighbours (sigmas 5 mm / 0.002
+/// rad, as the pipeline's), one right loop 23 -> 0, and one wrong loop 12 -> 0 that is 0.5 m and 15 deg off
+/// the truth (an ~100-sigma outlier). Returns the worst keyframe error after the solve.
+double worst_error_with_a_wrong_loop(double robust_scale, bool with_wrong_loop) {
+  constexpr int kN = 24;
+  std::vector<Pose> truth;
+  for (int i = 0; i < kN; ++i) {
+    const double a = 2.0 * 3.14159265358979 * i / kN;
+    Pose T = Pose::Identity();
+    T.linear() = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+    T.translation() = Vec3(3.0 * std::cos(a), 3.0 * std::sin(a), 0.1 * std::sin(3 * a));
+    truth.push_back(T);
+  }
+  BaProblem p;
+  p.T_world_keyframe = truth;
+  p.keyframe_fixed.assign(kN, false);
+  p.keyframe_fixed[0] = true;
+  for (int i = 1; i < kN; ++i) p.relative_poses.push_back({i - 1, i, truth[i - 1].inverse() * truth[i], 0.005, 0.002});
+  p.relative_poses.push_back({0, kN - 1, truth[0].inverse() * truth[kN - 1], 0.005, 0.002, robust_scale});
+  if (with_wrong_loop) {
+    Pose off = Pose::Identity();
+    off.linear() = Eigen::AngleAxisd(15.0 * 3.14159265358979 / 180.0, Vec3(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
+    off.translation() = Vec3(0.4, 0.2, 0.22);  // 0.5 m
+    p.relative_poses.push_back({0, 12, truth[0].inverse() * truth[12] * off, 0.005, 0.002, robust_scale});
+  }
+  const BaSummary summary = solve(p);
+  EXPECT_TRUE(summary.usable) << summary.report;
+  double worst = 0.0;
+  for (int i = 0; i < kN; ++i) worst = std::max(worst, pose_error(truth[i], p.T_world_keyframe[i]).translation);
+  return worst;
+}
+
+TEST(RelativePose, ARobustLoopLossKeepsAWrongLoopFromBendingTheMap) {
+  const double plain = worst_error_with_a_wrong_loop(0.0, true);
+  const double robust = worst_error_with_a_wrong_loop(1.0, true);
+  std::cout << "worst keyframe error with a 0.5 m / 15 deg wrong loop: " << plain * 1e3 << " mm plain, "
+            << robust * 1e3 << " mm with the Cauchy loss\n";
+  EXPECT_GT(plain, 0.05) << "without the loss the wrong loop bends the map";
+  EXPECT_LT(robust, 0.005) << "with the loss the map holds";
+  EXPECT_LT(worst_error_with_a_wrong_loop(1.0, false), 1e-6) << "and the right loop alone still fits exactly";
+}
+
 }  // namespace
 }  // namespace fdslam::backend

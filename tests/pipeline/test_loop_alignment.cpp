@@ -48,6 +48,26 @@ struct LoopScene {
   }
 };
 
+/// The accepted candidates as constraints {from, to, T_from_to}.
+std::vector<backend::RelativePoseConstraint> accepted(const std::vector<LoopCandidate>& tried) {
+  std::vector<backend::RelativePoseConstraint> out;
+  for (const LoopCandidate& c : tried)
+    if (c.accepted) out.push_back({c.candidate, c.submap, c.T_candidate_submap, 0.005, 0.002});
+  return out;
+}
+
+/// Keyframe k's pyramid and the sub-maps' volumes, sub-map j anchored at poses[first[j]].
+struct Views {
+  const LoopScene& s;
+  const AlignmentVerifier& verifier;
+  odometry::FramePyramid keyframe;
+  VolumeHandles volumes;
+  std::vector<std::size_t> first;
+  DenseLoopViews get() const {
+    return {keyframe, volumes, [this](int j) { return s.pyramid(s.poses[first[std::size_t(j)]], verifier); }};
+  }
+};
+
 Pose perturbed(const Pose& T, double metres, double degrees) {
   Pose d = Pose::Identity();
   d.linear() = Eigen::AngleAxisd(degrees * kPi / 180.0, Vec3(0.3, 1.0, -0.2).normalized()).toRotationMatrix();
@@ -62,8 +82,9 @@ TEST(LoopAlignment, RecoversTheRelativePoseToANearbyOlderSubmap) {
   // Keyframe 2 revisits sub-map 0's view from 6 frames in (a few cm and degrees away from its keyframe).
   const Pose T_world_kf2 = s.poses[6];
   const std::vector<Pose> estimate = {s.poses[0], s.poses[10], perturbed(T_world_kf2, 0.03, 2.0)};
-  const auto constraints = align_to_older_submaps(2, false, s.pyramid(T_world_kf2, verifier), {v0, v1},
-                                                  estimate, verifier, LoopAlignmentConfig{});
+  const Views views{s, verifier, s.pyramid(T_world_kf2, verifier), {v0, v1, s.submap(6, 1)}, {0, 10, 6}};
+  const auto constraints =
+      accepted(align_to_older_submaps(2, false, views.get(), estimate, verifier, LoopAlignmentConfig{}));
   ASSERT_EQ(constraints.size(), 1u);
   const auto& c = constraints[0];
   EXPECT_EQ(c.from, 0);
@@ -79,9 +100,9 @@ TEST(LoopAlignment, ALostKeyframeIsRelocalisedAgainstThePreviousSubmap) {
   const LoopScene s;
   const AlignmentVerifier verifier({}, s.camera());
   const auto v0 = s.submap(0, 5);
-  const auto constraints =
-      align_to_older_submaps(1, /*started_lost=*/true, s.pyramid(s.poses[3], verifier), {v0},
-                             {s.poses[0], perturbed(s.poses[3], 0.05, 3.0)}, verifier, {});
+  const Views views{s, verifier, s.pyramid(s.poses[3], verifier), {v0, s.submap(3, 1)}, {0, 3}};
+  const auto constraints = accepted(align_to_older_submaps(
+      1, /*started_lost=*/true, views.get(), {s.poses[0], perturbed(s.poses[3], 0.05, 3.0)}, verifier, {}));
   ASSERT_EQ(constraints.size(), 1u);
   EXPECT_EQ(constraints[0].from, 0);
   const Pose error = (s.poses[0].inverse() * s.poses[3]).inverse() * constraints[0].T_from_to;
@@ -93,19 +114,20 @@ TEST(LoopAlignment, FarOrPreviousOrDisabledGivesNone) {
   const LoopScene s;
   const AlignmentVerifier verifier({}, s.camera());
   const auto v0 = s.submap(0, 5), v1 = s.submap(5, 5);
-  const auto pyramid = s.pyramid(s.poses[3], verifier);
+  const auto v2 = s.submap(3, 1);
+  const Views views{s, verifier, s.pyramid(s.poses[3], verifier), {v0, v1, v2}, {0, 5, 3}};
   std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[3]};
   LoopAlignmentConfig config;
   config.enabled = false;
-  EXPECT_TRUE(align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, verifier, config).empty());
+  EXPECT_TRUE(align_to_older_submaps(2, false, views.get(), estimate, verifier, config).empty());
   // For keyframe 1 the only older sub-map is the previous one, which the odometry links: no candidate.
-  EXPECT_TRUE(align_to_older_submaps(1, false, pyramid, {v0}, {s.poses[0], s.poses[3]}, verifier,
+  const Views first{s, verifier, s.pyramid(s.poses[3], verifier), {v0, v2}, {0, 3}};
+  EXPECT_TRUE(align_to_older_submaps(1, false, first.get(), {s.poses[0], s.poses[3]}, verifier,
                                      LoopAlignmentConfig{})
                   .empty());
   // Keyframe 2 placed 3 m away from sub-map 0: not a candidate.
   estimate[2].translation() += Vec3(3.0, 0.0, 0.0);
-  EXPECT_TRUE(
-      align_to_older_submaps(2, false, pyramid, {v0, v1}, estimate, verifier, LoopAlignmentConfig{}).empty());
+  EXPECT_TRUE(align_to_older_submaps(2, false, views.get(), estimate, verifier, LoopAlignmentConfig{}).empty());
 }
 
 TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
@@ -118,9 +140,8 @@ TEST(LoopAlignment, AViewOfSomethingElseIsRejected) {
   const std::vector<Pose> estimate = {s.poses[0], s.poses[5], s.poses[0]};
   LoopAlignmentConfig config;
   config.max_angle_deg = 180.0;
-  EXPECT_TRUE(
-      align_to_older_submaps(2, false, s.pyramid(turned, verifier), {v0, v1}, estimate, verifier, config)
-          .empty());
+  const Views views{s, verifier, s.pyramid(turned, verifier), {v0, v1, s.submap(0, 1)}, {0, 5, 0}};
+  EXPECT_TRUE(accepted(align_to_older_submaps(2, false, views.get(), estimate, verifier, config)).empty());
 }
 
 }  // namespace

@@ -117,5 +117,68 @@ TEST(Verification, TheVerifierKeepsItsNormalGateFixedAndViewsAtTheModelResolutio
   EXPECT_EQ(view.levels[0].points.rows, s.seq.camera().height / 2);
 }
 
+/// Sub-maps A (frames 0-9, keyed at 0) and B (frames 6-15, keyed at 6) of the synthetic loop, their
+/// keyframes' pyramids, and the second look at a pose of B's keyframe in A.
+struct SecondLook {
+  const StageScene s;
+  const AlignmentVerifier verifier{{}, s.seq.camera()};
+  const std::shared_ptr<map::VolumeHandle> a = s.submap(0, 10), b = s.submap(6, 10);
+  const odometry::FramePyramid kf_a = view_of(s, verifier, 0), kf_b = view_of(s, verifier, 6);
+  /// A well-conditioned information (sigmas ~1 mm, ~0.03 deg).
+  const Eigen::Matrix<double, 6, 6> information = 1e6 * Eigen::Matrix<double, 6, 6>::Identity();
+
+  AlignmentScores at(const Pose& T_a_b, bool both_ways = true) const {
+    SurfaceImage scratch;
+    const CounterEvidence other{[this] { return kf_a; }, both_ways ? b.get() : nullptr};
+    return verifier.second_look(*a, T_a_b, kf_b, information, scratch, other);
+  }
+};
+
+// At the true pose the two sub-maps agree and nothing lies in the other's free space; moved 0.2 m toward
+// B's camera, or turned 10 degrees, or given the pose of a place across the room, one of the free-space
+// tests fails. (No tracking here: the scores of the pose given.)
+TEST(Verification, TheSecondLookPassesTheTruePoseAndFailsShiftedRotatedAndWrongPlaces) {
+  const SecondLook t;
+  const Pose truth = t.s.T_a_b(0, 6);
+  const AlignmentScores right = t.at(truth);
+  std::cout << "true pose: overlap " << right.overlap << ", agreement " << right.agreement << ", free space "
+            << right.free_space_violation << ", volume " << right.volume_violation << ", sigmas "
+            << right.sigma_translation << " m " << right.sigma_rotation_deg << " deg\n";
+  EXPECT_EQ(right.directions, 2);
+  EXPECT_TRUE(right.failed.empty()) << right.failed;
+  EXPECT_LT(right.free_space_violation, 0.02);
+  EXPECT_LT(right.volume_violation, 0.02);
+  EXPECT_GT(right.agreement, 0.8);
+
+  Pose toward = truth;  // B's keyframe 0.2 m closer to what it sees (its camera's +z)
+  toward.translation() += truth.rotation() * Vec3(0.0, 0.0, 0.2);
+  Pose away = truth;
+  away.translation() -= truth.rotation() * Vec3(0.0, 0.0, 0.2);
+  Pose turned = truth;
+  turned.linear() = truth.rotation() * Eigen::AngleAxisd(10.0 * kPi / 180.0, Vec3::UnitY()).toRotationMatrix();
+  const Pose across = t.s.T_a_b(0, t.s.seq.poses.size() / 2);  // the pose of a frame half a loop away
+  for (const auto& [name, T] : {std::pair{"0.2 m toward", toward}, std::pair{"0.2 m away", away},
+                                std::pair{"turned 10 deg", turned}, std::pair{"across the room", across}}) {
+    const AlignmentScores wrong = t.at(T);
+    std::cout << name << ": free space " << wrong.free_space_violation << ", volume " << wrong.volume_violation
+              << ", agreement " << wrong.agreement << " -> " << wrong.failed << "\n";
+    EXPECT_FALSE(wrong.failed.empty()) << name;
+  }
+  // One way only (no volume of the view's own sub-map) the shift is seen as well, from the target's side.
+  EXPECT_FALSE(t.at(toward, false).failed.empty());
+}
+
+// A wall sliding along a wall: an information with no translation along one axis is degenerate.
+TEST(Verification, ADegenerateAlignmentIsNotConfirmed) {
+  const SecondLook t;
+  Eigen::Matrix<double, 6, 6> sliding = t.information;
+  sliding(0, 0) = 0.0;  // nothing constrains x
+  SurfaceImage scratch;
+  const AlignmentScores s = t.verifier.second_look(*t.a, t.s.T_a_b(0, 6), t.kf_b, sliding, scratch,
+                                                   {[&] { return t.kf_a; }, t.b.get()});
+  EXPECT_EQ(s.failed, "degenerate");
+  EXPECT_FALSE(std::isfinite(s.sigma_translation) && s.sigma_translation < 1.0);
+}
+
 }  // namespace
 }  // namespace fdslam::pipeline

@@ -232,6 +232,7 @@ void visit_synth(Io& io, sim::SynthConfig& c) {
     b.field("wall_thickness", c.building.wall_thickness);
     b.field("revisit", c.building.revisit);
     b.field("max_step", c.building.max_step);
+    b.field("identical_rooms", c.building.identical_rooms);
   });
   io.field("frames", c.frames);
   io.field("first_frames", c.first_frames);
@@ -397,6 +398,12 @@ void visit_experimental(Io& io, pipeline::PipelineConfig& c) {
     s.field("rings", c.wide_search.rings);
     s.field("gate_factor", c.wide_search.gate_factor);
   });
+  io.section("inject_loops", [&](auto& s) {  // fault injection: scripts/hard_cases.sh
+    s.field("every", c.loops.inject.every);
+    s.field("translation", c.loops.inject.translation);
+    s.field("rotation_deg", c.loops.inject.rotation_deg);
+    s.field("skip_verification", c.loops.inject.skip_verification);
+  });
 }
 
 template <class Io>
@@ -431,6 +438,13 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("max_angle_deg", c.loops.max_angle_deg);
     s.field("sigma_translation", c.loops.sigma_translation);
     s.field("sigma_rotation", c.loops.sigma_rotation);
+    s.field("robust_scale", c.loops.robust_scale);
+    s.section("odometry_bound", [&](auto& b) {
+      b.field("translation", c.loops.odometry.translation);
+      b.field("translation_per_metre", c.loops.odometry.translation_per_metre);
+      b.field("rotation_deg", c.loops.odometry.rotation_deg);
+      b.field("rotation_deg_per_metre", c.loops.odometry.rotation_deg_per_metre);
+    });
   });
   io.section("recovery", [&](auto& s) {
     s.field("enabled", c.recovery.enabled);
@@ -463,6 +477,14 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("min_inlier_fraction", c.verification.min_inlier_fraction);
     s.field("agree_translation", c.verification.agree_translation);
     s.field("agree_rotation_deg", c.verification.agree_rotation_deg);
+    s.field("second_look", c.verification.second_look);
+    s.field("agree_distance", c.verification.agree_distance);
+    s.field("min_agreement", c.verification.min_agreement);
+    s.field("free_space_margin", c.verification.free_space_margin);
+    s.field("max_free_space_violation", c.verification.max_free_space_violation);
+    s.field("max_volume_violation", c.verification.max_volume_violation);
+    s.field("max_sigma_translation", c.verification.max_sigma_translation);
+    s.field("max_sigma_rotation_deg", c.verification.max_sigma_rotation_deg);
   });
   io.section("experimental", [&](auto& s) { visit_experimental(s, c); });
 }

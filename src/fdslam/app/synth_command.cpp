@@ -44,6 +44,9 @@ class SynthCommand : public Command {
         sub_->add_option("--texturing", texturing_,
                          "Paint of a random room: textured, textureless or mixed (default mixed)")
             ->check(CLI::IsMember({"textured", "textureless", "mixed"}));
+    identical_opt_ = sub_->add_flag("--identical-rooms", identical_,
+                                    "With --scene building: every room furnished and painted alike (places that "
+                                    "look the same but are other rooms)");
     effects_opt_ =
         sub_->add_option("--camera-effects", effects_,
                          "Exposure and white-balance drift and vignetting of the colour images: on "
@@ -80,6 +83,7 @@ class SynthCommand : public Command {
     if (width_opt_->count()) c.synth.width = width_;
     if (height_opt_->count()) c.synth.height = height_;
     if (scene_opt_->count()) c.synth.scene = sim::parse_scene_kind(scene_);
+    if (identical_opt_->count()) c.synth.building.identical_rooms = true;
     if (texturing_opt_->count()) c.synth.random.texturing = sim::parse_texturing(texturing_);
     if (effects_opt_->count())
       c.synth.camera_effects = effects_ == "on" ? sim::CameraEffects::typical() : sim::CameraEffects{};
@@ -118,13 +122,14 @@ class SynthCommand : public Command {
 
  private:
   CLI::App* sub_ = nullptr;
+  bool identical_ = false;
   std::string out_dir_, noise_, scene_, texturing_, blackout_, distortion_, effects_;
   std::size_t frames_ = 0, first_ = 0;
   std::uint64_t seed_ = 1;
   int width_ = 0, height_ = 0;
   CLI::Option *frames_opt_ = nullptr, *blackout_opt_ = nullptr, *first_opt_ = nullptr, *noise_opt_ = nullptr,
               *seed_opt_ = nullptr, *width_opt_ = nullptr, *height_opt_ = nullptr, *scene_opt_ = nullptr,
-              *texturing_opt_ = nullptr, *distortion_opt_ = nullptr, *effects_opt_ = nullptr;
+              *texturing_opt_ = nullptr, *identical_opt_ = nullptr, *distortion_opt_ = nullptr, *effects_opt_ = nullptr;
 };
 
 }  // namespace

@@ -44,6 +44,9 @@ struct RelativePoseConstraint {
   Pose T_from_to = Pose::Identity();  ///< measured
   double sigma_translation = 0.01;    ///< m, per axis (of the translation of T_from_to, in frame `from`)
   double sigma_rotation = 0.01;       ///< rad, per axis
+  /// > 0: a constraint that may be wrong (a loop): Cauchy loss rho(s) = a^2 log(1 + s / a^2) on its squared
+  /// whitened residual s, a = robust_scale, so that one far from the rest of the map pulls little.
+  double robust_scale = 0.0;
 };
 
 /// Plain data, filled by the feature map / pipeline. solve() optimises T_world_keyframe and p_world in place.

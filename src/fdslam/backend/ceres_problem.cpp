@@ -79,8 +79,8 @@ void add_observations(const BaProblem& p, const BaConfig& c, const std::vector<b
 void add_relative_poses(const BaProblem& p, BaState& s, CeresProblem& cp) {
   for (const RelativePoseConstraint& r : p.relative_poses) {
     if (p.keyframe_fixed[r.from] && p.keyframe_fixed[r.to]) continue;  // nothing to move
-    cp.problem.AddResidualBlock(make_relative_pose_cost(r), nullptr, cp.pose(p, s, r.from),
-                                cp.pose(p, s, r.to));
+    ceres::LossFunction* loss = r.robust_scale > 0.0 ? new ceres::CauchyLoss(r.robust_scale) : nullptr;
+    cp.problem.AddResidualBlock(make_relative_pose_cost(r), loss, cp.pose(p, s, r.from), cp.pose(p, s, r.to));
   }
 }
 

@@ -70,6 +70,7 @@ void check_relative(const BaProblem& p, std::size_t i) {
   const bool ok_t = c.sigma_translation > 0.0 && std::isfinite(c.sigma_translation);
   if (!ok_t || !(c.sigma_rotation > 0.0) || !std::isfinite(c.sigma_rotation))
     fail(what + "sigmas must be finite and > 0");
+  if (!(c.robust_scale >= 0.0) || !std::isfinite(c.robust_scale)) fail(what + "robust_scale must be finite and >= 0");
 }
 
 }  // namespace

@@ -1,2 +1,3 @@
 fdslam_module(pipeline PUBLIC fdslam::core fdslam::io fdslam::map fdslam::odometry fdslam::backend
-              fdslam::registration fdslam::place PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::ZSTD)
+              fdslam::registration fdslam::place PRIVATE nlohmann_json::nlohmann_json PkgConfig::XXHASH PkgConfig::ZSTD
+              spdlog::spdlog)

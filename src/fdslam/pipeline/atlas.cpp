@@ -81,7 +81,7 @@ std::vector<RelocalisationEvent> Atlas::anchor_by_loops(const std::vector<LoopCa
       events.push_back({submaps_[loose].keyframe.frame_index, int(loose), int(fixed), l.inliers,
                         l.inlier_fraction,
                         submaps_[fixed].T_world_submap.inverse() * submaps_[loose].T_world_submap,
-                        RelocalisationEvent::By::Loop});
+                        l.scores, RelocalisationEvent::By::Loop});
       changed = true;
     }
   }

@@ -38,6 +38,7 @@ struct RelocalisationEvent {
   std::size_t feature_inliers = 0;
   double inlier_fraction = 0.0;
   Pose T_target_submap = Pose::Identity();
+  AlignmentScores scores;  ///< the verification's second look (By::Loop: the loop candidate's)
   /// Frame: a frame relocalised by ORB while tracking; Descriptors: a closed unanchored sub-map by the
   /// learned descriptors while tracking goes on; Loop: at the end of the run, a loop the back-end accepted
   /// between the sub-map and an anchored one (its pose is then the bundle adjustment's).

@@ -34,7 +34,8 @@ void Localiser::process(const RgbdFrame& frame, FrameRecord& record, Frontend& f
       submap = std::size_t(r->submap);
       T_world_camera = compose(atlas.submap(submap).T_world_submap, r->T_submap_camera);
       atlas.add_relocalisation(
-          {frame.index, r->submap, r->submap, r->feature_inliers, r->inlier_fraction, r->T_submap_camera});
+          {frame.index, r->submap, r->submap, r->feature_inliers, r->inlier_fraction, r->T_submap_camera,
+           r->scores});
     }
   }
   record.timing.tracking = stage.elapsed_ms();

@@ -5,16 +5,40 @@
 // constraint T_older_keyframe for bundle adjustment, next to the consecutive sub-maps' odometry. Sub-maps
 // are ~1 m apart, so after a loop the camera tracks in a new sub-map that overlaps an old one; without
 // these constraints only the feature matches tie the two.
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "fdslam/backend/bundle_adjustment.hpp"
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/types.hpp"
 #include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/pipeline/loop_candidate.hpp"
 #include "fdslam/pipeline/submap.hpp"
 #include "fdslam/pipeline/verification.hpp"
 
 namespace fdslam::pipeline {
+
+/// Fault injection, for tests and the hard-case benchmark (scripts/hard_cases.sh): wrong loop candidates
+/// on purpose, each logged (rank -2, "injected") and counted against the ground truth like any other.
+struct LoopInjection {
+  int every = 0;                   ///< 0: off; else closed sub-maps k >= 2 with k % every == 0 get one
+  double translation = 0.5;        ///< m: the candidate is the back-end's current T_j_k (j = k - 2) moved
+  double rotation_deg = 15.0;      ///< by this and turned by this
+  bool skip_verification = false;  ///< straight into the back-end as an accepted loop
+};
+
+/// How far a loop may disagree with the odometry chain between its two sub-maps: the drift the odometry
+/// can have over that path, translation <= translation + translation_per_metre * L and rotation <=
+/// rotation_deg + rotation_deg_per_metre * L, L the chain's path length (m) at the back-end's poses. The
+/// per-metre rates are about 3x the worst drift per metre measured with ground truth
+/// (docs/records/loop_verification.md). A chain broken by a loss gives no bound.
+struct OdometryBound {
+  double translation = 0.1;            ///< m
+  double translation_per_metre = 0.2;  ///< m/m
+  double rotation_deg = 5.0;           ///< degrees
+  double rotation_deg_per_metre = 7.0; ///< degrees/m
+};
 
 struct LoopAlignmentConfig {
   bool enabled = true;
@@ -26,22 +50,39 @@ struct LoopAlignmentConfig {
   /// Sigmas of the constraint (m, rad per axis): a frame-to-model alignment like the odometry's.
   double sigma_translation = 0.005;
   double sigma_rotation = 0.002;
+  /// Cauchy scale of a loop in bundle adjustment, in sigmas (backend::RelativePoseConstraint::robust_scale;
+  /// 0: plain least squares; measurements: docs/records/loop_verification.md).
+  double robust_scale = 0.0;
+  OdometryBound odometry;  ///< loops.odometry_bound
+  LoopInjection inject;    ///< pipeline.experimental.inject_loops
 
   /// Throws InputError naming the field for a non-positive distance or sigma, an angle outside (0, 180].
   void validate() const;
 };
 
-/// Aligns keyframe `k` (its pyramid at the verifier's model camera's resolution) to the volumes of sub-maps
-/// 0..k-2 (volumes[j], in sub-map j's frame) near it at T_world_keyframe (sizes >= k + 1); returns the
-/// constraints {from = j, to = k, T_j_k}. Sub-map k-1 is skipped (the odometry links it) unless the
-/// keyframe `started_lost`: then its link to k-1 is a guess, and aligning to k-1 relocalises it.
-/// Each alignment is checked by verify_alignment from the guess. Thread-safety: reads the volumes through
-/// const ray-casts only.
-std::vector<backend::RelativePoseConstraint> align_to_older_submaps(int k, bool started_lost,
-                                                                    const odometry::FramePyramid& keyframe,
-                                                                    const VolumeHandles& volumes,
-                                                                    const std::vector<Pose>& T_world_keyframe,
-                                                                    const AlignmentVerifier& verifier,
-                                                                    const LoopAlignmentConfig& config);
+/// What the dense search of keyframe k sees: its pyramid at the verifier's model camera's resolution, the
+/// sub-maps' volumes (volumes[j] in sub-map j's frame, the query's included) and their keyframes' pyramids.
+struct DenseLoopViews {
+  const odometry::FramePyramid& keyframe;
+  const VolumeHandles& volumes;
+  std::function<odometry::FramePyramid(int)> keyframe_of;  ///< sub-map j's keyframe pyramid
+};
+
+/// Why the loop T_j_k (j < k) disagrees with the odometry chain j..k at T_world_keyframe, or empty when it
+/// agrees within `bound` or when the chain is broken (started_lost[i] for some i in (j, k]: sub-map i's
+/// link to i-1 is a guess).
+std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const std::vector<Pose>& T_world_keyframe,
+                                  const std::vector<bool>& started_lost, const OdometryBound& bound);
+
+/// Aligns keyframe `k` to the volumes of sub-maps 0..k-2 near it at T_world_keyframe (sizes >= k + 1) and
+/// returns every candidate tried (rank -1, "near the pose guess"); an accepted one's T_candidate_submap is
+/// T_j_k. Sub-map k-1 is skipped (the odometry links it) unless the keyframe `started_lost`: then its link
+/// to k-1 is a guess, and aligning to k-1 relocalises it. Each alignment is checked by verify_alignment
+/// from the guess, with both keyframes and volumes for the second look. Thread-safety: reads the volumes
+/// through const ray-casts only.
+std::vector<LoopCandidate> align_to_older_submaps(int k, bool started_lost, const DenseLoopViews& views,
+                                                  const std::vector<Pose>& T_world_keyframe,
+                                                  const AlignmentVerifier& verifier,
+                                                  const LoopAlignmentConfig& config);
 
 }  // namespace fdslam::pipeline

@@ -1,6 +1,32 @@
 #include "fdslam/pipeline/loop_closer.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace fdslam::pipeline {
+
+namespace {
+
+/// LoopInjection's wrong candidate for closed sub-map k, or nullopt when k gets none: T_j_k at the
+/// back-end's poses (j = k - 2), moved and turned by the configured amounts.
+std::optional<LoopCandidate> injected_candidate(int k, const std::vector<Pose>& poses,
+                                                const LoopInjection& inject) {
+  if (inject.every <= 0 || k < 2 || k % inject.every != 0) return std::nullopt;
+  const int j = k - 2;
+  Pose offset = Pose::Identity();
+  offset.linear() = Eigen::AngleAxisd(inject.rotation_deg * std::numbers::pi / 180.0,
+                                      Vec3(0.2, 1.0, 0.1).normalized())
+                        .toRotationMatrix();
+  offset.translation() = inject.translation * Vec3(1.0, 0.3, 0.5).normalized();
+  LoopCandidate c;
+  c.submap = k;
+  c.candidate = j;
+  c.rank = -2;
+  c.T_candidate_submap = poses[std::size_t(j)].inverse() * poses[std::size_t(k)] * offset;
+  return c;
+}
+
+}  // namespace
 
 LoopCloser::LoopCloser(const LoopAlignmentConfig& config, const PinholeCamera& camera,
                        std::shared_ptr<const AlignmentVerifier> verifier,
@@ -11,24 +37,65 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
   const bool lost = atlas.submap(index).started_lost;
   // Sub-map k-1 is linked by odometry, unless k started lost.
   const bool dense = config_.enabled && (index >= 2 || (index == 1 && lost));
-  if (!dense && !places_) return {};
+  if (!dense && !places_ && config_.inject.every <= 0) return {};
+  std::vector<bool> started_lost;
+  for (std::size_t i = 0; i <= index; ++i) started_lost.push_back(atlas.submap(i).started_lost);
   return [volumes = atlas.volumes(index + 1), keyframes = atlas.keyframes(index + 1),
-          k = static_cast<int>(index), lost, dense, places = places_, log = log_, camera = camera_,
-          verifier = verifier_, config = config_](const std::vector<Pose>& poses) {
+          started_lost = std::move(started_lost), k = static_cast<int>(index), lost, dense, places = places_,
+          log = log_, camera = camera_, verifier = verifier_, config = config_](const std::vector<Pose>& poses) {
     const auto pyramid_of = [&](int j) {
       return verifier->keyframe_pyramid(keyframes[std::size_t(j)], camera);
     };
+    // An accepted loop must agree with the odometry chain between its sub-maps (where there is one).
+    const auto veto = [&](const LoopCandidate& c) {
+      return odometry_disagreement(c.candidate, k, c.T_candidate_submap, poses, started_lost, config.odometry);
+    };
+    const auto refuse_if_vetoed = [&](LoopCandidate& c) {
+      if (!c.accepted) return;
+      if (std::string why = veto(c); !why.empty()) {
+        c.accepted = false;
+        c.reason = std::move(why);
+      }
+    };
     const auto pyramid = pyramid_of(k);
+    std::vector<LoopCandidate> tried;
+    if (dense) tried = align_to_older_submaps(k, lost, {pyramid, volumes, pyramid_of}, poses, *verifier, config);
+    if (auto injected = injected_candidate(k, poses, config.inject)) {
+      LoopCandidate& c = *injected;
+      if (config.inject.skip_verification) {
+        c.accepted = c.tracked = true;
+        c.reason = "injected, not verified";
+      } else {
+        SurfaceImage model;
+        const std::size_t j = std::size_t(c.candidate);
+        const AlignmentCheck check =
+            verifier->verify_alignment(*volumes[j], c.T_candidate_submap, pyramid, model,
+                                       {[&] { return pyramid_of(int(j)); }, volumes[std::size_t(k)].get()});
+        c.tracked = check.tracked;
+        c.inlier_fraction = check.inlier_fraction;
+        c.scores = check.scores;
+        c.accepted = check.accepted;
+        c.reason = check.accepted ? "injected" : "injected: " + check.why_not();
+        c.T_candidate_submap = check.T_target_view;
+        refuse_if_vetoed(c);
+      }
+      tried.push_back(c);
+    }
     std::vector<backend::RelativePoseConstraint> out;
-    if (dense) out = align_to_older_submaps(k, lost, pyramid, volumes, poses, *verifier, config);
-    log->add_dense(k, out);
+    for (LoopCandidate& c : tried) {
+      if (c.rank == -1) refuse_if_vetoed(c);
+      if (c.accepted)
+        out.push_back({c.candidate, k, c.T_candidate_submap, config.sigma_translation, config.sigma_rotation});
+    }
+    log->add(tried);
     if (places) {
       SubmapViews views{volumes, pyramid, pyramid_of, *verifier};
       for (const auto& c : out) views.linked.push_back(c.from);
       for (const auto& c :
-           places->add_submap(k, views, config.sigma_translation, config.sigma_rotation, *log))
+           places->add_submap(k, views, config.sigma_translation, config.sigma_rotation, *log, veto))
         out.push_back(c);
     }
+    for (auto& c : out) c.robust_scale = config.robust_scale;
     return out;
   };
 }

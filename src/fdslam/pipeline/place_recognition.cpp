@@ -102,29 +102,38 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
 void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const {
   const std::size_t j = std::size_t(c.candidate), k = std::size_t(c.submap);
   SurfaceImage model;
-  const AlignmentCheck there =
-      views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe, model);
+  const auto keyframe_of = [&](std::size_t i) {
+    return views.older_keyframe ? std::function<odometry::FramePyramid()>([&, i] {
+      return i == k ? views.keyframe : views.older_keyframe(int(i));
+    })
+                                : std::function<odometry::FramePyramid()>();
+  };
+  const AlignmentCheck there = views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe,
+                                                               model, {keyframe_of(j), views.volumes[k].get()});
   c.tracked = there.tracked;
   c.inlier_fraction = there.inlier_fraction;
+  c.scores = there.scores;
   const Pose T_j_k = there.T_target_view;
   c.T_candidate_submap = T_j_k;
-  if (!there.tracked) {
-    c.reason = "not tracked (" + odometry::to_string(there.reason) + ")";
-    return;
-  }
   if (there.accepted) {
     c.accepted = true;
     return;
   }
-  c.reason = "small overlap";
-  if (!views.older_keyframe) return;
+  c.reason = there.why_not();
+  // A second look that failed is final; a small overlap from k's side is tried from j's.
+  if (!there.tracked || !there.scores.failed.empty() || !views.older_keyframe) return;
   // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
-  const AlignmentCheck back = views.verifier.verify_alignment(*views.volumes[k], T_j_k.inverse(),
-                                                              views.older_keyframe(int(j)), model);
+  const AlignmentCheck back =
+      views.verifier.verify_alignment(*views.volumes[k], T_j_k.inverse(), views.older_keyframe(int(j)), model,
+                                      {keyframe_of(k), views.volumes[j].get()});
   const Pose T_k_j = back.T_target_view;
   if (!back.tracked || !views.verifier.agree(T_j_k, T_k_j)) return;
   c.reverse_inlier_fraction = back.inlier_fraction;
-  if (!back.accepted) return;
+  if (back.scores.directions > 0) c.scores = back.scores;
+  if (!back.accepted) {
+    c.reason = back.why_not();
+    return;
+  }
   c.accepted = true;
   c.reason.clear();
   c.T_candidate_submap = T_k_j.inverse();  // the alignment that overlaps more
@@ -133,7 +142,7 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
 std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, const SubmapViews& views,
                                                                        double sigma_translation,
                                                                        double sigma_rotation,
-                                                                       LoopLog& loop_log) {
+                                                                       LoopLog& loop_log, const Veto& veto) {
   PlaceTiming timing{k, 0.0, 0.0, 0.0};
   Stopwatch clock;
   const std::optional<place::CloudDescriptors> query = describe(*views.volumes[std::size_t(k)]->pin());
@@ -142,7 +151,14 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, co
   if (query) {
     // Older sub-maps, skipping the recent ones (ids >= k - skip_recent: the odometry links them).
     const auto older = [&](int j) { return j < k - config_.skip_recent; };
-    const std::vector<LoopCandidate> log = match(k, *query, older, views, timing);
+    std::vector<LoopCandidate> log = match(k, *query, older, views, timing);
+    if (veto)
+      for (LoopCandidate& c : log)
+        if (c.accepted)
+          if (std::string why = veto(c); !why.empty()) {
+            c.accepted = false;
+            c.reason = std::move(why);
+          }
     for (const LoopCandidate& c : log)
       if (c.accepted)
         out.push_back({c.candidate, k, c.T_candidate_submap, sigma_translation, sigma_rotation});
@@ -170,20 +186,6 @@ std::vector<LoopCandidate> PlaceDatabase::relocalise_submap(int k, const SubmapV
 void LoopLog::add(const std::vector<LoopCandidate>& candidates) {
   std::lock_guard lock(mutex_);
   entries_.insert(entries_.end(), candidates.begin(), candidates.end());
-}
-
-void LoopLog::add_dense(int k, const std::vector<backend::RelativePoseConstraint>& constraints) {
-  std::lock_guard lock(mutex_);
-  for (const auto& c : constraints) {
-    LoopCandidate l;
-    l.submap = k;
-    l.candidate = c.from;
-    l.rank = -1;
-    l.tracked = l.accepted = true;
-    l.reason = "near the pose guess";
-    l.T_candidate_submap = c.T_from_to;
-    entries_.push_back(l);
-  }
 }
 
 std::vector<LoopCandidate> LoopLog::entries() const {

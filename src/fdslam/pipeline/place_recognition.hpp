@@ -18,6 +18,7 @@
 #include "fdslam/core/camera.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
 #include "fdslam/odometry/pyramid.hpp"
+#include "fdslam/pipeline/loop_candidate.hpp"
 #include "fdslam/pipeline/submap.hpp"
 #include "fdslam/pipeline/verification.hpp"
 #include "fdslam/place/descriptor_model.hpp"
@@ -40,42 +41,10 @@ struct PlaceRecognitionConfig {
   void validate() const;
 };
 
-/// One candidate of one closed sub-map, as stats.json `loops` reports it.
-struct LoopCandidate {
-  int submap = 0;           ///< the closed sub-map (the query)
-  int candidate = 0;        ///< the older sub-map
-  int rank = 0;             ///< 0: nearest in global-descriptor space; -1: found near the pose guess
-  float distance = 0.0f;    ///< between the global descriptors
-  std::size_t matches = 0;  ///< mutual local-descriptor matches
-  std::size_t inliers = 0;  ///< RANSAC inliers among them
-  bool tracked = false;     ///< dense verification converged and passed the tracker's checks
-  double inlier_fraction = 0.0;
-  /// The candidate's keyframe against the closed sub-map (tried when inlier_fraction is too small; -1: not
-  /// tried, or it did not track or disagreed).
-  double reverse_inlier_fraction = -1.0;
-  bool accepted = false;
-  std::string reason;  ///< why not accepted ("few inliers", "not tracked", "small overlap", "linked")
-  Pose T_candidate_submap = Pose::Identity();
-};
-
 /// Per sub-map times of the learned path (ms, on the back-end's thread).
 struct PlaceTiming {
   int submap = 0;
   double describe_ms = 0.0, retrieval_ms = 0.0, alignment_ms = 0.0;
-};
-
-/// Every loop candidate of a run, learned or dense (rank -1: found near the pose guess by
-/// align_to_older_submaps). Thread-safe.
-class LoopLog {
- public:
-  void add(const std::vector<LoopCandidate>& candidates);
-  /// Logs the constraints that the dense alignment near the pose guess found for sub-map k.
-  void add_dense(int k, const std::vector<backend::RelativePoseConstraint>& constraints);
-  std::vector<LoopCandidate> entries() const;
-
- private:
-  mutable std::mutex mutex_;
-  std::vector<LoopCandidate> entries_;
 };
 
 /// What verification sees of the sub-maps (borrowed for one call; the volumes are closed: const ray-casts).
@@ -98,9 +67,12 @@ class PlaceDatabase {
   /// Describes closed sub-map k (views.volumes[k], in its keyframe frame), finds and verifies its loop
   /// candidates among the sub-maps described before, then stores it. Every candidate goes to `log`.
   /// Returns the accepted constraints {candidate, k, T_candidate_k}.
+  /// `veto`: why an accepted candidate is refused after all (e.g. it disagrees with the odometry), or
+  /// empty; null: none.
+  using Veto = std::function<std::string(const LoopCandidate&)>;
   std::vector<backend::RelativePoseConstraint> add_submap(int k, const SubmapViews& views,
                                                           double sigma_translation, double sigma_rotation,
-                                                          LoopLog& log);
+                                                          LoopLog& log, const Veto& veto = {});
   /// An unanchored closed sub-map k (not stored): its candidates among the stored sub-maps j with
   /// anchored[j], found and verified as add_submap does (accepted ones have T_candidate_submap).
   std::vector<LoopCandidate> relocalise_submap(int k, const SubmapViews& views,

@@ -39,10 +39,11 @@ std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& 
   SurfaceImage model;
   for (const Candidate& c : candidates) {
     const RelocalisationTarget& target = targets[c.target];
-    const AlignmentCheck check = verifier.verify_alignment(*target.volume, c.T_submap_camera, frame, model);
+    const AlignmentCheck check =
+        verifier.verify_alignment(*target.volume, c.T_submap_camera, frame, model, {target.keyframe, nullptr});
     if (!check.accepted) continue;
     if (best && best->inlier_fraction >= check.inlier_fraction) continue;
-    best = Relocalisation{target.submap, check.T_target_view, c.inliers, check.inlier_fraction};
+    best = Relocalisation{target.submap, check.T_target_view, c.inliers, check.inlier_fraction, check.scores};
   }
   return best;
 }

@@ -5,6 +5,7 @@
 // after a tracking loss is unanchored (its pose relative to the map is unknown) until a frame in it is
 // relocalised this way.
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -35,6 +36,8 @@ struct RelocalisationTarget {
   const registration::Keypoints3d* view_orb = nullptr;  ///< ORB of the view
   Pose T_submap_view = Pose::Identity();      ///< the view's pose in the sub-map (keyframe: identity)
   const map::VolumeHandle* volume = nullptr;  ///< pinned only when verified
+  /// The sub-map's keyframe pyramid (verify_alignment's second look), built only when needed.
+  std::function<odometry::FramePyramid()> keyframe;
 };
 
 struct Relocalisation {
@@ -42,6 +45,7 @@ struct Relocalisation {
   Pose T_submap_camera = Pose::Identity();  ///< the verified pose of the frame in that sub-map
   std::size_t feature_inliers = 0;
   double inlier_fraction = 0.0;  ///< of the dense verification
+  AlignmentScores scores;        ///< its second look
 };
 
 /// The frame's pose in one of the targets, or nullopt when no candidate passes verify_alignment from its

@@ -30,7 +30,9 @@ std::vector<RelocalisationTarget> Relocaliser::keyframe_targets(const Atlas& atl
   std::vector<RelocalisationTarget> targets;
   for (std::size_t j = 0; j < end; ++j) {
     const Submap& s = atlas.submap(j);
-    if (s.anchored) targets.push_back({s.id, &keyframe_orb(atlas, j), Pose::Identity(), s.volume.get()});
+    if (s.anchored)
+      targets.push_back({s.id, &keyframe_orb(atlas, j), Pose::Identity(), s.volume.get(),
+                         [this, &s] { return verifier_->keyframe_pyramid(s.keyframe, camera_); }});
   }
   return targets;
 }
@@ -62,7 +64,8 @@ std::optional<SegmentAnchor> Relocaliser::track_unanchored(const RgbdFrame& fram
   std::vector<RelocalisationTarget> targets = keyframe_targets(atlas, atlas.unanchored_segment_start());
   if (before_loss_) {
     const Submap& s = atlas.submap(before_loss_->submap);
-    targets.push_back({s.id, &before_loss_->orb, before_loss_->T_submap_camera, s.volume.get()});
+    targets.push_back({s.id, &before_loss_->orb, before_loss_->T_submap_camera, s.volume.get(),
+                       [this, &s] { return verifier_->keyframe_pyramid(s.keyframe, camera_); }});
   }
   const std::optional<Relocalisation> r = relocalise(frame, frontend, targets);
   if (!r) return std::nullopt;
@@ -117,7 +120,7 @@ std::optional<SegmentAnchor> Relocaliser::collect(const Atlas& atlas, bool wait)
   }
   next_.reset();
   const Relocalisation r{best->candidate, best->T_candidate_submap, best->inliers,
-                         std::max(best->inlier_fraction, best->reverse_inlier_fraction)};
+                         std::max(best->inlier_fraction, best->reverse_inlier_fraction), best->scores};
   const Pose T_active_keyframe =
       atlas.submap(active).T_world_submap.inverse() * atlas.submap(task_submap_).T_world_submap;
   return SegmentAnchor{r, T_active_keyframe, atlas.submap(task_submap_).keyframe.frame_index,

@@ -172,7 +172,7 @@ void System::anchor(const SegmentAnchor& a) {
   const Pose T_target_active = r.T_submap_camera * a.T_active_camera.inverse();
   atlas_.anchor_segment(std::size_t(r.submap), T_target_active);
   atlas_.add_relocalisation({a.frame_index, atlas_.active().id, r.submap, r.feature_inliers,
-                             r.inlier_fraction, T_target_active, a.by});
+                             r.inlier_fraction, T_target_active, r.scores, a.by});
   backend_.set_relocalisation({r.submap, static_cast<int>(active), T_target_active,
                                config_.loops.sigma_translation, config_.loops.sigma_rotation});
   if (active > 0) backend_.submit_closed(atlas_, active - 1, loop_closer_);  // the segment's closed sub-maps

@@ -1,5 +1,12 @@
 #include "fdslam/pipeline/verification.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 
@@ -12,13 +19,121 @@ odometry::TrackerConfig with_fixed_normal_gate(odometry::TrackerConfig c) {
   return c;
 }
 
+/// Pixel counts of one way of the second look: the view's points against the target (Eqs. 2-4).
+struct WayCounts {
+  std::size_t valid = 0, overlap = 0, agree = 0;  // Eq. (2)
+  std::size_t seen = 0, in_front = 0;             // Eq. (3)
+  std::size_t observed = 0, in_free = 0;          // Eq. (4)
+};
+
+constexpr int kStep = 2;  // every second pixel in each direction: ~19k points at 320x240, plenty to count
+
+/// The nearest valid depth of the 3x3 pixels around (u, v) of `image` (its points' z), or 0.
+float nearest_depth(const SurfaceImage& image, int u, int v) {
+  float z_min = 0.0f;
+  for (int y = std::max(0, v - 1); y <= std::min(image.points.rows - 1, v + 1); ++y)
+    for (int x = std::max(0, u - 1); x <= std::min(image.points.cols - 1, u + 1); ++x) {
+      const float z = image.points.at<cv::Vec3f>(y, x)[2];
+      if (std::isfinite(z) && z > 0.0f && (z_min == 0.0f || z < z_min)) z_min = z;
+    }
+  return z_min;
+}
+
+/// One way: `view` (points in the view camera) against `rendered` (the target ray-cast at T_target_view,
+/// the same camera), the target's keyframe image (its camera at the target frame's origin; may be null)
+/// and the target volume.
+WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, const SurfaceImage* keyframe,
+                    const map::TsdfVolume& volume, const Pose& T_target_view, const VerificationConfig& c,
+                    double cos_gate) {
+  WayCounts n;
+  const Eigen::Matrix3f R = T_target_view.rotation().cast<float>();
+  const Eigen::Vector3f t = T_target_view.translation().cast<float>();
+  const float agree_distance = static_cast<float>(c.agree_distance);
+  const float margin = static_cast<float>(c.free_space_margin);
+  for (int v = 0; v < view.points.rows; v += kStep) {
+    for (int u = 0; u < view.points.cols; u += kStep) {
+      const cv::Vec3f& pv = view.points.at<cv::Vec3f>(v, u);
+      if (std::isnan(pv[0])) continue;
+      ++n.valid;
+      const Eigen::Vector3f p(pv[0], pv[1], pv[2]);
+      const cv::Vec3f& pr = rendered.points.at<cv::Vec3f>(v, u);
+      if (!std::isnan(pr[0])) {
+        ++n.overlap;
+        const cv::Vec3f& nr = rendered.normals.at<cv::Vec3f>(v, u);
+        const cv::Vec3f& nv = view.normals.at<cv::Vec3f>(v, u);
+        const float distance = std::abs((pv - pr).dot(nr));
+        if (distance < agree_distance && nv.dot(nr) >= cos_gate) ++n.agree;
+      }
+      const Eigen::Vector3f q = R * p + t;  // in the target frame
+      if (keyframe && q.z() > 0.0f) {
+        const Vec2 uv = keyframe->camera.project(q.cast<double>());
+        const int ku = static_cast<int>(std::lround(uv.x())), kv = static_cast<int>(std::lround(uv.y()));
+        if (ku >= 0 && kv >= 0 && ku < keyframe->points.cols && kv < keyframe->points.rows) {
+          if (const float z = nearest_depth(*keyframe, ku, kv); z > 0.0f) {
+            ++n.seen;
+            n.in_front += q.z() < z - margin ? 1 : 0;
+          }
+        }
+      }
+      if (const auto sample = volume.sample(q); sample && sample->weight > 0.0f) {
+        ++n.observed;
+        n.in_free += sample->tsdf >= 0.99f ? 1 : 0;
+      }
+    }
+  }
+  return n;
+}
+
+/// a / b, or -1 when b is too small to say (fewer than 200 of the ~19k counted points).
+double fraction(std::size_t a, std::size_t b) {
+  return b >= 200 ? static_cast<double>(a) / static_cast<double>(b) : -1.0;
+}
+
+/// The worse of two fractions where "worse" is larger (violations) or smaller (agreement, overlap).
+double worse(double a, double b, bool larger_is_worse) {
+  if (a < 0.0) return b;
+  if (b < 0.0) return a;
+  return larger_is_worse ? std::max(a, b) : std::min(a, b);
+}
+
+/// 1 / sqrt(lambda_min) of the Schur complement of block `keep` (0: translation, 3: rotation) of the 6x6
+/// information; infinity when it is singular.
+double worst_sigma(const Eigen::Matrix<double, 6, 6>& H, int keep) {
+  const int other = 3 - keep;
+  const Eigen::Matrix3d A = H.block<3, 3>(keep, keep), B = H.block<3, 3>(keep, other),
+                        D = H.block<3, 3>(other, other);
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(D);
+  if (!lu.isInvertible()) return std::numeric_limits<double>::infinity();
+  const Eigen::Matrix3d S = A - B * lu.solve(B.transpose());
+  const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (S + S.transpose()),
+                                                                       Eigen::EigenvaluesOnly)
+                            .eigenvalues()(0);
+  return lambda > 0.0 ? 1.0 / std::sqrt(lambda) : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
+
+std::string AlignmentCheck::why_not() const {
+  if (accepted) return {};
+  if (!tracked) return "not tracked (" + odometry::to_string(reason) + ")";
+  if (!scores.failed.empty()) return scores.failed;
+  return "small overlap";
+}
 
 void VerificationConfig::validate() const {
   if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
     throw InputError("verification.min_inlier_fraction must be in (0, 1]");
   if (!(agree_translation > 0.0) || !(agree_rotation_deg > 0.0))
     throw InputError("verification.agree_translation and agree_rotation_deg must be positive");
+  if (!(agree_distance > 0.0) || !(free_space_margin > 0.0) || !std::isfinite(agree_distance) ||
+      !std::isfinite(free_space_margin))
+    throw InputError("verification.agree_distance and free_space_margin must be positive");
+  for (const double f : {min_agreement, max_free_space_violation, max_volume_violation})
+    if (!(f >= 0.0 && f <= 1.0))
+      throw InputError(
+          "verification.min_agreement, max_free_space_violation and max_volume_violation must be in [0, 1]");
+  if (!(max_sigma_translation > 0.0) || !(max_sigma_rotation_deg > 0.0))
+    throw InputError("verification.max_sigma_translation and max_sigma_rotation_deg must be positive");
 }
 
 AlignmentVerifier::AlignmentVerifier(const odometry::TrackerConfig& tracker,
@@ -29,8 +144,8 @@ AlignmentVerifier::AlignmentVerifier(const odometry::TrackerConfig& tracker,
 
 AlignmentCheck AlignmentVerifier::verify_alignment(const map::VolumeHandle& target,
                                                    const Pose& T_target_guess,
-                                                   const odometry::FramePyramid& view,
-                                                   SurfaceImage& scratch) const {
+                                                   const odometry::FramePyramid& view, SurfaceImage& scratch,
+                                                   const CounterEvidence& other) const {
   target.pin()->raycast(model_camera_, T_target_guess, scratch);
   const odometry::TrackingResult r = tracker_.track(scratch, view, Pose::Identity());
   AlignmentCheck check;
@@ -38,8 +153,56 @@ AlignmentCheck AlignmentVerifier::verify_alignment(const map::VolumeHandle& targ
   check.reason = r.reason;
   check.inlier_fraction = r.inlier_fraction;
   check.T_target_view = compose(T_target_guess, r.T_model_camera);  // Eq. (1)
-  check.accepted = check.tracked && r.inlier_fraction >= config_.min_inlier_fraction;
+  check.accepted = check.tracked && r.inlier_fraction >= config_.min_inlier_fraction;  // (a)
+  if (!check.accepted) return check;
+  check.scores = second_look(target, check.T_target_view, view, r.information, scratch, other);  // (b)
+  if (config_.second_look && !check.scores.failed.empty()) check.accepted = false;
   return check;
+}
+
+AlignmentScores AlignmentVerifier::second_look(const map::VolumeHandle& target, const Pose& T_target_view,
+                                               const odometry::FramePyramid& view,
+                                               const Eigen::Matrix<double, 6, 6>& information,
+                                               SurfaceImage& scratch, const CounterEvidence& other) const {
+  const double cos_gate = std::cos(tracker_.config().max_normal_angle_deg * std::numbers::pi / 180.0);
+  AlignmentScores s;
+  const auto target_volume = target.pin();
+  target_volume->raycast(model_camera_, T_target_view, scratch);
+  odometry::FramePyramid target_keyframe;
+  if (other.target_keyframe) target_keyframe = other.target_keyframe();
+  const SurfaceImage* keyframe = target_keyframe.levels.empty() ? nullptr : &target_keyframe.levels.front();
+  const WayCounts a = count_way(view.levels.front(), scratch, keyframe, *target_volume, T_target_view,
+                                config_, cos_gate);
+  s.directions = 1;
+  s.overlap = fraction(a.overlap, a.valid);
+  s.agreement = fraction(a.agree, a.overlap);
+  s.free_space_violation = fraction(a.in_front, a.seen);
+  s.volume_violation = fraction(a.in_free, a.observed);
+  if (other.view_volume && keyframe) {  // the other way: the target's keyframe against the view's sub-map
+    const auto view_volume = other.view_volume->pin();
+    const Pose T_view_target = T_target_view.inverse();
+    SurfaceImage rendered;
+    view_volume->raycast(model_camera_, T_view_target, rendered);
+    const WayCounts b = count_way(*keyframe, rendered, &view.levels.front(), *view_volume, T_view_target,
+                                  config_, cos_gate);
+    s.directions = 2;
+    s.overlap = worse(s.overlap, fraction(b.overlap, b.valid), false);
+    s.agreement = worse(s.agreement, fraction(b.agree, b.overlap), false);
+    s.free_space_violation = worse(s.free_space_violation, fraction(b.in_front, b.seen), true);
+    s.volume_violation = worse(s.volume_violation, fraction(b.in_free, b.observed), true);
+  }
+  s.sigma_translation = worst_sigma(information, 0);
+  s.sigma_rotation_deg = worst_sigma(information, 3) * 180.0 / std::numbers::pi;
+  const VerificationConfig& c = config_;
+  if (s.agreement >= 0.0 && s.agreement < c.min_agreement)
+    s.failed = "surface disagrees";
+  else if (s.free_space_violation > c.max_free_space_violation)
+    s.failed = "surface in the keyframe's free space";
+  else if (s.volume_violation > c.max_volume_violation)
+    s.failed = "surface in the sub-map's free space";
+  else if (!(s.sigma_translation <= c.max_sigma_translation) || !(s.sigma_rotation_deg <= c.max_sigma_rotation_deg))
+    s.failed = "degenerate";
+  return s;
 }
 
 bool AlignmentVerifier::agree(const Pose& T_a_b_1, const Pose& T_b_a_2) const {

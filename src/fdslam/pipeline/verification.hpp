@@ -1,14 +1,33 @@
 #pragma once
-// The one check of a candidate alignment, for loops and relocalisations alike: a view (a keyframe's or a
+// The one check of a candidate alignment, for loops and relocalisations alike. A view (a keyframe's or a
 // frame's pyramid, at the model camera's resolution) is tracked against the target sub-map's ray-cast from
 // the candidate pose T_target_guess, with the fixed normal gate. The alignment is the guess corrected by
 // the tracker,
 //
 //   T_target_view = T_target_guess * T_model_view,                                                  (1)
 //
-// and it passes when the tracker converged and passed its own checks and at least
-// VerificationConfig::min_inlier_fraction of the view's valid pixels match the target
-// (TrackingResult::inlier_fraction).
+// and it must pass, in this order:
+//  a. the tracker converged and passed its own checks, and at least min_inlier_fraction of the view's
+//     valid pixels matched the target's image at the guess (TrackingResult::inlier_fraction);
+//  b. the second look, at the corrected pose (AlignmentScores), each way where both sides have a volume:
+//     - surface agreement: the target re-rendered at T_target_view; of the view's pixels where both have a
+//       surface, those within agree_distance point-to-plane and the tracker's normal gate,
+//         agreement = #{|n_r . (p_v - p_r)| < agree_distance, n_v . n_r >= cos(gate)} / #{both valid};  (2)
+//     - free space: a view point q = T_target_view p_v that the target's keyframe camera sees in front of
+//       what it measured there (the nearest depth of the 3x3 pixels around q's projection) by more than
+//       free_space_margin is surface where the target's camera saw through the air,
+//         free_space_violation = #{q_z < z_keyframe - margin} / #{q seen by the keyframe};            (3)
+//       and, over the whole sub-map, a view point in a target voxel observed free (normalised TSDF
+//       saturated: more than the truncation in front of an observed surface),
+//         volume_violation = #{tsdf(q) >= 0.99} / #{q in observed voxels};                           (4)
+//     - conditioning: the worst-direction sigmas of the final alignment, 1/sqrt(lambda_min) of the
+//       Schur complements of TrackingResult::information (translation and rotation blocks; residuals of
+//       one Huber scale), so that a wall sliding along a wall is degenerate, not confirmed.
+//     A wrong local minimum can match the image at the guess (a); it cannot put surface where the other
+//     side saw free space without (3) or (4) showing it, which needs no texture.
+#include <functional>
+#include <string>
+
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/surface_image.hpp"
 #include "fdslam/core/types.hpp"
@@ -31,9 +50,42 @@ struct VerificationConfig {
   /// keyframe sees what the sub-map holds.
   double agree_translation = 0.03;
   double agree_rotation_deg = 2.0;
+  /// The second look (the header's b; measurements: docs/records/loop_verification.md).
+  double agree_distance = 0.02;          ///< m, point-to-plane distance of a pixel that agrees, Eq. (2)
+  double min_agreement = 0.0;            ///< Eq. (2), each way (0: measured, not a gate)
+  double free_space_margin = 0.05;       ///< m, Eq. (3)
+  double max_free_space_violation = 0.05;  ///< Eq. (3), each way
+  double max_volume_violation = 0.05;      ///< Eq. (4), each way
+  double max_sigma_translation = 0.02;     ///< m, worst direction of the final alignment
+  double max_sigma_rotation_deg = 1.0;     ///< degrees
+  /// Off: only (a) decides (the second look is still measured and recorded).
+  bool second_look = true;
 
   /// Throws InputError naming the field for a fraction outside (0, 1] or a non-positive agreement.
   void validate() const;
+};
+
+/// The second look at a converged alignment (the header's b). Fractions in [0, 1]; -1: not measured (no
+/// pixel to count, or that side of the candidate was not given). Each fraction is the worse of the two ways.
+struct AlignmentScores {
+  double overlap = -1.0;               ///< of the view's valid pixels, those where the re-rendered target has surface
+  double agreement = -1.0;             ///< Eq. (2)
+  double free_space_violation = -1.0;  ///< Eq. (3)
+  double volume_violation = -1.0;      ///< Eq. (4)
+  double sigma_translation = -1.0;     ///< m
+  double sigma_rotation_deg = -1.0;    ///< degrees
+  int directions = 0;                  ///< ways measured: 1, or 2 when both sides have a volume and keyframe
+  /// The first test (a..b) the scores fail, or empty when they pass every one.
+  std::string failed;
+};
+
+/// The other side of a candidate, for the second look (each may be null: that part is not measured).
+struct CounterEvidence {
+  /// The target sub-map's keyframe pyramid (its camera is the sub-map frame), at the model resolution;
+  /// called only when the first test (a) passed.
+  std::function<odometry::FramePyramid()> target_keyframe;
+  /// The view's own sub-map, in the view's camera frame (a sub-map's keyframe view), for the other way.
+  const map::VolumeHandle* view_volume = nullptr;
 };
 
 /// What verify_alignment measured of one candidate.
@@ -43,7 +95,11 @@ struct AlignmentCheck {
   double inlier_fraction = 0.0;  ///< of the view's valid pixels matching the target's ray-cast
   /// Eq. (1); computed also when the check fails (the tracker's last iterate then, do not use it).
   Pose T_target_view = Pose::Identity();
-  bool accepted = false;  ///< tracked and inlier_fraction >= VerificationConfig::min_inlier_fraction
+  AlignmentScores scores;  ///< measured when (a) passed
+  /// Passed (a) and, with VerificationConfig::second_look, the second look (scores.failed empty).
+  bool accepted = false;
+  /// Why not accepted ("not tracked (reason)", "small overlap", or the second look's failed test).
+  std::string why_not() const;
 };
 
 /// The tracker that checks loops and relocalisations, with the model camera it ray-casts at. Immutable
@@ -58,9 +114,15 @@ class AlignmentVerifier {
 
   /// Checks the view against `target` (pinned for the ray-cast; a closed sub-map's volume: const reads
   /// only) from T_target_guess (m, the view's camera in the target sub-map's frame). `scratch` is the
-  /// ray-cast's buffer, reused across calls.
+  /// ray-cast's buffer, reused across calls. `other`: what the second look compares against besides the
+  /// target's volume.
   AlignmentCheck verify_alignment(const map::VolumeHandle& target, const Pose& T_target_guess,
-                                  const odometry::FramePyramid& view, SurfaceImage& scratch) const;
+                                  const odometry::FramePyramid& view, SurfaceImage& scratch,
+                                  const CounterEvidence& other = {}) const;
+  /// The second look at T_target_view (the header's b), without the gates' verdict in `accepted`.
+  AlignmentScores second_look(const map::VolumeHandle& target, const Pose& T_target_view,
+                              const odometry::FramePyramid& view, const Eigen::Matrix<double, 6, 6>& information,
+                              SurfaceImage& scratch, const CounterEvidence& other = {}) const;
   /// Two alignments of one pair agree: T_a_b_1 * T_b_a_2 is within the agreement thresholds.
   bool agree(const Pose& T_a_b_1, const Pose& T_b_a_2) const;
 

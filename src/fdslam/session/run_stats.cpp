@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "fdslam/core/se3.hpp"
 #include "fdslam/eval/stats.hpp"
@@ -63,6 +64,18 @@ nlohmann::json pose_json(const Pose& T) {
 }
 
 /// One loop or relocalisation candidate, with the keyframes the ground-truth check compares.
+/// The second look's scores (pipeline/verification.hpp); -1: not measured, null: infinite (degenerate).
+nlohmann::json scores_json(const pipeline::AlignmentScores& s) {
+  return {{"overlap", s.overlap},
+          {"agreement", s.agreement},
+          {"free_space_violation", s.free_space_violation},
+          {"volume_violation", s.volume_violation},
+          {"sigma_translation", s.sigma_translation},
+          {"sigma_rotation_deg", s.sigma_rotation_deg},
+          {"directions", s.directions},
+          {"failed", s.failed}};
+}
+
 nlohmann::json candidate_json(const pipeline::System& system, const pipeline::LoopCandidate& c) {
   nlohmann::json j = {{"submap", c.submap},
                       {"target_submap", c.candidate},
@@ -77,7 +90,8 @@ nlohmann::json candidate_json(const pipeline::System& system, const pipeline::Lo
                       {"reverse_inlier_fraction", c.reverse_inlier_fraction},
                       {"accepted", c.accepted},
                       {"reason", c.reason}};
-  if (c.inliers > 0 || c.rank < 0) j["T_target_submap"] = pose_json(c.T_candidate_submap);
+  if (c.scores.directions > 0) j["scores"] = scores_json(c.scores);
+  if (c.inliers > 0 || (c.rank < 0 && c.tracked)) j["T_target_submap"] = pose_json(c.T_candidate_submap);
   return j;
 }
 
@@ -127,6 +141,7 @@ nlohmann::json relocalisations_json(const pipeline::System& system) {
                    {"feature_inliers", r.feature_inliers},
                    {"inlier_fraction", r.inlier_fraction},
                    {"T_target_submap", pose_json(r.T_target_submap)},
+                   {"scores", scores_json(r.scores)},
                    {"by", pipeline::to_string(r.by)}});
   }
   return out;
@@ -240,7 +255,12 @@ int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entri
     if (std::min(r["submap"].get<int>(), r["target_submap"].get<int>()) < unchecked) continue;
     const auto T_world_target = dataset.ground_truth(r["target_keyframe"].get<std::size_t>());
     const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
-    if (!T_world_target || !T_world_submap || !r.contains("T_target_submap")) continue;
+    if (!T_world_target || !T_world_submap) continue;
+    // How far apart the two keyframes truly are (for recall: which candidates were true loops at all).
+    const Pose T_true = T_world_target->inverse() * *T_world_submap;
+    r["gt_distance_m"] = T_true.translation().norm();
+    r["gt_angle_deg"] = rotation_angle(T_true.rotation()) * 180.0 / std::numbers::pi;
+    if (!r.contains("T_target_submap")) continue;
     const std::vector<double> v = r["T_target_submap"].get<std::vector<double>>();
     const Pose estimate = pose_from_tq(Vec3(v[0], v[1], v[2]), Quat(v[6], v[3], v[4], v[5]));  // pose_json's
     const eval::MatchError e = eval::check_match(*T_world_target, *T_world_submap, estimate);

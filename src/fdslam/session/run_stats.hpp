@@ -24,7 +24,8 @@ nlohmann::json run_summary(const pipeline::System& system, const std::string& da
 nlohmann::json backend_json(const pipeline::System& system, double wait_s);
 
 /// Each entry's T_target_submap (stats.json's relocalisations or loop candidates) against the ground truth
-/// of its two keyframes: adds error_m, error_deg and false. Entries that involve sub-maps below `unchecked`
+/// of its two keyframes: adds gt_distance_m and gt_angle_deg (the true relation of the two keyframes), and
+/// where there is an estimate error_m, error_deg and false. Entries that involve sub-maps below `unchecked`
 /// (a loaded map of another data set) are left alone. Returns how many accepted entries are wrong.
 int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entries, int unchecked);
 

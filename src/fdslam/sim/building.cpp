@@ -38,9 +38,14 @@ void add_door_wall(Scene& s, const BuildingConfig& c, double y0, Draw& paint) {
 }
 
 /// Furniture along the side and back walls of the room [x0, x0 + width] x [y0, y1] (the door wall at
-/// y = door_y is left clear), drawn from `shape`.
+/// y = door_y is left clear), drawn from `shape`, each texture painted from `origin` (Material::origin).
 void furnish(Scene& s, const BuildingConfig& c, double x0, double y0, double y1, double door_y, Draw& shape,
-             Draw& paint) {
+             Draw& paint, const Vec3& origin) {
+  const auto painted = [&] {
+    Material m = textured(paint);
+    m.origin = origin;
+    return m;
+  };
   const double band = kCameraInset - 0.45;  // furniture depth, clear of the camera's circle
   const double back_y = std::abs(door_y - y0) < 1e-9 ? y1 : y0;
   const double inward = back_y < door_y ? 1.0 : -1.0;  // from the back wall into the room
@@ -67,10 +72,10 @@ void furnish(Scene& s, const BuildingConfig& c, double x0, double y0, double y1,
       yaw = 0.5 * kPi;
     }
     if (shape.chance(0.3)) {
-      s.add(VerticalCylinder{centre, 0.5 * depth, 0.0, h}, textured(paint));
+      s.add(VerticalCylinder{centre, 0.5 * depth, 0.0, h}, painted());
     } else {
       s.add(make_yawed_box({centre.x(), centre.y(), 0.5 * h}, {0.5 * width, 0.5 * depth, 0.5 * h}, yaw),
-            textured(paint));
+            painted());
     }
   }
 }
@@ -146,9 +151,18 @@ Building make_building(std::uint64_t seed, const BuildingConfig& c) {
   }
   for (int i = 0; i < c.rooms_per_side; ++i) {
     const double x0 = i * c.room_width;
-    furnish(b.scene, c, x0, 0.0, c.room_depth, c.room_depth, shape, paint);
-    furnish(b.scene, c, x0, c.room_depth + c.corridor_width, depth, c.room_depth + c.corridor_width, shape,
-            paint);
+    for (int row = 0; row < 2; ++row) {
+      const double y0 = row == 0 ? 0.0 : c.room_depth + c.corridor_width;
+      const double y1 = row == 0 ? c.room_depth : depth;
+      const double door_y = row == 0 ? c.room_depth : c.room_depth + c.corridor_width;
+      if (!c.identical_rooms) {
+        furnish(b.scene, c, x0, y0, y1, door_y, shape, paint, Vec3::Zero());
+        continue;
+      }
+      // The same draws for every room, the texture moved with the room: a shifted (row 1: mirrored) copy.
+      Draw same_shape(seed * 2 + 101), same_paint(seed * 2 + 102);
+      furnish(b.scene, c, x0, y0, y1, door_y, same_shape, same_paint, Vec3(x0, y0, 0.0));
+    }
   }
   b.path.push_back({{0.8, corridor_y(c)}, -kPi / 6.0});
   for (int i = 0; i < c.rooms_per_side; ++i) {

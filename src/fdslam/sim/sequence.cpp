@@ -65,7 +65,8 @@ std::string scene_text(const SynthConfig& config) {
     s << "Scene: a building of " << 2 * b.rooms_per_side << " rooms (" << b.room_width << " m x "
       << b.room_depth << " m) in two rows on either side of a " << b.corridor_width << " m corridor, "
       << b.height << " m high (x along the corridor, z up), each room entered through a " << b.door_width
-      << " m door and furnished along its walls; textured surfaces; Lambertian shading, one point light.\n";
+      << " m door and furnished along its walls" << (b.identical_rooms ? ", every room alike" : "")
+      << "; textured surfaces; Lambertian shading, one point light.\n";
     return s.str();
   }
   const RandomSceneConfig& r = config.random;

@@ -57,6 +57,9 @@ struct BuildingConfig {
   double wall_thickness = 0.12;  ///< m
   bool revisit = true;           ///< a second pass through the rooms in reverse order
   double max_step = 0.03;        ///< m; more camera travel per frame than this is refused (tracking fails)
+  /// Every room furnished and painted alike (the rows mirrored): places that look the same but are other
+  /// rooms, for loop and relocalisation decisions (perceptual aliasing).
+  bool identical_rooms = false;
 
   /// Throws InputError naming `what` and the field for values that cannot make the building.
   void validate(const std::string& what) const;

@@ -71,7 +71,8 @@ float fbm(const Vec3& p, int octaves, std::uint32_t seed) {
   return total > 0.0f ? sum / total : 0.0f;
 }
 
-Vec3f albedo(const Material& m, const Vec3& p) {
+Vec3f albedo(const Material& m, const Vec3& p_world) {
+  const Vec3 p = p_world - m.origin;
   const float n = fbm(p * m.frequency, m.octaves, m.seed);
   // Stretch the fBm's narrow central distribution so the palette is used fully.
   const float contrast = std::clamp(0.5f + 1.8f * (n - 0.5f), 0.0f, 1.0f);

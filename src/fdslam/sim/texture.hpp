@@ -24,6 +24,9 @@ struct Material {
   float blob_frequency = 0.0f;   ///< blob noise frequency (1/m); 0 = none
   float blob_threshold = 0.72f;  ///< value-noise level in [0, 1] above which blobs are painted
   std::uint32_t seed = 0;        ///< decorrelates the noise lattice between surfaces
+  /// The texture is painted at p - origin (m): equal materials with origins a shift apart paint
+  /// shifted copies (identical rooms).
+  Vec3 origin = Vec3::Zero();
 };
 
 /// Smooth value noise in [0, 1] at p (lattice spacing 1), quintic interpolation.
