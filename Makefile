@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench crossval fuzz format clean
+.PHONY: all deps configure build demo test bench crossval hard-cases fault-injection fuzz format clean
 
 all: build
 
@@ -31,6 +31,16 @@ bench: configure
 crossval: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target fdslam
 	@bash scripts/crossval.sh $(BUILD)
+
+# Loop and relocalisation decisions on the hard cases, counted against the ground truth (issue 41; ~25 min).
+hard-cases: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target fdslam
+	@bash scripts/hard_cases.sh $(BUILD)
+
+# Wrong loop candidates injected into the verification and into the back-end (issue 41; ~10 min).
+fault-injection: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target fdslam
+	@bash scripts/fault_injection.sh $(BUILD)
 
 fuzz: deps
 	@bash scripts/fuzz.sh

@@ -120,9 +120,9 @@ pipeline:
     robust_scale: 0
     odometry_bound:
       translation: 0.1
-      translation_per_metre: 0.2
-      rotation_deg: 5
-      rotation_deg_per_metre: 7
+      translation_per_metre: 0.05
+      rotation_deg: 8
+      rotation_deg_per_metre: 1
   recovery:
     enabled: true
     check_translation: 0.04
@@ -147,11 +147,16 @@ pipeline:
     every_frames: 5
     min_inliers: 25
     verify_candidates: 2
+    max_speed: 2
+    max_turn_rate_deg: 360
+    jump_translation: 0.2
+    jump_rotation_deg: 15
   verification:
     min_inlier_fraction: 0.3
     agree_translation: 0.03
     agree_rotation_deg: 2
     second_look: true
+    unlinked_factor: 0.5
     agree_distance: 0.02
     min_agreement: 0
     free_space_margin: 0.05

@@ -7,7 +7,8 @@
 #     be corrected to the true pose: stats.json `false` counts what was accepted wrong);
 #   - unverified: the candidates go straight into the back-end, with loops.robust_scale 0 (plain least
 #     squares) and with the configured default; ATE against the clean run's (target: within 10 %).
-#   scripts/fault_injection.sh [BUILD]     (~10 minutes on 2 cores)
+#   [ROBUST_SCALE=a] scripts/fault_injection.sh [BUILD]     (~10 minutes on 2 cores; a: the robust runs'
+#   loops.robust_scale, default the build's)
 set -euo pipefail
 build=${1:-build}
 data=${FDSLAM_DATA_DIR:-../shared/data}
@@ -49,7 +50,7 @@ for s in "${seqs[@]}"; do
     run "$tag.verified" "$seq" "$out/v.yaml"
     config "$out/p.yaml" 2 "$t" "$r" true 0
     run "$tag.plain" "$seq" "$out/p.yaml"
-    config "$out/r.yaml" 2 "$t" "$r" true ""
+    config "$out/r.yaml" 2 "$t" "$r" true "${ROBUST_SCALE:-}"
     run "$tag.robust" "$seq" "$out/r.yaml"
     printf '| %s | %s m / %s deg | %.4f | %s / %s / %.4f | %.4f | %.4f |\n' "$name" "$t" "$r" "$clean" \
       "$(field "$tag.verified" "$injected")" "$(field "$tag.verified" "$inj_false")" \

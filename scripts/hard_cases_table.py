@@ -8,7 +8,8 @@ ground truth that `fdslam run` wrote into stats.json (`false`: eval::check_match
          avail    sub-map pairs among the candidates whose keyframes are truly within 0.5 m and 30 degrees
                   (the tracker's reach) or accepted right, with recall = pairs accepted right / avail;
   reloc  acc T/F  relocalisations (accepted) right / wrong; cand F: relocalisation candidates rejected
-                  but wrong, shown to see what verification stopped.
+                  but wrong, shown to see what verification stopped; refused T/F: verified relocalisations
+                  refused as jumps the camera could not have made while lost, right / wrong.
 Exit status 1 when any accepted loop or relocalisation was false."""
 import json
 import math
@@ -46,28 +47,33 @@ def reloc_counts(stats):
     acc_f = sum(1 for r in rel if r.get("false"))
     cand_f = sum(1 for c in stats.get("relocalisation_candidates", [])
                  if not c.get("accepted", True) and c.get("false"))
-    return acc_t, acc_f, cand_f
+    refused = stats.get("refused_relocalisations", [])
+    ref_t = sum(1 for r in refused if "false" in r and not r["false"])
+    ref_f = sum(1 for r in refused if r.get("false"))
+    return acc_t, acc_f, cand_f, ref_t, ref_f
 
 
 def main():
     folder = sys.argv[1] if len(sys.argv) > 1 else "out/hard/defaults"
     print("| run | tracked | ATE (m) | loops acc T / F | loops rej T | avail | recall | relocs acc T / F |"
-          " reloc cand rej F |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    total = [0] * 8
+          " reloc cand rej F | relocs refused T / F | verify ms |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    total = [0] * 10
     for name, s in rows(folder):
         lt, lf, lr, av, got = loop_counts(s)
-        rt, rf, rcf = reloc_counts(s)
+        rt, rf, rcf, xt, xf = reloc_counts(s)
         ate = s.get("ate_rmse")
         ate_text = f"{ate:.4f}" if ate is not None else "-"
         recall = f"{got / av:.2f}" if av else "-"
+        ms = s.get("loops", {}).get("median_verify_ms")
+        ms_text = f"{ms:.0f}" if ms else "-"
         print(f"| {name} | {s.get('tracked_fraction', float('nan')):.3f} | {ate_text} | {lt} / {lf} | {lr} | "
-              f"{av} | {recall} | {rt} / {rf} | {rcf} |")
-        for i, v in enumerate((lt, lf, lr, av, got, rt, rf, rcf)):
+              f"{av} | {recall} | {rt} / {rf} | {rcf} | {xt} / {xf} | {ms_text} |")
+        for i, v in enumerate((lt, lf, lr, av, got, rt, rf, rcf, xt, xf)):
             total[i] += v
     recall = f"{total[4] / total[3]:.2f}" if total[3] else "-"
     print(f"| **all** | | | {total[0]} / {total[1]} | {total[2]} | {total[3]} | {recall} | "
-          f"{total[5]} / {total[6]} | {total[7]} |")
+          f"{total[5]} / {total[6]} | {total[7]} | {total[8]} / {total[9]} | |")
     return 1 if total[1] + total[6] > 0 else 0
 
 

@@ -95,6 +95,26 @@ TEST(Atlas, OnlyFramesInAnchoredSubmapsHaveAKnownPose) {
   EXPECT_EQ(atlas.lost_frames(), 1u);
 }
 
+// How long the camera was lost before the unanchored segment: from the last tracked frame of an anchored
+// sub-map to the segment's first frame (frames 0-2 tracked in sub-map 0, 3-4 lost, sub-map 1 from frame 5).
+TEST(Atlas, TheLostIntervalRunsFromTheLastTrackedFrameToTheSegmentsFirst) {
+  Atlas atlas{map::TsdfConfig{}};
+  atlas.start_submap(blank_frame(0), Pose::Identity(), false);
+  EXPECT_FALSE(std::isfinite(atlas.lost_interval_s())) << "nothing was lost";
+  for (std::size_t i = 0; i < 5; ++i) {
+    FrameRecord f;
+    f.index = i;
+    f.timestamp = blank_frame(i).timestamp;
+    f.lost = i >= 3;
+    atlas.add_frame(f);
+  }
+  atlas.start_submap(blank_frame(5), pose(1, 0, 0, 0), /*lost=*/true);
+  FrameRecord first;
+  first.index = 5, first.timestamp = blank_frame(5).timestamp, first.submap = 1;
+  atlas.add_frame(first);
+  EXPECT_NEAR(atlas.lost_interval_s(), 3.0 / 30.0, 1e-12) << "frame 2 to frame 5";
+}
+
 // The constant-velocity guess repeats the last step (in the world frame); with one frame it is that frame.
 TEST(Atlas, TheNextFrameIsPredictedAtConstantVelocity) {
   Atlas atlas = atlas_of({pose(0, 0, 0, 0)}, {false});

@@ -69,5 +69,55 @@ TEST(LoopCloser, ALoopNearThePoseGuessIsFoundVerifiedAndLogged) {
   EXPECT_TRUE(loops.timings().empty()) << "no learned path without a place database";
 }
 
+// Fault injection: a candidate 0.5 m and 15 degrees off the pose guess, fed to the verification, is not
+// accepted at a wrong pose (refused, or corrected to the truth); fed straight to the back-end it is.
+TEST(LoopCloser, AnInjectedWrongCandidateIsRefusedByTheVerificationAndPassedWithoutIt) {
+  const StageScene s;
+  const Atlas atlas = revisiting_atlas(s, s.tsdf, false);
+  const auto verifier = std::make_shared<const AlignmentVerifier>(odometry::TrackerConfig{}, s.seq.camera());
+  const std::vector<Pose> poses = {atlas.submap(0).T_world_submap, atlas.submap(1).T_world_submap,
+                                   atlas.submap(2).T_world_submap};
+  for (const bool skip : {false, true}) {
+    LoopAlignmentConfig config;
+    config.enabled = false;  // the injected candidate alone
+    config.inject.every = 2;
+    config.inject.skip_verification = skip;
+    const LoopCloser loops(config, s.seq.camera(), verifier, nullptr);
+    const auto found = loops.search(atlas, 2)(poses);
+    const std::vector<LoopCandidate> logged = loops.candidates();
+    ASSERT_EQ(logged.size(), 1u);
+    EXPECT_EQ(logged[0].rank, -2);
+    EXPECT_EQ(logged[0].candidate, 0);
+    if (skip) {
+      ASSERT_EQ(found.size(), 1u) << "straight into the back-end";
+      EXPECT_GT(pose_error(s.T_a_b(0, 6), found[0].T_from_to).translation, 0.4);
+      continue;
+    }
+    std::cout << "injected candidate: " << (logged[0].accepted ? "accepted" : logged[0].reason) << "\n";
+    for (const auto& c : found)
+      EXPECT_LT(pose_error(s.T_a_b(0, 6), c.T_from_to).translation, 0.01) << "accepted only where it is right";
+  }
+}
+
+// A loop must agree with the odometry chain between its sub-maps within the drift the chain can have;
+// across a loss there is no chain and no bound.
+TEST(LoopCloser, ALoopThatDisagreesWithTheOdometryIsRefused) {
+  std::vector<Pose> poses(5, Pose::Identity());
+  for (int i = 0; i < 5; ++i) poses[std::size_t(i)].translation() = Vec3(0.5 * i, 0.0, 0.0);  // 2 m of path
+  OdometryBound bound;
+  bound.translation_per_metre = 0.2;  // 0.1 m + 0.2 m/m: 0.5 m over 2 m
+  const std::vector<bool> linked(5, false);
+  Pose close = poses[0].inverse() * poses[4];
+  close.translation() += Vec3(0.0, 0.3, 0.0);
+  EXPECT_EQ(odometry_disagreement(0, 4, close, poses, linked, bound), "");
+  Pose far = close;
+  far.translation() += Vec3(0.0, 0.5, 0.0);  // 0.8 m off
+  EXPECT_NE(odometry_disagreement(0, 4, far, poses, linked, bound), "");
+  EXPECT_NE(odometry_disagreement(2, 4, close, poses, linked, bound), "") << "0.3 m is too much over 1 m";
+  std::vector<bool> broken = linked;
+  broken[3] = true;  // sub-map 3 started lost: its link to 2 is a guess
+  EXPECT_EQ(odometry_disagreement(0, 4, far, poses, broken, bound), "");
+}
+
 }  // namespace
 }  // namespace fdslam::pipeline

@@ -472,12 +472,17 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("every_frames", c.relocalisation.every_frames);
     s.field("min_inliers", c.relocalisation.min_inliers);
     s.field("verify_candidates", c.relocalisation.verify_candidates);
+    s.field("max_speed", c.relocalisation.max_speed);
+    s.field("max_turn_rate_deg", c.relocalisation.max_turn_rate_deg);
+    s.field("jump_translation", c.relocalisation.jump_translation);
+    s.field("jump_rotation_deg", c.relocalisation.jump_rotation_deg);
   });
   io.section("verification", [&](auto& s) {
     s.field("min_inlier_fraction", c.verification.min_inlier_fraction);
     s.field("agree_translation", c.verification.agree_translation);
     s.field("agree_rotation_deg", c.verification.agree_rotation_deg);
     s.field("second_look", c.verification.second_look);
+    s.field("unlinked_factor", c.verification.unlinked_factor);
     s.field("agree_distance", c.verification.agree_distance);
     s.field("min_agreement", c.verification.min_agreement);
     s.field("free_space_margin", c.verification.free_space_margin);

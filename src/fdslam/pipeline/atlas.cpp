@@ -1,5 +1,7 @@
 #include "fdslam/pipeline/atlas.hpp"
 
+#include <limits>
+
 #include <algorithm>
 
 #include "fdslam/core/name_table.hpp"
@@ -65,6 +67,20 @@ void Atlas::anchor_segment(std::size_t target, const Pose& T_target_active) {
     submaps_[i].T_world_submap = compose(correction, submaps_[i].T_world_submap);
     submaps_[i].anchored = true;
   }
+}
+
+double Atlas::lost_interval_s() const {
+  const std::size_t first = submaps_[segment_start_].first_frame;
+  double start = -1.0;
+  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
+    if (start < 0.0) {
+      if (it->index == first) start = it->timestamp;
+      continue;
+    }
+    if (!it->lost && it->submap >= 0 && submaps_[std::size_t(it->submap)].anchored)
+      return start - it->timestamp;
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 std::vector<RelocalisationEvent> Atlas::anchor_by_loops(const std::vector<LoopCandidate>& loops) {

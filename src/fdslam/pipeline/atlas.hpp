@@ -124,6 +124,16 @@ class Atlas {
 
   /// The anchoring history: every relocalisation (of frames and sub-maps), in order.
   void add_relocalisation(const RelocalisationEvent& event) { relocalisations_.push_back(event); }
+  /// A relocalisation that was verified but refused (the segment could not have moved that far).
+  void add_refused_relocalisation(const RelocalisationEvent& event, std::string why) {
+    refused_.emplace_back(event, std::move(why));
+  }
+  const std::vector<std::pair<RelocalisationEvent, std::string>>& refused_relocalisations() const {
+    return refused_;
+  }
+  /// Seconds from the last tracked frame of an anchored sub-map before the unanchored segment to the
+  /// segment's first frame (how long the camera moved unobserved), or infinity when there is none.
+  double lost_interval_s() const;
   const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
   /// A frame was relocalised against the loaded map, or a sub-map of this run joined it.
   bool found_loaded_map() const;
@@ -148,6 +158,7 @@ class Atlas {
   std::vector<Submap> submaps_;
   std::vector<FrameRecord> frames_;
   std::vector<RelocalisationEvent> relocalisations_;
+  std::vector<std::pair<RelocalisationEvent, std::string>> refused_;
   std::size_t loaded_submaps_ = 0;  ///< adopt()'s sub-maps, submaps_[0, loaded_submaps_)
   std::size_t segment_start_ = 0;   ///< first sub-map of the last segment a loss started
 };

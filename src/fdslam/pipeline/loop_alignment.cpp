@@ -65,6 +65,7 @@ std::vector<LoopCandidate> align_to_older_submaps(int k, bool started_lost, cons
     c.tracked = check.tracked;
     c.inlier_fraction = check.inlier_fraction;
     c.scores = check.scores;
+    c.verify_ms = check.ms;
     c.accepted = check.accepted;
     c.reason = check.accepted ? "near the pose guess" : check.why_not();
     c.T_candidate_submap = check.T_target_view;

@@ -30,14 +30,15 @@ struct LoopInjection {
 
 /// How far a loop may disagree with the odometry chain between its two sub-maps: the drift the odometry
 /// can have over that path, translation <= translation + translation_per_metre * L and rotation <=
-/// rotation_deg + rotation_deg_per_metre * L, L the chain's path length (m) at the back-end's poses. The
-/// per-metre rates are about 3x the worst drift per metre measured with ground truth
-/// (docs/records/loop_verification.md). A chain broken by a loss gives no bound.
+/// rotation_deg + rotation_deg_per_metre * L, L the chain's path length (m) at the back-end's poses. On the
+/// sequences with ground truth the keyframes' relative error stays under 0.08 m and 5.6 deg for paths up to
+/// 8 m (docs/records/loop_verification.md); 5 % of the path is 2.5x the worst rate measured beyond 2 m.
+/// A chain broken by a loss (a sub-map started lost and not relocalised) gives no bound.
 struct OdometryBound {
-  double translation = 0.1;            ///< m
-  double translation_per_metre = 0.2;  ///< m/m
-  double rotation_deg = 5.0;           ///< degrees
-  double rotation_deg_per_metre = 7.0; ///< degrees/m
+  double translation = 0.1;             ///< m
+  double translation_per_metre = 0.05;  ///< m/m
+  double rotation_deg = 8.0;            ///< degrees
+  double rotation_deg_per_metre = 1.0;  ///< degrees/m
 };
 
 struct LoopAlignmentConfig {

@@ -25,6 +25,7 @@ struct LoopCandidate {
   /// tried, or it did not track or disagreed).
   double reverse_inlier_fraction = -1.0;
   AlignmentScores scores;  ///< the second look (verification.hpp), when the dense check tracked
+  double verify_ms = 0.0;  ///< time of the dense verification (both ways when the reverse was tried)
   bool accepted = false;
   std::string reason;  ///< why not accepted ("few inliers", "not tracked", "small overlap", "linked")
   Pose T_candidate_submap = Pose::Identity();

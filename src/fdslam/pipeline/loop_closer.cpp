@@ -38,8 +38,10 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
   // Sub-map k-1 is linked by odometry, unless k started lost.
   const bool dense = config_.enabled && (index >= 2 || (index == 1 && lost));
   if (!dense && !places_ && config_.inject.every <= 0) return {};
+  // Sub-map i's link to i-1 is a guess when it started lost and has not been relocalised (anchored) yet.
   std::vector<bool> started_lost;
-  for (std::size_t i = 0; i <= index; ++i) started_lost.push_back(atlas.submap(i).started_lost);
+  for (std::size_t i = 0; i <= index; ++i)
+    started_lost.push_back(atlas.submap(i).started_lost && !atlas.submap(i).anchored);
   return [volumes = atlas.volumes(index + 1), keyframes = atlas.keyframes(index + 1),
           started_lost = std::move(started_lost), k = static_cast<int>(index), lost, dense, places = places_,
           log = log_, camera = camera_, verifier = verifier_, config = config_](const std::vector<Pose>& poses) {
@@ -48,6 +50,9 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
     };
     // An accepted loop must agree with the odometry chain between its sub-maps (where there is one).
     const auto veto = [&](const LoopCandidate& c) {
+      bool linked = true;  // by odometry all the way from the candidate to k
+      for (int i = c.candidate + 1; i <= k; ++i) linked = linked && !started_lost[std::size_t(i)];
+      if (!linked) return verifier->unlinked_failure(c.scores);
       return odometry_disagreement(c.candidate, k, c.T_candidate_submap, poses, started_lost, config.odometry);
     };
     const auto refuse_if_vetoed = [&](LoopCandidate& c) {
@@ -74,6 +79,7 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
         c.tracked = check.tracked;
         c.inlier_fraction = check.inlier_fraction;
         c.scores = check.scores;
+        c.verify_ms = check.ms;
         c.accepted = check.accepted;
         c.reason = check.accepted ? "injected" : "injected: " + check.why_not();
         c.T_candidate_submap = check.T_target_view;

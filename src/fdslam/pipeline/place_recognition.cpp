@@ -113,6 +113,7 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
   c.tracked = there.tracked;
   c.inlier_fraction = there.inlier_fraction;
   c.scores = there.scores;
+  c.verify_ms = there.ms;
   const Pose T_j_k = there.T_target_view;
   c.T_candidate_submap = T_j_k;
   if (there.accepted) {
@@ -127,6 +128,7 @@ void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapV
       views.verifier.verify_alignment(*views.volumes[k], T_j_k.inverse(), views.older_keyframe(int(j)), model,
                                       {keyframe_of(k), views.volumes[j].get()});
   const Pose T_k_j = back.T_target_view;
+  c.verify_ms += back.ms;
   if (!back.tracked || !views.verifier.agree(T_j_k, T_k_j)) return;
   c.reverse_inlier_fraction = back.inlier_fraction;
   if (back.scores.directions > 0) c.scores = back.scores;

@@ -12,6 +12,9 @@ void RelocalisationConfig::validate() const {
   if (every_frames < 1) throw InputError("relocalisation.every_frames must be at least 1");
   if (min_inliers < 3) throw InputError("relocalisation.min_inliers must be at least 3");
   if (verify_candidates < 1) throw InputError("relocalisation.verify_candidates must be at least 1");
+  for (const double v : {max_speed, max_turn_rate_deg, jump_translation, jump_rotation_deg})
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw InputError("relocalisation.max_speed, max_turn_rate_deg and jump_* must be >= 0");
 }
 
 std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& frame_orb,
@@ -41,7 +44,7 @@ std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& 
     const RelocalisationTarget& target = targets[c.target];
     const AlignmentCheck check =
         verifier.verify_alignment(*target.volume, c.T_submap_camera, frame, model, {target.keyframe, nullptr});
-    if (!check.accepted) continue;
+    if (!check.accepted || !verifier.unlinked_failure(check.scores).empty()) continue;
     if (best && best->inlier_fraction >= check.inlier_fraction) continue;
     best = Relocalisation{target.submap, check.T_target_view, c.inliers, check.inlier_fraction, check.scores};
   }

@@ -103,7 +103,13 @@ std::optional<SegmentAnchor> Relocaliser::collect(const Atlas& atlas, bool wait)
   if (!task_.valid()) return std::nullopt;
   wait = wait || config_.synchronous_backend;  // repeatable: the result does not depend on thread timing
   if (!wait && task_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return std::nullopt;
-  const std::vector<LoopCandidate> found = task_.get();
+  std::vector<LoopCandidate> found = task_.get();
+  for (LoopCandidate& c : found)  // no odometry checks a relocalisation: the stricter evidence
+    if (c.accepted)
+      if (std::string why = verifier_->unlinked_failure(c.scores); !why.empty()) {
+        c.accepted = false;
+        c.reason = std::move(why);
+      }
   candidates_.insert(candidates_.end(), found.begin(), found.end());
   const std::size_t active = atlas.active_index();
   // The segment may have been anchored meanwhile, or given up for another one.

@@ -1,5 +1,7 @@
 #include "fdslam/pipeline/system.hpp"
 
+#include <fmt/format.h>
+
 #include <cassert>
 #include <cmath>
 
@@ -164,15 +166,37 @@ void System::integrate(const RgbdFrame& frame, const Pose& T_submap_camera, Fram
   atlas_.extend_active(frame.index);
 }
 
+/// Why the lost segment cannot have moved from where it was guessed to be to T_target_active (the active
+/// sub-map in the target's frame) in the time the camera was lost (RelocalisationConfig::max_speed), or
+/// empty.
+std::string System::implausible_jump(std::size_t target, const Pose& T_target_active) const {
+  const RelocalisationConfig& c = config_.relocalisation;
+  const double dt = atlas_.lost_interval_s();
+  if (!std::isfinite(dt)) return {};
+  const Pose T_world_guess = atlas_.active().T_world_submap;
+  const Pose T_world_found = atlas_.submap(target).T_world_submap * T_target_active;
+  const PoseError jump = pose_error(T_world_guess, T_world_found);
+  const double max_t = c.jump_translation + c.max_speed * dt;
+  const double max_r = c.jump_rotation_deg + c.max_turn_rate_deg * dt;
+  if (jump.translation <= max_t && jump.rotation_deg <= max_r) return {};
+  return fmt::format("a jump of {:.2f} m / {:.0f} deg in {:.2f} s lost (at most {:.2f} m / {:.0f} deg)",
+                     jump.translation, jump.rotation_deg, dt, max_t, max_r);
+}
+
 /// The unanchored segment moves rigidly so that the relocalised view sits where the target sub-map puts
 /// it; the back-end gets the segment and the relocalisation constraint.
 void System::anchor(const SegmentAnchor& a) {
   const Relocalisation& r = a.relocalisation;
   const std::size_t active = atlas_.active_index();
   const Pose T_target_active = r.T_submap_camera * a.T_active_camera.inverse();
+  const RelocalisationEvent event{a.frame_index, atlas_.active().id, r.submap, r.feature_inliers,
+                                  r.inlier_fraction, T_target_active, r.scores, a.by};
+  if (std::string why = implausible_jump(std::size_t(r.submap), T_target_active); !why.empty()) {
+    atlas_.add_refused_relocalisation(event, std::move(why));
+    return;
+  }
   atlas_.anchor_segment(std::size_t(r.submap), T_target_active);
-  atlas_.add_relocalisation({a.frame_index, atlas_.active().id, r.submap, r.feature_inliers,
-                             r.inlier_fraction, T_target_active, r.scores, a.by});
+  atlas_.add_relocalisation(event);
   backend_.set_relocalisation({r.submap, static_cast<int>(active), T_target_active,
                                config_.loops.sigma_translation, config_.loops.sigma_rotation});
   if (active > 0) backend_.submit_closed(atlas_, active - 1, loop_closer_);  // the segment's closed sub-maps

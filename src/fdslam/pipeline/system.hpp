@@ -99,6 +99,10 @@ class System {
   /// T_world_camera of the frames whose pose is known, at their sub-maps' current poses.
   std::vector<io::StampedPose> trajectory() const { return atlas_.trajectory(); }
   const std::vector<RelocalisationEvent>& relocalisations() const { return atlas_.relocalisations(); }
+  /// Verified relocalisations refused as jumps the camera could not have made while lost, with why.
+  const std::vector<std::pair<RelocalisationEvent, std::string>>& refused_relocalisations() const {
+    return atlas_.refused_relocalisations();
+  }
   /// Every candidate that the learned descriptors of closed unanchored sub-maps found (submap: the
   /// unanchored one; candidate: an anchored one), accepted or not.
   const std::vector<LoopCandidate>& relocalisation_candidates() const { return relocaliser_.candidates(); }
@@ -129,6 +133,7 @@ class System {
   /// Applies a relocalisation: the unanchored segment moves into the map, the back-end gets its closed
   /// sub-maps and the relocalisation constraint.
   void anchor(const SegmentAnchor& a);
+  std::string implausible_jump(std::size_t target, const Pose& T_target_active) const;
   /// Hands map_memory_ the sub-maps to keep resident (the active one, the model's and the recent closed
   /// ones) when that set has changed since it last took it, or when the process is over the memory budget
   /// while a compact sub-map could go to disk.

@@ -9,6 +9,7 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/core/timer.hpp"
 
 namespace fdslam::pipeline {
 
@@ -132,6 +133,8 @@ void VerificationConfig::validate() const {
     if (!(f >= 0.0 && f <= 1.0))
       throw InputError(
           "verification.min_agreement, max_free_space_violation and max_volume_violation must be in [0, 1]");
+  if (!(unlinked_factor > 0.0 && unlinked_factor <= 1.0))
+    throw InputError("verification.unlinked_factor must be in (0, 1]");
   if (!(max_sigma_translation > 0.0) || !(max_sigma_rotation_deg > 0.0))
     throw InputError("verification.max_sigma_translation and max_sigma_rotation_deg must be positive");
 }
@@ -146,6 +149,7 @@ AlignmentCheck AlignmentVerifier::verify_alignment(const map::VolumeHandle& targ
                                                    const Pose& T_target_guess,
                                                    const odometry::FramePyramid& view, SurfaceImage& scratch,
                                                    const CounterEvidence& other) const {
+  const Stopwatch clock;
   target.pin()->raycast(model_camera_, T_target_guess, scratch);
   const odometry::TrackingResult r = tracker_.track(scratch, view, Pose::Identity());
   AlignmentCheck check;
@@ -154,9 +158,11 @@ AlignmentCheck AlignmentVerifier::verify_alignment(const map::VolumeHandle& targ
   check.inlier_fraction = r.inlier_fraction;
   check.T_target_view = compose(T_target_guess, r.T_model_camera);  // Eq. (1)
   check.accepted = check.tracked && r.inlier_fraction >= config_.min_inlier_fraction;  // (a)
-  if (!check.accepted) return check;
-  check.scores = second_look(target, check.T_target_view, view, r.information, scratch, other);  // (b)
-  if (config_.second_look && !check.scores.failed.empty()) check.accepted = false;
+  if (check.accepted) {
+    check.scores = second_look(target, check.T_target_view, view, r.information, scratch, other);  // (b)
+    if (config_.second_look && !check.scores.failed.empty()) check.accepted = false;
+  }
+  check.ms = clock.elapsed_ms();
   return check;
 }
 
@@ -203,6 +209,16 @@ AlignmentScores AlignmentVerifier::second_look(const map::VolumeHandle& target, 
   else if (!(s.sigma_translation <= c.max_sigma_translation) || !(s.sigma_rotation_deg <= c.max_sigma_rotation_deg))
     s.failed = "degenerate";
   return s;
+}
+
+std::string AlignmentVerifier::unlinked_failure(const AlignmentScores& s) const {
+  if (!config_.second_look) return {};
+  if (s.free_space_violation < 0.0 && s.volume_violation < 0.0) return "no free-space evidence (unlinked)";
+  const double f = config_.unlinked_factor;
+  if (s.free_space_violation > f * config_.max_free_space_violation ||
+      s.volume_violation > f * config_.max_volume_violation)
+    return "free-space violation over the unlinked limit";
+  return {};
 }
 
 bool AlignmentVerifier::agree(const Pose& T_a_b_1, const Pose& T_b_a_2) const {

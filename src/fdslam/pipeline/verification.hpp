@@ -60,6 +60,10 @@ struct VerificationConfig {
   double max_sigma_rotation_deg = 1.0;     ///< degrees
   /// Off: only (a) decides (the second look is still measured and recorded).
   bool second_look = true;
+  /// A match with no odometry to check it against (a relocalisation, a loop across a loss) must show
+  /// free-space evidence measured, and violations under this fraction of the limits above
+  /// (AlignmentVerifier::unconfirmed_failure).
+  double unlinked_factor = 0.5;
 
   /// Throws InputError naming the field for a fraction outside (0, 1] or a non-positive agreement.
   void validate() const;
@@ -96,6 +100,7 @@ struct AlignmentCheck {
   /// Eq. (1); computed also when the check fails (the tracker's last iterate then, do not use it).
   Pose T_target_view = Pose::Identity();
   AlignmentScores scores;  ///< measured when (a) passed
+  double ms = 0.0;         ///< time the check took (the ray-casts, tracking and second look)
   /// Passed (a) and, with VerificationConfig::second_look, the second look (scores.failed empty).
   bool accepted = false;
   /// Why not accepted ("not tracked (reason)", "small overlap", or the second look's failed test).
@@ -123,6 +128,9 @@ class AlignmentVerifier {
   AlignmentScores second_look(const map::VolumeHandle& target, const Pose& T_target_view,
                               const odometry::FramePyramid& view, const Eigen::Matrix<double, 6, 6>& information,
                               SurfaceImage& scratch, const CounterEvidence& other = {}) const;
+  /// Why scores that passed the second look are still not enough for a match that no odometry checks
+  /// (VerificationConfig::unlinked_factor), or empty when they are.
+  std::string unlinked_failure(const AlignmentScores& scores) const;
   /// Two alignments of one pair agree: T_a_b_1 * T_b_a_2 is within the agreement thresholds.
   bool agree(const Pose& T_a_b_1, const Pose& T_b_a_2) const;
 

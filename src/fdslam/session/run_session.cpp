@@ -367,6 +367,7 @@ class Session {
     stats["false_loops"] = check_against_ground_truth(dataset, stats["loops"]["candidates"], unchecked);
     stats["false_relocalisation_candidates"] =
         check_against_ground_truth(dataset, stats["relocalisation_candidates"], unchecked);
+    check_against_ground_truth(dataset, stats["refused_relocalisations"], unchecked);
     const std::string gt_mesh_path = dataset.root() + "/scene_mesh.ply";
     std::optional<TriangleMesh> gt_mesh;
     if (!mesh.vertices.empty() && std::filesystem::exists(gt_mesh_path)) gt_mesh = io::read_ply(gt_mesh_path);

@@ -88,6 +88,7 @@ nlohmann::json candidate_json(const pipeline::System& system, const pipeline::Lo
                       {"tracked", c.tracked},
                       {"inlier_fraction", c.inlier_fraction},
                       {"reverse_inlier_fraction", c.reverse_inlier_fraction},
+                      {"verify_ms", c.verify_ms},
                       {"accepted", c.accepted},
                       {"reason", c.reason}};
   if (c.scores.directions > 0) j["scores"] = scores_json(c.scores);
@@ -99,7 +100,9 @@ nlohmann::json candidate_json(const pipeline::System& system, const pipeline::Lo
 nlohmann::json loops_json(const pipeline::System& system) {
   nlohmann::json candidates = nlohmann::json::array();
   int accepted = 0, learned = 0, learned_accepted = 0;
+  std::vector<double> verify_ms;  // of the candidates verified densely (on the loop-closing thread)
   for (const auto& c : system.loop_candidates()) {
+    if (c.verify_ms > 0.0) verify_ms.push_back(c.verify_ms);
     accepted += c.accepted ? 1 : 0;
     learned += c.rank >= 0 ? 1 : 0;
     learned_accepted += c.rank >= 0 && c.accepted ? 1 : 0;
@@ -119,6 +122,7 @@ nlohmann::json loops_json(const pipeline::System& system) {
           {"learned_accepted", learned_accepted},
           {"rejected", int(candidates.size()) - accepted},
           {"median_ms_per_submap", total.empty() ? 0.0 : eval::median(total)},
+          {"median_verify_ms", verify_ms.empty() ? 0.0 : eval::median(verify_ms)},
           {"candidates", candidates},
           {"per_submap", timing}};
 }
@@ -130,19 +134,33 @@ nlohmann::json relocalisation_candidates_json(const pipeline::System& system) {
   return out;
 }
 
+nlohmann::json relocalisation_json(const pipeline::System& system, const pipeline::RelocalisationEvent& r) {
+  return {{"frame", r.frame},
+          {"submap", r.submap},
+          {"target_submap", r.target},
+          {"keyframe", system.submaps()[std::size_t(r.submap)].keyframe.frame_index},
+          {"target_keyframe", system.submaps()[std::size_t(r.target)].keyframe.frame_index},
+          {"feature_inliers", r.feature_inliers},
+          {"inlier_fraction", r.inlier_fraction},
+          {"T_target_submap", pose_json(r.T_target_submap)},
+          {"scores", scores_json(r.scores)},
+          {"by", pipeline::to_string(r.by)}};
+}
+
 nlohmann::json relocalisations_json(const pipeline::System& system) {
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& r : system.relocalisations()) {
-    out.push_back({{"frame", r.frame},
-                   {"submap", r.submap},
-                   {"target_submap", r.target},
-                   {"keyframe", system.submaps()[std::size_t(r.submap)].keyframe.frame_index},
-                   {"target_keyframe", system.submaps()[std::size_t(r.target)].keyframe.frame_index},
-                   {"feature_inliers", r.feature_inliers},
-                   {"inlier_fraction", r.inlier_fraction},
-                   {"T_target_submap", pose_json(r.T_target_submap)},
-                   {"scores", scores_json(r.scores)},
-                   {"by", pipeline::to_string(r.by)}});
+  for (const auto& r : system.relocalisations()) out.push_back(relocalisation_json(system, r));
+  return out;
+}
+
+/// Verified relocalisations refused as jumps the camera could not have made (accepted: false).
+nlohmann::json refused_relocalisations_json(const pipeline::System& system) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [r, why] : system.refused_relocalisations()) {
+    nlohmann::json j = relocalisation_json(system, r);
+    j["accepted"] = false;
+    j["reason"] = why;
+    out.push_back(j);
   }
   return out;
 }
@@ -176,6 +194,7 @@ nlohmann::json run_summary(const pipeline::System& system, const std::string& da
           {"recovery", recovery_json(frames)},
           {"relocalisations", relocalisations_json(system)},
           {"relocalisation_candidates", relocalisation_candidates_json(system)},
+          {"refused_relocalisations", refused_relocalisations_json(system)},
           {"loops", loops_json(system)},
           {"fps", 1000.0 / std::max(1e-6, eval::mean(totals))},
           {"mean_ms", per_stage(frames, eval::mean)},
