@@ -3,6 +3,7 @@
 // Synthetic loop, exact ground truth, 320x240.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "fdslam/core/se3.hpp"
@@ -100,23 +101,39 @@ TEST(LoopCloser, AnInjectedWrongCandidateIsRefusedByTheVerificationAndPassedWith
 }
 
 // A loop must agree with the odometry chain between its sub-maps within the drift the chain can have;
-// across a loss there is no chain and no bound.
-TEST(LoopCloser, ALoopThatDisagreesWithTheOdometryIsRefused) {
+// across a loss, within what the camera can have moved while lost; two loops of one sub-map must agree
+// with each other.
+TEST(LoopCloser, ALoopThatDisagreesWithTheOdometryOrAnotherLoopIsRefused) {
   std::vector<Pose> poses(5, Pose::Identity());
   for (int i = 0; i < 5; ++i) poses[std::size_t(i)].translation() = Vec3(0.5 * i, 0.0, 0.0);  // 2 m of path
   OdometryBound bound;
   bound.translation_per_metre = 0.2;  // 0.1 m + 0.2 m/m: 0.5 m over 2 m
-  const std::vector<bool> linked(5, false);
+  const MotionLimits motion;          // 0.2 m + 2 m/s
+  const std::vector<double> linked(5, 0.0);
+  const Chain chain{poses, linked, bound, motion};
   Pose close = poses[0].inverse() * poses[4];
   close.translation() += Vec3(0.0, 0.3, 0.0);
-  EXPECT_EQ(odometry_disagreement(0, 4, close, poses, linked, bound), "");
+  EXPECT_EQ(odometry_disagreement(0, 4, close, chain), "");
   Pose far = close;
   far.translation() += Vec3(0.0, 0.5, 0.0);  // 0.8 m off
-  EXPECT_NE(odometry_disagreement(0, 4, far, poses, linked, bound), "");
-  EXPECT_NE(odometry_disagreement(2, 4, close, poses, linked, bound), "") << "0.3 m is too much over 1 m";
-  std::vector<bool> broken = linked;
-  broken[3] = true;  // sub-map 3 started lost: its link to 2 is a guess
-  EXPECT_EQ(odometry_disagreement(0, 4, far, poses, broken, bound), "");
+  EXPECT_NE(odometry_disagreement(0, 4, far, chain), "");
+  EXPECT_NE(odometry_disagreement(2, 4, close, chain), "") << "0.3 m is too much over 1 m";
+  std::vector<double> lost = linked;
+  lost[3] = 1.0;  // sub-map 3 started after a second lost: its link to 2 is a guess, up to 2.2 m
+  EXPECT_EQ(odometry_disagreement(0, 4, far, {poses, lost, bound, motion}), "");
+  Pose other_room = poses[0].inverse() * poses[4];
+  other_room.translation() += Vec3(5.0, 0.0, 0.0);
+  EXPECT_NE(odometry_disagreement(0, 4, other_room, {poses, lost, bound, motion}), "")
+      << "5 m in a second is more than the camera can move";
+  lost[3] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(odometry_disagreement(0, 4, other_room, {poses, lost, bound, motion}), "") << "lost for how long?";
+  // Two loops of sub-map 4, from sub-maps 0 and 1: the same place for it, or one 5 m off (another room).
+  const Pose from_1 = poses[1].inverse() * poses[4];
+  EXPECT_EQ(loops_disagree(0, poses[0].inverse() * poses[4], 1, from_1, chain), "");
+  Pose shifted = from_1;
+  shifted.translation() += Vec3(5.0, 0.0, 0.0);
+  EXPECT_NE(loops_disagree(0, poses[0].inverse() * poses[4], 1, shifted, chain), "");
+  EXPECT_NE(loops_disagree(1, shifted, 0, poses[0].inverse() * poses[4], chain), "");
 }
 
 }  // namespace

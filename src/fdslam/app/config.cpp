@@ -472,10 +472,10 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("every_frames", c.relocalisation.every_frames);
     s.field("min_inliers", c.relocalisation.min_inliers);
     s.field("verify_candidates", c.relocalisation.verify_candidates);
-    s.field("max_speed", c.relocalisation.max_speed);
-    s.field("max_turn_rate_deg", c.relocalisation.max_turn_rate_deg);
-    s.field("jump_translation", c.relocalisation.jump_translation);
-    s.field("jump_rotation_deg", c.relocalisation.jump_rotation_deg);
+    s.field("max_speed", c.relocalisation.motion.max_speed);
+    s.field("max_turn_rate_deg", c.relocalisation.motion.max_turn_rate_deg);
+    s.field("jump_translation", c.relocalisation.motion.jump_translation);
+    s.field("jump_rotation_deg", c.relocalisation.motion.jump_rotation_deg);
   });
   io.section("verification", [&](auto& s) {
     s.field("min_inlier_fraction", c.verification.min_inlier_fraction);

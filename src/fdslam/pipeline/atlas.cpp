@@ -83,6 +83,19 @@ double Atlas::lost_interval_s() const {
   return std::numeric_limits<double>::infinity();
 }
 
+double Atlas::lost_before_s(std::size_t i) const {
+  const std::size_t first = submaps_[i].first_frame;
+  double start = -1.0;
+  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
+    if (start < 0.0) {
+      if (it->index == first) start = it->timestamp;
+      continue;
+    }
+    if (!it->lost) return start - it->timestamp;
+  }
+  return i == 0 ? 0.0 : std::numeric_limits<double>::infinity();
+}
+
 std::vector<RelocalisationEvent> Atlas::anchor_by_loops(const std::vector<LoopCandidate>& loops) {
   std::vector<RelocalisationEvent> events;
   for (bool changed = true; changed;) {

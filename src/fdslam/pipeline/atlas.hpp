@@ -134,6 +134,9 @@ class Atlas {
   /// Seconds from the last tracked frame of an anchored sub-map before the unanchored segment to the
   /// segment's first frame (how long the camera moved unobserved), or infinity when there is none.
   double lost_interval_s() const;
+  /// Seconds from the last tracked frame before sub-map i's first frame to it (0 when i is the first
+  /// sub-map or nothing before it was lost; infinity when no frame before it was tracked).
+  double lost_before_s(std::size_t i) const;
   const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
   /// A frame was relocalised against the loaded map, or a sub-map of this run joined it.
   bool found_loaded_map() const;

@@ -26,21 +26,45 @@ void LoopAlignmentConfig::validate() const {
     throw InputError("experimental.inject_loops: every, translation and rotation_deg must be >= 0");
 }
 
-std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const std::vector<Pose>& T_world_keyframe,
-                                  const std::vector<bool>& started_lost, const OdometryBound& bound) {
-  assert(0 <= j && j < k && static_cast<int>(T_world_keyframe.size()) > k &&
-         static_cast<int>(started_lost.size()) > k);
-  double length = 0.0;
-  for (int i = j + 1; i <= k; ++i) {
-    if (started_lost[std::size_t(i)]) return {};
-    length += (T_world_keyframe[i - 1].inverse() * T_world_keyframe[i]).translation().norm();
+std::pair<double, double> Chain::drift(int a, int b) const {
+  assert(0 <= a && a < b && static_cast<int>(T_world_keyframe.size()) > b && static_cast<int>(lost_s.size()) > b);
+  double t = odometry.translation, r = odometry.rotation_deg;
+  for (int i = a + 1; i <= b; ++i) {
+    const double lost = lost_s[std::size_t(i)];
+    if (lost > 0.0) {  // a guess: as far as the camera could have moved unseen (infinite when unknown)
+      t += motion.jump_translation + motion.max_speed * lost;
+      r += motion.jump_rotation_deg + motion.max_turn_rate_deg * lost;
+      continue;
+    }
+    const double length = (T_world_keyframe[i - 1].inverse() * T_world_keyframe[i]).translation().norm();
+    t += odometry.translation_per_metre * length;
+    r += odometry.rotation_deg_per_metre * length;
   }
-  const PoseError e = pose_error(T_world_keyframe[j].inverse() * T_world_keyframe[k], T_j_k);
-  const double max_t = bound.translation + bound.translation_per_metre * length;
-  const double max_r = bound.rotation_deg + bound.rotation_deg_per_metre * length;
+  return {t, r};
+}
+
+bool Chain::linked(int a, int b) const {
+  for (int i = a + 1; i <= b; ++i)
+    if (lost_s[std::size_t(i)] > 0.0) return false;
+  return true;
+}
+
+std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const Chain& chain) {
+  const auto [max_t, max_r] = chain.drift(j, k);
+  const PoseError e = pose_error(chain.T_world_keyframe[j].inverse() * chain.T_world_keyframe[k], T_j_k);
   if (e.translation <= max_t && e.rotation_deg <= max_r) return {};
-  return fmt::format("disagrees with the odometry ({:.3f} m / {:.1f} deg over {:.2f} m; allowed {:.3f} m / {:.1f} deg)",
-                     e.translation, e.rotation_deg, length, max_t, max_r);
+  return fmt::format("disagrees with the odometry ({:.3f} m / {:.1f} deg; allowed {:.3f} m / {:.1f} deg)",
+                     e.translation, e.rotation_deg, max_t, max_r);
+}
+
+std::string loops_disagree(int a, const Pose& T_a_k, int b, const Pose& T_b_k, const Chain& chain) {
+  if (a == b) return {};
+  if (a > b) return loops_disagree(b, T_b_k, a, T_a_k, chain);
+  const auto [max_t, max_r] = chain.drift(a, b);
+  const PoseError e = pose_error(chain.T_world_keyframe[a] * T_a_k, chain.T_world_keyframe[b] * T_b_k);
+  if (e.translation <= max_t && e.rotation_deg <= max_r) return {};
+  return fmt::format("contradicts another loop of the sub-map ({:.3f} m / {:.1f} deg apart; allowed {:.3f} m / "
+                     "{:.1f} deg)", e.translation, e.rotation_deg, max_t, max_r);
 }
 
 std::vector<LoopCandidate> align_to_older_submaps(int k, bool started_lost, const DenseLoopViews& views,

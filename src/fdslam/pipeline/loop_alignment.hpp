@@ -69,11 +69,29 @@ struct DenseLoopViews {
   std::function<odometry::FramePyramid(int)> keyframe_of;  ///< sub-map j's keyframe pyramid
 };
 
-/// Why the loop T_j_k (j < k) disagrees with the odometry chain j..k at T_world_keyframe, or empty when it
-/// agrees within `bound` or when the chain is broken (started_lost[i] for some i in (j, k]: sub-map i's
-/// link to i-1 is a guess).
-std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const std::vector<Pose>& T_world_keyframe,
-                                  const std::vector<bool>& started_lost, const OdometryBound& bound);
+/// The chain of sub-maps 0..k for the consistency tests: lost_s[i] is 0 where sub-map i is linked to i-1 by
+/// odometry, else the seconds the camera was lost before it started (its link is a guess; infinity: not
+/// known). T_world_keyframe: the back-end's poses.
+struct Chain {
+  const std::vector<Pose>& T_world_keyframe;
+  const std::vector<double>& lost_s;
+  const OdometryBound& odometry;
+  const MotionLimits& motion;
+  /// The drift the chain a..b (a < b) can have: translation (m) and rotation (deg); infinite when a link's
+  /// lost time is unknown. Each odometry link adds its share of OdometryBound, each guessed one what the
+  /// camera could have moved while lost (MotionLimits).
+  std::pair<double, double> drift(int a, int b) const;
+  /// True when every link of a..b is odometry.
+  bool linked(int a, int b) const;
+};
+
+/// Why the loop T_j_k (j < k) disagrees with the chain j..k (Chain::drift), or empty when it agrees.
+std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const Chain& chain);
+
+/// Why the loop T_a_k (from sub-map a) contradicts the loop T_b_k (from sub-map b) of the same sub-map k,
+/// or empty: the two put k at world poses T_world_a T_a_k and T_world_b T_b_k that must agree within the
+/// drift of the chain between a and b.
+std::string loops_disagree(int a, const Pose& T_a_k, int b, const Pose& T_b_k, const Chain& chain);
 
 /// Aligns keyframe `k` to the volumes of sub-maps 0..k-2 near it at T_world_keyframe (sizes >= k + 1) and
 /// returns every candidate tried (rank -1, "near the pose guess"); an accepted one's T_candidate_submap is

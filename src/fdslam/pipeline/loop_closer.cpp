@@ -1,5 +1,6 @@
 #include "fdslam/pipeline/loop_closer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -30,8 +31,12 @@ std::optional<LoopCandidate> injected_candidate(int k, const std::vector<Pose>& 
 
 LoopCloser::LoopCloser(const LoopAlignmentConfig& config, const PinholeCamera& camera,
                        std::shared_ptr<const AlignmentVerifier> verifier,
-                       std::shared_ptr<PlaceDatabase> places)
-    : config_(config), camera_(camera), verifier_(std::move(verifier)), places_(std::move(places)) {}
+                       std::shared_ptr<PlaceDatabase> places, const MotionLimits& motion)
+    : config_(config),
+      motion_(motion),
+      camera_(camera),
+      verifier_(std::move(verifier)),
+      places_(std::move(places)) {}
 
 LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) const {
   const bool lost = atlas.submap(index).started_lost;
@@ -39,21 +44,31 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
   const bool dense = config_.enabled && (index >= 2 || (index == 1 && lost));
   if (!dense && !places_ && config_.inject.every <= 0) return {};
   // Sub-map i's link to i-1 is a guess when it started lost and has not been relocalised (anchored) yet.
-  std::vector<bool> started_lost;
-  for (std::size_t i = 0; i <= index; ++i)
-    started_lost.push_back(atlas.submap(i).started_lost && !atlas.submap(i).anchored);
+  std::vector<double> lost_s(index + 1, 0.0);
+  for (std::size_t i = 1; i <= index; ++i)
+    if (atlas.submap(i).started_lost && !atlas.submap(i).anchored)
+      lost_s[i] = std::max(atlas.lost_before_s(i), 1e-6);  // > 0: a guessed link
   return [volumes = atlas.volumes(index + 1), keyframes = atlas.keyframes(index + 1),
-          started_lost = std::move(started_lost), k = static_cast<int>(index), lost, dense, places = places_,
-          log = log_, camera = camera_, verifier = verifier_, config = config_](const std::vector<Pose>& poses) {
+          lost_s = std::move(lost_s), k = static_cast<int>(index), lost, dense, places = places_, log = log_,
+          camera = camera_, verifier = verifier_, config = config_,
+          motion = motion_](const std::vector<Pose>& poses) {
+    const Chain chain{poses, lost_s, config.odometry, motion};
     const auto pyramid_of = [&](int j) {
       return verifier->keyframe_pyramid(keyframes[std::size_t(j)], camera);
     };
     // An accepted loop must agree with the odometry chain between its sub-maps (where there is one).
-    const auto veto = [&](const LoopCandidate& c) {
-      bool linked = true;  // by odometry all the way from the candidate to k
-      for (int i = c.candidate + 1; i <= k; ++i) linked = linked && !started_lost[std::size_t(i)];
-      if (!linked) return verifier->unlinked_failure(c.scores);
-      return odometry_disagreement(c.candidate, k, c.T_candidate_submap, poses, started_lost, config.odometry);
+    // The loops of k accepted so far (near the pose guess first): a later one that contradicts them waits
+    // (is refused; a false loop is worse than a missed one).
+    std::vector<const LoopCandidate*> kept;
+    const auto veto = [&](const LoopCandidate& c) -> std::string {
+      // Across a loss no odometry checks the alignment itself: the stricter evidence, and the motion bound.
+      std::string why = chain.linked(c.candidate, k) ? std::string() : verifier->unlinked_failure(c.scores);
+      if (why.empty()) why = odometry_disagreement(c.candidate, k, c.T_candidate_submap, chain);
+      for (const LoopCandidate* other : kept)
+        if (why.empty())
+          why = loops_disagree(c.candidate, c.T_candidate_submap, other->candidate, other->T_candidate_submap,
+                               chain);
+      return why;
     };
     const auto refuse_if_vetoed = [&](LoopCandidate& c) {
       if (!c.accepted) return;
@@ -83,16 +98,16 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
         c.accepted = check.accepted;
         c.reason = check.accepted ? "injected" : "injected: " + check.why_not();
         c.T_candidate_submap = check.T_target_view;
-        refuse_if_vetoed(c);
       }
       tried.push_back(c);
     }
     std::vector<backend::RelativePoseConstraint> out;
     for (LoopCandidate& c : tried) {
-      if (c.rank == -1) refuse_if_vetoed(c);
-      if (c.accepted)
-        out.push_back({c.candidate, k, c.T_candidate_submap, config.sigma_translation, config.sigma_rotation});
+      if (c.rank == -1 || !config.inject.skip_verification) refuse_if_vetoed(c);
+      if (c.accepted) kept.push_back(&c);
     }
+    for (const LoopCandidate* c : kept)
+      out.push_back({c->candidate, k, c->T_candidate_submap, config.sigma_translation, config.sigma_rotation});
     log->add(tried);
     if (places) {
       SubmapViews views{volumes, pyramid, pyramid_of, *verifier};

@@ -27,8 +27,10 @@ namespace fdslam::pipeline {
 class LoopCloser {
  public:
   /// `camera`: the keyframes' camera. `places`: the learned descriptors (null: the dense search only).
+  /// `motion`: how far the camera can have moved while lost (a loop across a loss is bounded by it).
   LoopCloser(const LoopAlignmentConfig& config, const PinholeCamera& camera,
-             std::shared_ptr<const AlignmentVerifier> verifier, std::shared_ptr<PlaceDatabase> places);
+             std::shared_ptr<const AlignmentVerifier> verifier, std::shared_ptr<PlaceDatabase> places,
+             const MotionLimits& motion = {});
 
   /// The loop search of closed sub-map `index` (sub-maps 0..index are closed: nothing integrates into them
   /// any more), for the back-end's KeyframeJob::loop_constraints; empty when there is nothing to search.
@@ -42,6 +44,7 @@ class LoopCloser {
 
  private:
   LoopAlignmentConfig config_;
+  MotionLimits motion_;
   PinholeCamera camera_;
   std::shared_ptr<const AlignmentVerifier> verifier_;
   std::shared_ptr<PlaceDatabase> places_;

@@ -12,9 +12,7 @@ void RelocalisationConfig::validate() const {
   if (every_frames < 1) throw InputError("relocalisation.every_frames must be at least 1");
   if (min_inliers < 3) throw InputError("relocalisation.min_inliers must be at least 3");
   if (verify_candidates < 1) throw InputError("relocalisation.verify_candidates must be at least 1");
-  for (const double v : {max_speed, max_turn_rate_deg, jump_translation, jump_rotation_deg})
-    if (!(v >= 0.0) || !std::isfinite(v))
-      throw InputError("relocalisation.max_speed, max_turn_rate_deg and jump_* must be >= 0");
+  motion.validate("relocalisation");
 }
 
 std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& frame_orb,

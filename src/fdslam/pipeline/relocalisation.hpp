@@ -24,15 +24,8 @@ struct RelocalisationConfig {
   int every_frames = 5;
   std::size_t min_inliers = 25;  ///< ORB + RANSAC inliers for a candidate keyframe
   int verify_candidates = 2;     ///< the candidates with most inliers that are verified densely
-  /// How far a relocalisation may move the lost segment from where it was guessed to be: the camera moved
-  /// at most at max_speed and max_turn_rate_deg while it was lost (from the last tracked frame to the
-  /// segment's first), plus jump_translation / jump_rotation_deg. The fastest motion in the data with
-  /// ground truth is 0.9 m/s and 156 deg/s (docs/records/loop_verification.md). A place that looks the same
-  /// elsewhere (another identical room) is then refused unless the camera could have got there.
-  double max_speed = 2.0;            ///< m/s
-  double max_turn_rate_deg = 360.0;  ///< degrees/s
-  double jump_translation = 0.2;     ///< m
-  double jump_rotation_deg = 15.0;   ///< degrees
+  /// How far a relocalisation may move the lost segment from where it was guessed to be.
+  MotionLimits motion;
 
   /// Throws InputError naming the field for values that cannot work.
   void validate() const;

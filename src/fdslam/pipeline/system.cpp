@@ -62,7 +62,7 @@ System::System(const PipelineConfig& config, const PinholeCamera& camera)
                                                           config_.verification)),
       places_(place_database(config_)),
       relocaliser_(config_, camera_, verifier_, places_),
-      loop_closer_(config_.loops, camera_, verifier_, places_),
+      loop_closer_(config_.loops, camera_, verifier_, places_, config_.relocalisation.motion),
       backend_(config_, camera_) {}
 
 std::size_t System::adopt_map(MapArchive map) {
@@ -167,10 +167,10 @@ void System::integrate(const RgbdFrame& frame, const Pose& T_submap_camera, Fram
 }
 
 /// Why the lost segment cannot have moved from where it was guessed to be to T_target_active (the active
-/// sub-map in the target's frame) in the time the camera was lost (RelocalisationConfig::max_speed), or
+/// sub-map in the target's frame) in the time the camera was lost (MotionLimits), or
 /// empty.
 std::string System::implausible_jump(std::size_t target, const Pose& T_target_active) const {
-  const RelocalisationConfig& c = config_.relocalisation;
+  const MotionLimits& c = config_.relocalisation.motion;
   const double dt = atlas_.lost_interval_s();
   if (!std::isfinite(dt)) return {};
   const Pose T_world_guess = atlas_.active().T_world_submap;

@@ -121,6 +121,12 @@ std::string AlignmentCheck::why_not() const {
   return "small overlap";
 }
 
+void MotionLimits::validate(const std::string& what) const {
+  for (const double v : {max_speed, max_turn_rate_deg, jump_translation, jump_rotation_deg})
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw InputError(what + ".max_speed, max_turn_rate_deg and jump_* must be >= 0");
+}
+
 void VerificationConfig::validate() const {
   if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
     throw InputError("verification.min_inlier_fraction must be in (0, 1]");

@@ -38,6 +38,20 @@
 
 namespace fdslam::pipeline {
 
+/// How far the camera can move while it is lost (tracking failed): from where it was guessed to be, at most
+/// jump_translation + max_speed * t and jump_rotation_deg + max_turn_rate_deg * t after t seconds lost. The
+/// fastest motion in the data with ground truth is 0.9 m/s and 156 deg/s (docs/records/loop_verification.md).
+/// A place that looks the same elsewhere (another identical room) is then refused unless the camera could
+/// have got there. Read by relocalisations and by loops across a loss.
+struct MotionLimits {
+  double max_speed = 2.0;            ///< m/s
+  double max_turn_rate_deg = 360.0;  ///< degrees/s
+  double jump_translation = 0.2;     ///< m
+  double jump_rotation_deg = 15.0;   ///< degrees
+  /// Throws InputError naming `what` for a negative or non-finite limit.
+  void validate(const std::string& what) const;
+};
+
 /// The thresholds of every verification, loops and relocalisations alike (pipeline.verification).
 struct VerificationConfig {
   /// Of the view's valid pixels matching the target's ray-cast (tracking itself asks for 0.1;
