@@ -35,6 +35,7 @@ run() {  # run NAME SEQ CONFIG -> stats.json in $out/NAME
 field() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$out/$1/stats.json" "$2"; }
 injected='sum(1 for c in s["loops"]["candidates"] if c["rank"] == -2)'
 inj_false='sum(1 for c in s["loops"]["candidates"] if c["rank"] == -2 and c.get("accepted") and c.get("false"))'
+{
 echo "| sequence | wrong by | clean ATE | verified: injected / accepted wrong / ATE | unverified, plain: ATE | unverified, robust: ATE |"
 echo "|---|---|---|---|---|---|"
 for s in "${seqs[@]}"; do
@@ -57,4 +58,5 @@ for s in "${seqs[@]}"; do
       "$(field "$tag.verified" 's["ate_rmse"]')" "$(field "$tag.plain" 's["ate_rmse"]')" \
       "$(field "$tag.robust" 's["ate_rmse"]')"
   done
-done | tee "$out/table.md"
+done
+} | tee "$out/table.md"

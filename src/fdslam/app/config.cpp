@@ -486,6 +486,7 @@ void visit_pipeline(Io& io, pipeline::PipelineConfig& c) {
     s.field("agree_distance", c.verification.agree_distance);
     s.field("min_agreement", c.verification.min_agreement);
     s.field("free_space_margin", c.verification.free_space_margin);
+    s.field("free_space_margin_per_m2", c.verification.free_space_margin_per_m2);
     s.field("max_free_space_violation", c.verification.max_free_space_violation);
     s.field("max_volume_violation", c.verification.max_volume_violation);
     s.field("max_sigma_translation", c.verification.max_sigma_translation);

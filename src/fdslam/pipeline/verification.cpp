@@ -51,6 +51,7 @@ WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, cons
   const Eigen::Vector3f t = T_target_view.translation().cast<float>();
   const float agree_distance = static_cast<float>(c.agree_distance);
   const float margin = static_cast<float>(c.free_space_margin);
+  const float margin_per_m2 = static_cast<float>(c.free_space_margin_per_m2);
   for (int v = 0; v < view.points.rows; v += kStep) {
     for (int u = 0; u < view.points.cols; u += kStep) {
       const cv::Vec3f& pv = view.points.at<cv::Vec3f>(v, u);
@@ -72,7 +73,7 @@ WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, cons
         if (ku >= 0 && kv >= 0 && ku < keyframe->points.cols && kv < keyframe->points.rows) {
           if (const float z = nearest_depth(*keyframe, ku, kv); z > 0.0f) {
             ++n.seen;
-            n.in_front += q.z() < z - margin ? 1 : 0;
+            n.in_front += q.z() < z - (margin + margin_per_m2 * z * z) ? 1 : 0;
           }
         }
       }
@@ -132,6 +133,8 @@ void VerificationConfig::validate() const {
     throw InputError("verification.min_inlier_fraction must be in (0, 1]");
   if (!(agree_translation > 0.0) || !(agree_rotation_deg > 0.0))
     throw InputError("verification.agree_translation and agree_rotation_deg must be positive");
+  if (!(free_space_margin_per_m2 >= 0.0) || !std::isfinite(free_space_margin_per_m2))
+    throw InputError("verification.free_space_margin_per_m2 must be >= 0");
   if (!(agree_distance > 0.0) || !(free_space_margin > 0.0) || !std::isfinite(agree_distance) ||
       !std::isfinite(free_space_margin))
     throw InputError("verification.agree_distance and free_space_margin must be positive");

@@ -67,7 +67,10 @@ struct VerificationConfig {
   /// The second look (the header's b; measurements: docs/records/loop_verification.md).
   double agree_distance = 0.02;          ///< m, point-to-plane distance of a pixel that agrees, Eq. (2)
   double min_agreement = 0.0;            ///< Eq. (2), each way (0: measured, not a gate)
-  double free_space_margin = 0.05;       ///< m, Eq. (3)
+  double free_space_margin = 0.05;       ///< m, Eq. (3), plus the depth noise term below
+  /// m per m^2: the margin grows with the measured depth z as free_space_margin + this * z^2, 3 sigmas of
+  /// a structured-light sensor's depth noise (Khoshelham and Elberink 2012: sigma_z = 1.43e-3 z^2).
+  double free_space_margin_per_m2 = 0.0043;
   double max_free_space_violation = 0.05;  ///< Eq. (3), each way
   double max_volume_violation = 0.05;      ///< Eq. (4), each way
   double max_sigma_translation = 0.02;     ///< m, worst direction of the final alignment
