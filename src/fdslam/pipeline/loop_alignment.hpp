@@ -52,8 +52,10 @@ struct LoopAlignmentConfig {
   double sigma_translation = 0.005;
   double sigma_rotation = 0.002;
   /// Cauchy scale of a loop in bundle adjustment, in sigmas (backend::RelativePoseConstraint::robust_scale;
-  /// 0: plain least squares; measurements: docs/records/loop_verification.md).
-  double robust_scale = 0.0;
+  /// 0: plain least squares). A wrong loop fed straight to the back-end bends RedKitchen by 0.13-0.26 m in
+  /// plain least squares, by 0.001 m with 10; the clean runs pay up to 12 % of ATE for it (kidnap), 3 sigmas
+  /// more (docs/records/loop_verification.md).
+  double robust_scale = 10.0;
   OdometryBound odometry;  ///< loops.odometry_bound
   LoopInjection inject;    ///< pipeline.experimental.inject_loops
 
