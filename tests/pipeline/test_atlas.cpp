@@ -113,6 +113,13 @@ TEST(Atlas, TheLostIntervalRunsFromTheLastTrackedFrameToTheSegmentsFirst) {
   first.index = 5, first.timestamp = blank_frame(5).timestamp, first.submap = 1;
   atlas.add_frame(first);
   EXPECT_NEAR(atlas.lost_interval_s(), 3.0 / 30.0, 1e-12) << "frame 2 to frame 5";
+  // Tracked frames of the unanchored sub-map measured their motion: they add nothing; a second loss adds.
+  for (std::size_t i = 6; i < 9; ++i) {
+    FrameRecord f;
+    f.index = i, f.timestamp = blank_frame(i).timestamp, f.submap = 1, f.lost = i == 8;
+    atlas.add_frame(f);
+  }
+  EXPECT_NEAR(atlas.lost_interval_s(), 4.0 / 30.0, 1e-12) << "frames 2-5, then 7-8";
 }
 
 // The constant-velocity guess repeats the last step (in the world frame); with one frame it is that frame.

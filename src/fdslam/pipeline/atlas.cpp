@@ -70,15 +70,14 @@ void Atlas::anchor_segment(std::size_t target, const Pose& T_target_active) {
 }
 
 double Atlas::lost_interval_s() const {
-  const std::size_t first = submaps_[segment_start_].first_frame;
-  double start = -1.0;
-  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
-    if (start < 0.0) {
-      if (it->index == first) start = it->timestamp;
-      continue;
-    }
-    if (!it->lost && it->submap >= 0 && submaps_[std::size_t(it->submap)].anchored)
-      return start - it->timestamp;
+  // Back from the newest frame to the last one tracked in an anchored sub-map, adding the time between
+  // consecutive frames where either is lost (the motion there is unmeasured; tracked motion, anchored or
+  // not, is known).
+  double lost = 0.0;
+  for (std::size_t i = frames_.size(); i-- > 1;) {
+    const FrameRecord &f = frames_[i], &prev = frames_[i - 1];
+    if (f.lost || prev.lost) lost += f.timestamp - prev.timestamp;
+    if (!prev.lost && prev.submap >= 0 && submaps_[std::size_t(prev.submap)].anchored) return lost;
   }
   return std::numeric_limits<double>::infinity();
 }

@@ -131,8 +131,9 @@ class Atlas {
   const std::vector<std::pair<RelocalisationEvent, std::string>>& refused_relocalisations() const {
     return refused_;
   }
-  /// Seconds from the last tracked frame of an anchored sub-map before the unanchored segment to the
-  /// segment's first frame (how long the camera moved unobserved), or infinity when there is none.
+  /// Seconds the camera moved unobserved since the last frame tracked in an anchored sub-map: the time
+  /// between consecutive frames where either is lost (tracked frames of unanchored sub-maps in between
+  /// measured their motion); infinity when no such frame is there.
   double lost_interval_s() const;
   /// Seconds from the last tracked frame before sub-map i's first frame to it (0 when i is the first
   /// sub-map or nothing before it was lost; infinity when no frame before it was tracked).
