@@ -1,8 +1,7 @@
 #include "fdslam/pipeline/atlas.hpp"
 
-#include <limits>
-
 #include <algorithm>
+#include <limits>
 
 #include "fdslam/core/name_table.hpp"
 #include "fdslam/core/se3.hpp"
@@ -42,6 +41,14 @@ void Atlas::start_submap(const RgbdFrame& frame, const Pose& T_world_camera, boo
   s.volume = std::make_shared<map::VolumeHandle>(map::TsdfVolume(tsdf_));
   s.first_frame = s.last_frame = frame.index;
   s.started_lost = lost;
+  if (lost) {
+    s.unobserved_s = std::numeric_limits<double>::infinity();
+    for (auto it = frames_.rbegin(); it != frames_.rend(); ++it)
+      if (!it->lost) {
+        s.unobserved_s = frame.timestamp - it->timestamp;
+        break;
+      }
+  }
   s.anchored = submaps_.empty() || (!lost && submaps_.back().anchored);
   if (lost && !submaps_.empty()) segment_start_ = submaps_.size();
   submaps_.push_back(std::move(s));
@@ -80,19 +87,6 @@ double Atlas::lost_interval_s() const {
     if (!prev.lost && prev.submap >= 0 && submaps_[std::size_t(prev.submap)].anchored) return lost;
   }
   return std::numeric_limits<double>::infinity();
-}
-
-double Atlas::lost_before_s(std::size_t i) const {
-  const std::size_t first = submaps_[i].first_frame;
-  double start = -1.0;
-  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it) {
-    if (start < 0.0) {
-      if (it->index == first) start = it->timestamp;
-      continue;
-    }
-    if (!it->lost) return start - it->timestamp;
-  }
-  return i == 0 ? 0.0 : std::numeric_limits<double>::infinity();
 }
 
 std::vector<RelocalisationEvent> Atlas::anchor_by_loops(const std::vector<LoopCandidate>& loops) {

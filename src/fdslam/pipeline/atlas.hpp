@@ -135,9 +135,6 @@ class Atlas {
   /// between consecutive frames where either is lost (tracked frames of unanchored sub-maps in between
   /// measured their motion); infinity when no such frame is there.
   double lost_interval_s() const;
-  /// Seconds from the last tracked frame before sub-map i's first frame to it (0 when i is the first
-  /// sub-map or nothing before it was lost; infinity when no frame before it was tracked).
-  double lost_before_s(std::size_t i) const;
   const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
   /// A frame was relocalised against the loaded map, or a sub-map of this run joined it.
   bool found_loaded_map() const;

@@ -32,8 +32,9 @@ std::pair<double, double> Chain::drift(int a, int b) const {
   for (int i = a + 1; i <= b; ++i) {
     const double lost = lost_s[std::size_t(i)];
     if (lost > 0.0) {  // a guess: as far as the camera could have moved unseen (infinite when unknown)
-      t += motion.jump_translation + motion.max_speed * lost;
-      r += motion.jump_rotation_deg + motion.max_turn_rate_deg * lost;
+      const auto [reach_t, reach_r] = motion.reach(lost);
+      t += reach_t;
+      r += reach_r;
       continue;
     }
     const double length = (T_world_keyframe[i - 1].inverse() * T_world_keyframe[i]).translation().norm();
@@ -49,22 +50,31 @@ bool Chain::linked(int a, int b) const {
   return true;
 }
 
-std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const Chain& chain) {
-  const auto [max_t, max_r] = chain.drift(j, k);
-  const PoseError e = pose_error(chain.T_world_keyframe[j].inverse() * chain.T_world_keyframe[k], T_j_k);
+namespace {
+
+/// Why two world poses of one sub-map, reached through sub-maps a and b (a < b), are further apart than
+/// the drift of the chain a..b allows (`what` says which two), or empty.
+std::string beyond_drift(const Pose& T_world_via_a, const Pose& T_world_via_b, int a, int b, const Chain& chain,
+                         const char* what) {
+  const auto [max_t, max_r] = chain.drift(a, b);
+  const PoseError e = pose_error(T_world_via_a, T_world_via_b);
   if (e.translation <= max_t && e.rotation_deg <= max_r) return {};
-  return fmt::format("disagrees with the odometry ({:.3f} m / {:.1f} deg; allowed {:.3f} m / {:.1f} deg)",
-                     e.translation, e.rotation_deg, max_t, max_r);
+  return fmt::format("{} ({:.3f} m / {:.1f} deg; allowed {:.3f} m / {:.1f} deg)", what, e.translation,
+                     e.rotation_deg, max_t, max_r);
+}
+
+}  // namespace
+
+std::string odometry_disagreement(int j, int k, const Pose& T_j_k, const Chain& chain) {
+  return beyond_drift(chain.T_world_keyframe[j] * T_j_k, chain.T_world_keyframe[k], j, k, chain,
+                      "disagrees with the odometry");
 }
 
 std::string loops_disagree(int a, const Pose& T_a_k, int b, const Pose& T_b_k, const Chain& chain) {
   if (a == b) return {};
   if (a > b) return loops_disagree(b, T_b_k, a, T_a_k, chain);
-  const auto [max_t, max_r] = chain.drift(a, b);
-  const PoseError e = pose_error(chain.T_world_keyframe[a] * T_a_k, chain.T_world_keyframe[b] * T_b_k);
-  if (e.translation <= max_t && e.rotation_deg <= max_r) return {};
-  return fmt::format("contradicts another loop of the sub-map ({:.3f} m / {:.1f} deg apart; allowed {:.3f} m / "
-                     "{:.1f} deg)", e.translation, e.rotation_deg, max_t, max_r);
+  return beyond_drift(chain.T_world_keyframe[a] * T_a_k, chain.T_world_keyframe[b] * T_b_k, a, b, chain,
+                      "contradicts another loop of the sub-map");
 }
 
 std::vector<LoopCandidate> align_to_older_submaps(int k, bool started_lost, const DenseLoopViews& views,
@@ -86,13 +96,8 @@ std::vector<LoopCandidate> align_to_older_submaps(int k, bool started_lost, cons
     c.submap = k;
     c.candidate = j;
     c.rank = -1;
-    c.tracked = check.tracked;
-    c.inlier_fraction = check.inlier_fraction;
-    c.scores = check.scores;
-    c.verify_ms = check.ms;
-    c.accepted = check.accepted;
+    c.take(check);
     c.reason = check.accepted ? "near the pose guess" : check.why_not();
-    c.T_candidate_submap = check.T_target_view;
     out.push_back(c);
   }
   return out;

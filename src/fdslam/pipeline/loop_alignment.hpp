@@ -33,7 +33,8 @@ struct LoopInjection {
 /// rotation_deg + rotation_deg_per_metre * L, L the chain's path length (m) at the back-end's poses. On the
 /// sequences with ground truth the keyframes' relative error stays under 0.08 m and 5.6 deg for paths up to
 /// 8 m (docs/records/loop_verification.md); 5 % of the path is 2.5x the worst rate measured beyond 2 m.
-/// A chain broken by a loss (a sub-map started lost and not relocalised) gives no bound.
+/// A link broken by a loss (a sub-map started lost and not relocalised) is bounded instead by how far the
+/// camera can have moved while lost (MotionLimits; Chain::drift).
 struct OdometryBound {
   double translation = 0.1;             ///< m
   double translation_per_metre = 0.05;  ///< m/m

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fdslam/core/types.hpp"
@@ -29,6 +30,23 @@ struct LoopCandidate {
   bool accepted = false;
   std::string reason;  ///< why not accepted ("few inliers", "not tracked", "small overlap", "linked")
   Pose T_candidate_submap = Pose::Identity();
+
+  /// What one dense check (verify_alignment) measured: tracked, inlier fraction, scores, time, its verdict
+  /// and the corrected pose (reason is the caller's).
+  void take(const AlignmentCheck& check) {
+    tracked = check.tracked;
+    inlier_fraction = check.inlier_fraction;
+    scores = check.scores;
+    verify_ms = check.ms;
+    accepted = check.accepted;
+    T_candidate_submap = check.T_target_view;
+  }
+  /// An accepted candidate refused after all, for `why` (nothing happens when `why` is empty).
+  void refuse(std::string why) {
+    if (!accepted || why.empty()) return;
+    accepted = false;
+    reason = std::move(why);
+  }
 };
 
 /// Every loop candidate of a run, learned or dense (rank -1: found near the pose guess by

@@ -47,7 +47,7 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
   std::vector<double> lost_s(index + 1, 0.0);
   for (std::size_t i = 1; i <= index; ++i)
     if (atlas.submap(i).started_lost && !atlas.submap(i).anchored)
-      lost_s[i] = std::max(atlas.lost_before_s(i), 1e-6);  // > 0: a guessed link
+      lost_s[i] = std::max(atlas.submap(i).unobserved_s, 1e-6);  // > 0: a guessed link
   return [volumes = atlas.volumes(index + 1), keyframes = atlas.keyframes(index + 1),
           lost_s = std::move(lost_s), k = static_cast<int>(index), lost, dense, places = places_, log = log_,
           camera = camera_, verifier = verifier_, config = config_,
@@ -70,13 +70,6 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
                                chain);
       return why;
     };
-    const auto refuse_if_vetoed = [&](LoopCandidate& c) {
-      if (!c.accepted) return;
-      if (std::string why = veto(c); !why.empty()) {
-        c.accepted = false;
-        c.reason = std::move(why);
-      }
-    };
     const auto pyramid = pyramid_of(k);
     std::vector<LoopCandidate> tried;
     if (dense) tried = align_to_older_submaps(k, lost, {pyramid, volumes, pyramid_of}, poses, *verifier, config);
@@ -91,19 +84,14 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
         const AlignmentCheck check =
             verifier->verify_alignment(*volumes[j], c.T_candidate_submap, pyramid, model,
                                        {[&] { return pyramid_of(int(j)); }, volumes[std::size_t(k)].get()});
-        c.tracked = check.tracked;
-        c.inlier_fraction = check.inlier_fraction;
-        c.scores = check.scores;
-        c.verify_ms = check.ms;
-        c.accepted = check.accepted;
+        c.take(check);
         c.reason = check.accepted ? "injected" : "injected: " + check.why_not();
-        c.T_candidate_submap = check.T_target_view;
       }
       tried.push_back(c);
     }
     std::vector<backend::RelativePoseConstraint> out;
     for (LoopCandidate& c : tried) {
-      if (c.rank == -1 || !config.inject.skip_verification) refuse_if_vetoed(c);
+      if (c.accepted && (c.rank == -1 || !config.inject.skip_verification)) c.refuse(veto(c));
       if (c.accepted) kept.push_back(&c);
     }
     for (const LoopCandidate* c : kept)

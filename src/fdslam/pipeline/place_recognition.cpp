@@ -102,31 +102,27 @@ std::vector<LoopCandidate> PlaceDatabase::match(int k, const place::CloudDescrip
 void PlaceDatabase::verify(LoopCandidate& c, const Pose& T_ransac, const SubmapViews& views) const {
   const std::size_t j = std::size_t(c.candidate), k = std::size_t(c.submap);
   SurfaceImage model;
-  const auto keyframe_of = [&](std::size_t i) {
-    return views.older_keyframe ? std::function<odometry::FramePyramid()>([&, i] {
-      return i == k ? views.keyframe : views.older_keyframe(int(i));
-    })
-                                : std::function<odometry::FramePyramid()>();
+  // The second look's other side when sub-map `target` is aligned to from sub-map `view`'s keyframe.
+  const auto other_side = [&](std::size_t target, std::size_t view) {
+    CounterEvidence other{{}, views.volumes[view].get()};
+    if (views.older_keyframe)
+      other.target_keyframe = [&views, target, k] {
+        return target == k ? views.keyframe : views.older_keyframe(int(target));
+      };
+    return other;
   };
-  const AlignmentCheck there = views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe,
-                                                               model, {keyframe_of(j), views.volumes[k].get()});
-  c.tracked = there.tracked;
-  c.inlier_fraction = there.inlier_fraction;
-  c.scores = there.scores;
-  c.verify_ms = there.ms;
+  const AlignmentCheck there =
+      views.verifier.verify_alignment(*views.volumes[j], T_ransac, views.keyframe, model, other_side(j, k));
+  c.take(there);
   const Pose T_j_k = there.T_target_view;
-  c.T_candidate_submap = T_j_k;
-  if (there.accepted) {
-    c.accepted = true;
-    return;
-  }
+  if (there.accepted) return;
   c.reason = there.why_not();
   // A second look that failed is final; a small overlap from k's side is tried from j's.
   if (!there.tracked || !there.scores.failed.empty() || !views.older_keyframe) return;
   // The other way: j's keyframe (the origin of sub-map j) against sub-map k seen from there.
   const AlignmentCheck back =
       views.verifier.verify_alignment(*views.volumes[k], T_j_k.inverse(), views.older_keyframe(int(j)), model,
-                                      {keyframe_of(k), views.volumes[j].get()});
+                                      other_side(k, j));
   const Pose T_k_j = back.T_target_view;
   c.verify_ms += back.ms;
   if (!back.tracked || !views.verifier.agree(T_j_k, T_k_j)) return;
@@ -156,11 +152,7 @@ std::vector<backend::RelativePoseConstraint> PlaceDatabase::add_submap(int k, co
     std::vector<LoopCandidate> log = match(k, *query, older, views, timing);
     if (veto)
       for (LoopCandidate& c : log)
-        if (c.accepted)
-          if (std::string why = veto(c); !why.empty()) {
-            c.accepted = false;
-            c.reason = std::move(why);
-          }
+        if (c.accepted) c.refuse(veto(c));
     for (const LoopCandidate& c : log)
       if (c.accepted)
         out.push_back({c.candidate, k, c.T_candidate_submap, sigma_translation, sigma_rotation});

@@ -105,11 +105,7 @@ std::optional<SegmentAnchor> Relocaliser::collect(const Atlas& atlas, bool wait)
   if (!wait && task_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return std::nullopt;
   std::vector<LoopCandidate> found = task_.get();
   for (LoopCandidate& c : found)  // no odometry checks a relocalisation: the stricter evidence
-    if (c.accepted)
-      if (std::string why = verifier_->unlinked_failure(c.scores); !why.empty()) {
-        c.accepted = false;
-        c.reason = std::move(why);
-      }
+    if (c.accepted) c.refuse(verifier_->unlinked_failure(c.scores));
   candidates_.insert(candidates_.end(), found.begin(), found.end());
   const std::size_t active = atlas.active_index();
   // The segment may have been anchored meanwhile, or given up for another one.

@@ -28,6 +28,9 @@ struct Submap {
   std::size_t first_frame = 0;  ///< frame range [first_frame, last_frame]
   std::size_t last_frame = 0;
   bool started_lost = false;  ///< started because tracking was lost (its pose is a guess until relocalised)
+  /// With started_lost: seconds from the last tracked frame before it to its first frame (how long the
+  /// camera moved unobserved; infinity when no frame before it was tracked).
+  double unobserved_s = 0.0;
   /// Its pose relative to the map is known: false from a tracking loss (and for the sub-maps that follow it)
   /// until a frame is relocalised (pipeline/relocalisation.hpp). The frames of a sub-map that is never
   /// anchored have no known world pose.

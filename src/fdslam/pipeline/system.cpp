@@ -167,17 +167,14 @@ void System::integrate(const RgbdFrame& frame, const Pose& T_submap_camera, Fram
 }
 
 /// Why the lost segment cannot have moved from where it was guessed to be to T_target_active (the active
-/// sub-map in the target's frame) in the time the camera was lost (MotionLimits), or
-/// empty.
+/// sub-map in the target's frame) in the time the camera was lost (MotionLimits), or empty.
 std::string System::implausible_jump(std::size_t target, const Pose& T_target_active) const {
-  const MotionLimits& c = config_.relocalisation.motion;
   const double dt = atlas_.lost_interval_s();
   if (!std::isfinite(dt)) return {};
   const Pose T_world_guess = atlas_.active().T_world_submap;
   const Pose T_world_found = atlas_.submap(target).T_world_submap * T_target_active;
   const PoseError jump = pose_error(T_world_guess, T_world_found);
-  const double max_t = c.jump_translation + c.max_speed * dt;
-  const double max_r = c.jump_rotation_deg + c.max_turn_rate_deg * dt;
+  const auto [max_t, max_r] = config_.relocalisation.motion.reach(dt);
   if (jump.translation <= max_t && jump.rotation_deg <= max_r) return {};
   return fmt::format("a jump of {:.2f} m / {:.0f} deg in {:.2f} s lost (at most {:.2f} m / {:.0f} deg)",
                      jump.translation, jump.rotation_deg, dt, max_t, max_r);

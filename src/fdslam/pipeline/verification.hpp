@@ -14,9 +14,10 @@
 //       surface, those within agree_distance point-to-plane and the tracker's normal gate,
 //         agreement = #{|n_r . (p_v - p_r)| < agree_distance, n_v . n_r >= cos(gate)} / #{both valid};  (2)
 //     - free space: a view point q = T_target_view p_v that the target's keyframe camera sees in front of
-//       what it measured there (the nearest depth of the 3x3 pixels around q's projection) by more than
-//       free_space_margin is surface where the target's camera saw through the air,
-//         free_space_violation = #{q_z < z_keyframe - margin} / #{q seen by the keyframe};            (3)
+//       what it measured there (the nearest depth z of the 3x3 pixels around q's projection) by more than
+//       margin(z) = free_space_margin + free_space_margin_per_m2 z^2 is surface where the target's camera
+//       saw through the air,
+//         free_space_violation = #{q_z < z - margin(z)} / #{q seen by the keyframe};                  (3)
 //       and, over the whole sub-map, a view point in a target voxel observed free (normalised TSDF
 //       saturated: more than the truncation in front of an observed surface),
 //         volume_violation = #{tsdf(q) >= 0.99} / #{q in observed voxels};                           (4)
@@ -27,6 +28,7 @@
 //     side saw free space without (3) or (4) showing it, which needs no texture.
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "fdslam/core/camera.hpp"
 #include "fdslam/core/surface_image.hpp"
@@ -48,6 +50,10 @@ struct MotionLimits {
   double max_turn_rate_deg = 360.0;  ///< degrees/s
   double jump_translation = 0.2;     ///< m
   double jump_rotation_deg = 15.0;   ///< degrees
+  /// How far the camera can have moved after `seconds` unobserved: translation (m), rotation (degrees).
+  std::pair<double, double> reach(double seconds) const {
+    return {jump_translation + max_speed * seconds, jump_rotation_deg + max_turn_rate_deg * seconds};
+  }
   /// Throws InputError naming `what` for a negative or non-finite limit.
   void validate(const std::string& what) const;
 };
@@ -79,7 +85,7 @@ struct VerificationConfig {
   bool second_look = true;
   /// A match with no odometry to check it against (a relocalisation, a loop across a loss) must show
   /// free-space evidence measured, and violations under this fraction of the limits above
-  /// (AlignmentVerifier::unconfirmed_failure).
+  /// (AlignmentVerifier::unlinked_failure).
   double unlinked_factor = 0.5;
 
   /// Throws InputError naming the field for a fraction outside (0, 1] or a non-positive agreement.

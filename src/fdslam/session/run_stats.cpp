@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "fdslam/core/se3.hpp"
 #include "fdslam/eval/stats.hpp"
@@ -63,7 +62,6 @@ nlohmann::json pose_json(const Pose& T) {
   return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
 }
 
-/// One loop or relocalisation candidate, with the keyframes the ground-truth check compares.
 /// The second look's scores (pipeline/verification.hpp); -1: not measured, null: infinite (degenerate).
 nlohmann::json scores_json(const pipeline::AlignmentScores& s) {
   return {{"overlap", s.overlap},
@@ -76,6 +74,7 @@ nlohmann::json scores_json(const pipeline::AlignmentScores& s) {
           {"failed", s.failed}};
 }
 
+/// One loop or relocalisation candidate, with the keyframes the ground-truth check compares.
 nlohmann::json candidate_json(const pipeline::System& system, const pipeline::LoopCandidate& c) {
   nlohmann::json j = {{"submap", c.submap},
                       {"target_submap", c.candidate},
@@ -276,9 +275,9 @@ int check_against_ground_truth(const io::Dataset& dataset, nlohmann::json& entri
     const auto T_world_submap = dataset.ground_truth(r["keyframe"].get<std::size_t>());
     if (!T_world_target || !T_world_submap) continue;
     // How far apart the two keyframes truly are (for recall: which candidates were true loops at all).
-    const Pose T_true = T_world_target->inverse() * *T_world_submap;
-    r["gt_distance_m"] = T_true.translation().norm();
-    r["gt_angle_deg"] = rotation_angle(T_true.rotation()) * 180.0 / std::numbers::pi;
+    const PoseError apart = pose_error(*T_world_target, *T_world_submap);
+    r["gt_distance_m"] = apart.translation;
+    r["gt_angle_deg"] = apart.rotation_deg;
     if (!r.contains("T_target_submap")) continue;
     const std::vector<double> v = r["T_target_submap"].get<std::vector<double>>();
     const Pose estimate = pose_from_tq(Vec3(v[0], v[1], v[2]), Quat(v[6], v[3], v[4], v[5]));  // pose_json's
