@@ -17,9 +17,9 @@ fdslam=$build/src/fdslam/app/fdslam
 source "$(dirname "$0")/lib.sh"
 [[ -x "$fdslam" ]] || { echo "fault_injection: $fdslam not found (make build first)" >&2; exit 1; }
 out=out/faults
-mkdir -p "$out/data"
-[[ -d $out/data/loop ]] || "$fdslam" synth "$out/data/loop" --frames 600 --width 320 --height 240 > /dev/null 2>&1
-seqs=("redkitchen|$data/7scenes_redkitchen" "fr1_rpy|$data/tum_fr1_rpy" "synth_loop|$out/data/loop")
+mkdir -p "$out"
+loop=$(synth_once loop --frames 600 --width 320 --height 240)  # the standard runs' synthetic loop
+seqs=("redkitchen|$data/7scenes_redkitchen" "fr1_rpy|$data/tum_fr1_rpy" "synth_loop|$loop")
 mags=("0.2|5" "0.5|15" "1.0|30")
 config() {  # config FILE EVERY T R SKIP ROBUST(or empty for the default)
   {

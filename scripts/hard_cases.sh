@@ -18,18 +18,13 @@ source "$(dirname "$0")/lib.sh"
 tag=defaults
 [[ -n "$cfg" ]] && { [[ -f "$cfg" ]] || { echo "hard_cases: $cfg not found" >&2; exit 1; }; tag=$(basename "$cfg" .yaml); }
 out=out/hard
-mkdir -p "$out/data" "$out/$tag"
+mkdir -p "$out/$tag"
 small=(--width 320 --height 240)
-synth() {  # synth NAME OPTIONS...: generated once (at 320x240 unless the options give a size)
-  local name=$1
-  shift
-  [[ -d $out/data/$name ]] || "$fdslam" synth "$out/data/$name" "$@" > "$out/data/$name.log" 2>&1
-}
-synth loop --frames 600 "${small[@]}"
-synth textureless1 --frames 600 --scene random --seed 1 --texturing textureless "${small[@]}"
-synth textureless2 --frames 600 --scene random --seed 2 --texturing textureless "${small[@]}"
+loop=$(synth_once loop --frames 600 "${small[@]}")  # the standard runs' synthetic loop
+textureless1=$(synth_once textureless1 --frames 600 --scene random --seed 1 --texturing textureless "${small[@]}")
+textureless2=$(synth_once textureless2 --frames 600 --scene random --seed 2 --texturing textureless "${small[@]}")
 # 640x480: at 320x240 the tracker loses the corridor's close walls (too few inliers at the coarse model)
-synth identical --scene building --identical-rooms --frames 4200
+identical=$(synth_once identical --scene building --identical-rooms --frames 4200)
 
 rk=$data/7scenes_redkitchen rpy=$data/tum_fr1_rpy rpyb=$data/tum_fr1_rpy_b
 runs=(  # name|sequence|options
@@ -38,18 +33,20 @@ runs=(  # name|sequence|options
   "rk_jump_c|$rk|--frames 0:300,700:1000 --stride 5"
   "rpy_stride3|$rpy|--stride 3" "rpy_stride5|$rpy|--stride 5" "rpy_jump|$rpy|--frames 0:50,90:150"
   "rpyb_stride3|$rpyb|--stride 3" "rpyb_stride5|$rpyb|--stride 5"
-  "synth_stride6|$out/data/loop|--stride 6" "synth_stride10|$out/data/loop|--stride 10"
-  "textureless1_stride4|$out/data/textureless1|--stride 4"
-  "textureless2_stride4|$out/data/textureless2|--stride 4"
-  "identical_rooms|$out/data/identical|" "identical_rooms_stride2|$out/data/identical|--stride 2"
+  "synth_stride6|$loop|--stride 6" "synth_stride10|$loop|--stride 10"
+  "textureless1_stride4|$textureless1|--stride 4"
+  "textureless2_stride4|$textureless2|--stride 4"
+  "identical_rooms|$identical|" "identical_rooms_stride2|$identical|--stride 2"
 )
+ran=()  # the table shows these runs only (not those an earlier run left in the folder)
 for r in "${runs[@]}"; do
   IFS='|' read -r name seq opts <<< "$r"
   [[ -n "$filter" && ! $name =~ $filter ]] && continue
+  ran+=("$name")
   dir=$out/$tag/$name
   if [[ ! -d "$seq" ]]; then echo "hard_cases: $seq not found, $name skipped" >&2; rm -rf "$dir"; continue; fi
   # shellcheck disable=SC2086  # $opts holds several options
   run_fdslam ${cfg:+-c "$cfg"} run "$seq" $opts --no-mesh --out "$dir" > "$dir.log" 2>&1 ||
     echo "hard_cases: $name failed (see $dir.log)" >&2
 done
-python3 "$(dirname "$0")/hard_cases_table.py" "$out/$tag" | tee "$out/$tag/table.md"
+python3 "$(dirname "$0")/hard_cases_table.py" "$out/$tag" "${ran[@]}" | tee "$out/$tag/table.md"

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """Tabulates the loop and relocalisation decisions of the runs under a folder (scripts/hard_cases.sh).
+   hard_cases_table.py FOLDER [RUN ...]     (RUN: the run folders to show; default all under FOLDER)
 
 For each run folder holding a stats.json: the tracked fraction, ATE, and every decision counted against the
 ground truth that `fdslam run` wrote into stats.json (`false`: eval::check_match, 0.1 m / 5 degrees):
@@ -17,8 +18,8 @@ import os
 import sys
 
 
-def rows(folder):
-    for name in sorted(os.listdir(folder)):
+def rows(folder, names):
+    for name in sorted(names or os.listdir(folder)):
         path = os.path.join(folder, name, "stats.json")
         if os.path.isfile(path):
             with open(path) as f:
@@ -55,11 +56,12 @@ def reloc_counts(stats):
 
 def main():
     folder = sys.argv[1] if len(sys.argv) > 1 else "out/hard/defaults"
+    names = sys.argv[2:]  # the runs to show (default: every run folder there)
     print("| run | tracked | ATE (m) | loops acc T / F | loops rej T | avail | recall | relocs acc T / F |"
           " reloc cand rej F | relocs refused T / F | verify ms |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     total = [0] * 10
-    for name, s in rows(folder):
+    for name, s in rows(folder, names):
         lt, lf, lr, av, got = loop_counts(s)
         rt, rf, rcf, xt, xf = reloc_counts(s)
         ate = s.get("ate_rmse")

@@ -15,3 +15,17 @@ stats_field() {
   v=$(grep -m1 "\"$1\"" "$2" | sed 's/.*: *//; s/,$//') || true
   echo "${v:-nan}"
 }
+
+# synth_once NAME OPTIONS... -> prints out/synth/NAME after `fdslam synth` has written it there with OPTIONS,
+# once: the measurement scripts share these sequences (a folder without groundtruth.txt, written last, is an
+# interrupted one and is written again). The log goes to out/synth/NAME.log.
+synth_once() {
+  local dir=out/synth/$1
+  shift
+  if [[ ! -f $dir/groundtruth.txt ]]; then
+    mkdir -p out/synth
+    rm -rf "$dir"
+    "$fdslam" synth "$dir" "$@" > "$dir.log" 2>&1 || { echo "fdslam synth $dir failed (see $dir.log)" >&2; return 1; }
+  fi
+  echo "$dir"
+}

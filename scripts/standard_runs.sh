@@ -17,17 +17,16 @@ out=out/standard
 configs=("$@")
 [[ ${#configs[@]} -gt 0 ]] || configs=("")
 [[ -x "$fdslam" ]] || { echo "standard_runs: $fdslam not found (make build first)" >&2; exit 1; }
-mkdir -p "$out/data"
 small=(--frames 600 --width 320 --height 240)
-[[ -d $out/data/loop ]] || "$fdslam" synth "$out/data/loop" "${small[@]}" > /dev/null 2>&1
-[[ -d $out/data/blackout ]] || "$fdslam" synth "$out/data/blackout" "${small[@]}" --blackout 200:300 > /dev/null 2>&1
-[[ -d $out/data/room1 ]] || "$fdslam" synth "$out/data/room1" "${small[@]}" --scene random --seed 1 > /dev/null 2>&1
+loop=$(synth_once loop "${small[@]}")
+blackout=$(synth_once blackout "${small[@]}" --blackout 200:300)
+room1=$(synth_once room1 "${small[@]}" --scene random --seed 1)
 
 rk=$data/7scenes_redkitchen
 runs=(  # name|sequence|options
   "redkitchen|$rk|" "stride10|$rk|--stride 10" "stride20|$rk|--stride 20" "stride30|$rk|--stride 30"
-  "kidnap|$rk|--frames 0:400,650:1000" "fr1_rpy|$data/tum_fr1_rpy|" "synth_loop|$out/data/loop|"
-  "synth_blackout|$out/data/blackout|" "room1|$out/data/room1|"
+  "kidnap|$rk|--frames 0:400,650:1000" "fr1_rpy|$data/tum_fr1_rpy|" "synth_loop|$loop|"
+  "synth_blackout|$blackout|" "room1|$room1|"
 )
 {
 printf '| config |'
