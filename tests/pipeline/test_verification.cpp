@@ -168,6 +168,65 @@ TEST(Verification, TheSecondLookPassesTheTruePoseAndFailsShiftedRotatedAndWrongP
   EXPECT_FALSE(t.at(toward, false).failed.empty());
 }
 
+/// `view` with the points of `pixel(u, v)` moved `metres(z)` toward its camera, along their rays (a copy:
+/// the pyramid's images are shared).
+template <class Metres, class Pick>
+odometry::FramePyramid pulled(const odometry::FramePyramid& view, Metres metres, Pick pixel) {
+  odometry::FramePyramid out = view;
+  cv::Mat points = view.levels.front().points.clone();
+  for (int v = 0; v < points.rows; ++v)
+    for (int u = 0; u < points.cols; ++u) {
+      cv::Vec3f& p = points.at<cv::Vec3f>(v, u);
+      if (std::isnan(p[0]) || !pixel(u, v)) continue;
+      p *= static_cast<float>(1.0 - metres(p[2]) / cv::norm(p));
+    }
+  out.levels.front().points = points;
+  return out;
+}
+
+// Depth noise within the sensor's margin along the view's rays (0.9 margin(z) toward the camera, past the
+// 3 cm truncation) is not a violation, nor are mixed pixels at depth edges (a checkerboard pulled 0.5 m
+// out of a quarter of the image: every pixel of it is at an edge); a solid patch of that quarter pulled
+// 0.5 m is surface in the other side's free space.
+TEST(Verification, DepthNoiseAndMixedPixelsAreNotViolationsButASurfaceInTheAirIs) {
+  const SecondLook t;
+  const Pose truth = t.s.T_a_b(0, 6);
+  const int cols = t.kf_b.levels.front().points.cols;
+  const auto scores = [&](const odometry::FramePyramid& view) {
+    SurfaceImage scratch;
+    return t.verifier.second_look(*t.a, truth, view, t.information, scratch, {[&] { return t.kf_a; }, t.b.get()});
+  };
+  const auto quarter = [cols](int u, int) { return u < cols / 4; };
+  const VerificationConfig& c = t.verifier.config();
+  const auto noise = [&c](float z) { return 0.9 * (c.free_space_margin + c.free_space_margin_per_m2 * z * z); };
+  const auto far = [](float) { return 0.5; };
+  // Every third pixel of every third row: a sparse, noisy subset whose 4-neighbours are all on the surface.
+  const AlignmentScores noisy = scores(pulled(t.kf_b, noise, [](int u, int v) { return u % 3 == 0 && v % 3 == 0; }));
+  const AlignmentScores mixed =
+      scores(pulled(t.kf_b, far, [&](int u, int v) { return quarter(u, v) && (u + v) % 2 == 0; }));
+  const AlignmentScores in_air = scores(pulled(t.kf_b, far, quarter));
+  std::cout << "noise: free space " << noisy.free_space_violation << ", volume " << noisy.volume_violation
+            << "; mixed pixels: " << mixed.free_space_violation << ", " << mixed.volume_violation
+            << "; surface in the air: " << in_air.free_space_violation << ", " << in_air.volume_violation << "\n";
+  EXPECT_TRUE(noisy.failed.empty()) << noisy.failed;
+  EXPECT_LT(noisy.volume_violation, 0.005);  // without the shift along the ray: 0.016 (Eq. 4)
+  EXPECT_TRUE(mixed.failed.empty()) << mixed.failed;
+  EXPECT_LT(mixed.free_space_violation, 0.02);
+  EXPECT_FALSE(in_air.failed.empty());
+  EXPECT_GT(std::max(in_air.free_space_violation, in_air.volume_violation), 0.1);
+}
+
+// A pose that puts the view behind the target's keyframe camera: nothing of it is seen from there, so no
+// free space can contradict it, and it is not confirmed either.
+TEST(Verification, ACandidateTheKeyframeDoesNotSeeFails) {
+  const SecondLook t;
+  Pose behind = t.s.T_a_b(0, 0);
+  behind.linear() = behind.rotation() * Eigen::AngleAxisd(kPi, Vec3::UnitY()).toRotationMatrix();
+  const AlignmentScores s = t.at(behind, false);
+  EXPECT_LT(s.free_space_violation, 0.0);
+  EXPECT_EQ(s.failed, "not seen by the keyframe");
+}
+
 // A wall sliding along a wall: an information with no translation along one axis is degenerate.
 TEST(Verification, ADegenerateAlignmentIsNotConfirmed) {
   const SecondLook t;

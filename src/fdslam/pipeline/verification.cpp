@@ -29,6 +29,20 @@ struct WayCounts {
 
 constexpr int kStep = 2;  // every second pixel in each direction: ~19k points at 320x240, plenty to count
 
+/// A depth edge of `image` at (u, v) (a valid pixel of depth z): a 4-neighbour without depth, or one whose
+/// depth differs by more than `jump` (m). Depth sensors put mixed pixels there, between the foreground and
+/// the background, where neither side measured a surface; they are left out of Eqs. (3) and (4).
+bool depth_edge(const SurfaceImage& image, int u, int v, float z, float jump) {
+  constexpr int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+  for (int k = 0; k < 4; ++k) {
+    const int x = u + du[k], y = v + dv[k];
+    if (x < 0 || y < 0 || x >= image.points.cols || y >= image.points.rows) continue;
+    const float zn = image.points.at<cv::Vec3f>(y, x)[2];
+    if (!(zn > 0.0f) || std::abs(zn - z) > jump) return true;
+  }
+  return false;
+}
+
 /// The nearest valid depth of the 3x3 pixels around (u, v) of `image` (its points' z), or 0.
 float nearest_depth(const SurfaceImage& image, int u, int v) {
   float z_min = 0.0f;
@@ -38,6 +52,13 @@ float nearest_depth(const SurfaceImage& image, int u, int v) {
       if (std::isfinite(z) && z > 0.0f && (z_min == 0.0f || z < z_min)) z_min = z;
     }
   return z_min;
+}
+
+/// The target volume observed q as free space: the normalised TSDF saturated (more than the truncation in
+/// front of an observed surface).
+bool observed_free(const map::TsdfVolume& volume, const Eigen::Vector3f& q) {
+  const auto sample = volume.sample(q);
+  return sample && sample->weight > 0.0f && sample->tsdf >= 0.99f;
 }
 
 /// One way: `view` (points in the view camera) against `rendered` (the target ray-cast at T_target_view,
@@ -66,6 +87,8 @@ WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, cons
         const float distance = std::abs((pv - pr).dot(nr));
         if (distance < agree_distance && nv.dot(nr) >= cos_gate) ++n.agree;
       }
+      const float view_margin = margin + margin_per_m2 * p.z() * p.z();  // margin(z) at the view's depth
+      if (depth_edge(view, u, v, p.z(), view_margin)) continue;  // counted in Eq. (2) only
       const Eigen::Vector3f q = R * p + t;  // in the target frame
       if (keyframe && q.z() > 0.0f) {
         const Vec2 uv = keyframe->camera.project(q.cast<double>());
@@ -79,7 +102,7 @@ WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, cons
       }
       if (const auto sample = volume.sample(q); sample && sample->weight > 0.0f) {
         ++n.observed;
-        n.in_free += sample->tsdf >= 0.99f ? 1 : 0;
+        n.in_free += sample->tsdf >= 0.99f && observed_free(volume, q + (R * p).normalized() * view_margin);
       }
     }
   }
@@ -209,7 +232,9 @@ AlignmentScores AlignmentVerifier::second_look(const map::VolumeHandle& target, 
   s.sigma_translation = worst_sigma(information, 0);
   s.sigma_rotation_deg = worst_sigma(information, 3) * 180.0 / std::numbers::pi;
   const VerificationConfig& c = config_;
-  if (s.agreement >= 0.0 && s.agreement < c.min_agreement)
+  if (keyframe && s.free_space_violation < 0.0)
+    s.failed = "not seen by the keyframe";
+  else if (s.agreement >= 0.0 && s.agreement < c.min_agreement)
     s.failed = "surface disagrees";
   else if (s.free_space_violation > c.max_free_space_violation)
     s.failed = "surface in the keyframe's free space";

@@ -18,9 +18,14 @@
 //       margin(z) = free_space_margin + free_space_margin_per_m2 z^2 is surface where the target's camera
 //       saw through the air,
 //         free_space_violation = #{q_z < z - margin(z)} / #{q seen by the keyframe};                  (3)
-//       and, over the whole sub-map, a view point in a target voxel observed free (normalised TSDF
-//       saturated: more than the truncation in front of an observed surface),
-//         volume_violation = #{tsdf(q) >= 0.99} / #{q in observed voxels};                           (4)
+//       and, over the whole sub-map, a view point that lies in target voxels observed free (normalised
+//       TSDF saturated: more than the truncation in front of an observed surface) still after moving it
+//       margin(z_v) further along its own ray (z_v: its depth in the view), the view's depth noise, as (3)
+//       allows the keyframe's,
+//         volume_violation = #{free(q) and free(q + margin(z_v) d_v)} / #{q in observed voxels};     (4)
+//       view pixels at a depth edge (a 4-neighbour missing or margin(z_v) away in depth: the sensor's
+//       mixed pixels) count in neither. A candidate the target's keyframe does not see (3 unmeasured,
+//       fewer than 200 points) fails: without that view there is no free space to contradict it;
 //     - conditioning: the worst-direction sigmas of the final alignment, 1/sqrt(lambda_min) of the
 //       Schur complements of TrackingResult::information (translation and rotation blocks; residuals of
 //       one Huber scale), so that a wall sliding along a wall is degenerate, not confirmed.
