@@ -73,6 +73,26 @@ TEST(Atlas, AnchoringMovesTheWholeUnanchoredSegmentRigidly) {
   expect_near(atlas.submap(1).T_world_submap, before_1, 0.0);
 }
 
+// The link into a sub-map that started lost is a guess until both sides are anchored: relocalising the
+// newer segment (sub-map 3, to sub-map 0) does not measure where it is relative to an older segment still
+// unanchored (sub-maps 1-2); relocalising a segment right after an anchored one does.
+TEST(Atlas, ALinkAcrossALossIsAGuessUntilBothSidesAreAnchored) {
+  Atlas atlas = atlas_of({pose(0, 0, 0, 0), pose(1, 0, 0, 0), pose(2, 0, 0, 0), pose(3, 0, 0, 0)},
+                         {false, true, false, true});
+  EXPECT_EQ(atlas.guessed_link_s(0), 0.0);
+  EXPECT_GT(atlas.guessed_link_s(1), 0.0);
+  EXPECT_EQ(atlas.guessed_link_s(2), 0.0) << "odometry";
+  EXPECT_GT(atlas.guessed_link_s(3), 0.0);
+  atlas.anchor_segment(0, pose(3, 0, 0, 0));
+  ASSERT_TRUE(atlas.submap(3).anchored);
+  ASSERT_FALSE(atlas.submap(2).anchored);
+  EXPECT_GT(atlas.guessed_link_s(3), 0.0) << "sub-map 2 is still where it was guessed";
+
+  Atlas next = atlas_of({pose(0, 0, 0, 0), pose(1, 0, 0, 0)}, {false, true});
+  next.anchor_segment(0, pose(1, 0, 0, 0));
+  EXPECT_EQ(next.guessed_link_s(1), 0.0);
+}
+
 // A frame's pose is its sub-map's pose times its own; it is known only in an anchored sub-map and when the
 // frame had depth (a frame lost for want of depth keeps a guess).
 TEST(Atlas, OnlyFramesInAnchoredSubmapsHaveAKnownPose) {

@@ -89,6 +89,12 @@ double Atlas::lost_interval_s() const {
   return std::numeric_limits<double>::infinity();
 }
 
+double Atlas::guessed_link_s(std::size_t i) const {
+  const Submap& s = submaps_.at(i);
+  if (i == 0 || !s.started_lost || (s.anchored && submaps_[i - 1].anchored)) return 0.0;
+  return std::max(s.unobserved_s, 1e-6);  // > 0: a guessed link
+}
+
 std::vector<RelocalisationEvent> Atlas::anchor_by_loops(const std::vector<LoopCandidate>& loops) {
   std::vector<RelocalisationEvent> events;
   for (bool changed = true; changed;) {

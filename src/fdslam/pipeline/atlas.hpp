@@ -135,6 +135,11 @@ class Atlas {
   /// between consecutive frames where either is lost (tracked frames of unanchored sub-maps in between
   /// measured their motion); infinity when no such frame is there.
   double lost_interval_s() const;
+  /// Seconds the camera was unobserved across the link from sub-map i-1 to i when that link is a guess, or
+  /// 0 when it is measured: i started lost (Submap::unobserved_s; > 0 always) and its segment or the one
+  /// before it is not anchored. Once both segments are anchored their relative pose is the map's; until
+  /// then it is where the lost camera was guessed to be, even when one of the two has been anchored since.
+  double guessed_link_s(std::size_t i) const;
   const std::vector<RelocalisationEvent>& relocalisations() const { return relocalisations_; }
   /// A frame was relocalised against the loaded map, or a sub-map of this run joined it.
   bool found_loaded_map() const;

@@ -43,11 +43,9 @@ LoopCloser::Search LoopCloser::search(const Atlas& atlas, std::size_t index) con
   // Sub-map k-1 is linked by odometry, unless k started lost.
   const bool dense = config_.enabled && (index >= 2 || (index == 1 && lost));
   if (!dense && !places_ && config_.inject.every <= 0) return {};
-  // Sub-map i's link to i-1 is a guess when it started lost and has not been relocalised (anchored) yet.
+  // Sub-map i's link to i-1 is a guess when it started lost and the two are not both anchored.
   std::vector<double> lost_s(index + 1, 0.0);
-  for (std::size_t i = 1; i <= index; ++i)
-    if (atlas.submap(i).started_lost && !atlas.submap(i).anchored)
-      lost_s[i] = std::max(atlas.submap(i).unobserved_s, 1e-6);  // > 0: a guessed link
+  for (std::size_t i = 1; i <= index; ++i) lost_s[i] = atlas.guessed_link_s(i);
   return [volumes = atlas.volumes(index + 1), keyframes = atlas.keyframes(index + 1),
           lost_s = std::move(lost_s), k = static_cast<int>(index), lost, dense, places = places_, log = log_,
           camera = camera_, verifier = verifier_, config = config_,
