@@ -1,23 +1,23 @@
 #pragma once
-// The one list of a configuration's fields. Beside each Config struct, a function
+// The one list of a configuration's fields. Beside each Config struct (the module's *_fields.hpp), a function
 //
 //   template <class Io>
 //   void visit(Io& io, TsdfConfig& c) {
 //     io.field("voxel_size", c.voxel_size, positive);
 //     io.field("truncation", c.truncation, positive);
-//     io.check(c.truncation >= 2.0 * c.voxel_size, "truncation", "must be >= 2 * voxel_size (got ...)");
+//     io.check(c.truncation >= 2.0 * c.voxel_size, "truncation", text("must be >= 2 * voxel_size", ...));
 //     ...
 //   }
 //
 // names every field by its YAML key, with the bound its value must keep, and the relations between fields.
 // What walks that list (an "Io") has these members:
 //
-//   field(key, value[, bound])               a value (number, bool, string)
-//   optional(key, std::optional[, bound])    a value or null; the bound holds when it is set
-//   array(key, std::array, used[, bound])    the first `used` entries, each within the bound
-//   section(key, visit)                      a nested mapping: visit(io) walks its fields
-//   comment(text)                            written before the next key
-//   check(ok, key, problem)                  a relation between fields: when !ok, `key` is named with `problem`
+//   field(key, value[, bound])             a value (number, bool, string)
+//   optional(key, std::optional[, bound])  a value or null; the bound holds when it is set
+//   array(key, std::array, used[, bound])  the first `used` entries, each within the bound
+//   section(key, visit)                    a nested mapping: visit(io) walks its fields
+//   comment(text)                          written before the next key
+//   check(ok, key, problem)                a relation between fields: unless ok, names `key` and `problem`
 //
 // The app reads and writes the YAML with two of them (app/config.cpp); the Validator here checks a config
 // built in code against the same bounds, so that a library's constructor refuses what a config file cannot
@@ -94,9 +94,9 @@ constexpr Bound in_range(double lo, Bound high) {
   return in_range(at_least(lo), high);
 }
 
-inline constexpr Bound positive = above(0.0);            ///< (0, inf): "must be positive"
-inline constexpr Bound non_negative = at_least(0.0);     ///< [0, inf): "must be >= 0"
-inline constexpr Bound fraction = in_range(0.0, 1.0);    ///< [0, 1]
+inline constexpr Bound positive = above(0.0);          ///< (0, inf): "must be positive"
+inline constexpr Bound non_negative = at_least(0.0);   ///< [0, inf): "must be >= 0"
+inline constexpr Bound fraction = in_range(0.0, 1.0);  ///< [0, 1]
 inline constexpr Bound finite = at_least(-std::numeric_limits<double>::infinity());  ///< "must be finite"
 
 /// A value as messages show it: integers in full, other numbers to 6 significant digits.
@@ -112,6 +112,21 @@ std::string value_text(T v) {
     return value_text(static_cast<long long>(v));
   else
     return value_text(static_cast<unsigned long long>(v));
+}
+
+/// A message from its parts, numbers as value_text writes them: text("got ", 3, " < ", 0.5) is "got 3 < 0.5".
+template <class... Parts>
+std::string text(const Parts&... parts) {
+  std::string out;
+  const auto append = [&out](const auto& part) {
+    using Part = std::decay_t<decltype(part)>;
+    if constexpr (std::is_arithmetic_v<Part>)
+      out += value_text(part);
+    else
+      out += part;
+  };
+  (append(parts), ...);
+  return out;
 }
 
 /// Walks a config's fields to check them; throws InputError "<what>[.section...]: <key> <problem>", e.g.
@@ -135,8 +150,10 @@ class Validator {
   template <class T, std::size_t N>
   void array(const std::string&, const std::array<T, N>&, std::size_t) {}
   template <class T, std::size_t N>
-  void array(const std::string& key, const std::array<T, N>& value, std::size_t used, const Bound& bound) const {
-    for (std::size_t i = 0; i < used && i < N; ++i) field(key + "[" + std::to_string(i) + "]", value[i], bound);
+  void array(const std::string& key, const std::array<T, N>& value, std::size_t used,
+             const Bound& bound) const {
+    for (std::size_t i = 0; i < used && i < N; ++i)
+      field(key + "[" + std::to_string(i) + "]", value[i], bound);
   }
   template <class F>
   void section(const std::string& key, F&& visit) const {
