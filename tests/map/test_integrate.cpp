@@ -5,6 +5,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/map/integrate_kernels.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
+#include "input_error.hpp"
 #include "map_test_util.hpp"
 
 namespace fdslam::map {
@@ -175,6 +176,25 @@ TEST(Integrate, RejectsBadInput) {
   TsdfConfig config;
   config.truncation = 0.001;
   EXPECT_THROW(TsdfVolume{config}, InputError);
+}
+
+// A config built in code is refused by the volume with the bound its field declares (map/tsdf_fields.hpp),
+// in the words a config file setting the value gets.
+TEST(TsdfVolume, RefusesAConfigOutOfItsFieldsBounds) {
+  TsdfConfig config;
+  config.voxel_size = -1.0;
+  EXPECT_INPUT_ERROR(TsdfVolume{config}, "TSDF config: voxel_size must be positive (got -1)");
+  config = {};
+  config.truncation = 0.015;
+  EXPECT_INPUT_ERROR(TsdfVolume{config},
+                     "TSDF config: truncation must be >= 2 * voxel_size (got 0.015 with voxel_size 0.01)");
+  config = {};
+  config.max_weight = 256.0;
+  EXPECT_INPUT_ERROR(TsdfVolume{config}, "TSDF config: max_weight must be in (0, 255] (got 256)");
+  config.max_weight = 255.0;
+  EXPECT_NO_THROW(TsdfVolume{config});
+  config.depth_weight_power = 5;  // pipeline.experimental's
+  EXPECT_INPUT_ERROR(TsdfVolume{config}, "TSDF config: depth_weight_power must be in [0, 4] (got 5)");
 }
 
 }  // namespace
