@@ -8,6 +8,7 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/odometry/pyramid.hpp"
 #include "fdslam/odometry/tracker.hpp"
+#include "input_error.hpp"
 #include "odometry_test_util.hpp"
 
 namespace fdslam::odometry {
@@ -278,6 +279,22 @@ TEST_F(TrackerTest, WideSearchFromAGoodGuessAgreesWithTrack) {
   const auto e = pose_error(plain.T_model_camera, wide.T_model_camera);
   EXPECT_LT(e.translation, 1e-4);
   EXPECT_LT(e.rotation_deg, 0.01);
+}
+
+// A config built in code is refused by the tracker with the bound its field declares
+// (odometry/tracker_fields.hpp); only the iterations of the levels used are checked.
+TEST(TrackerConfig, TheTrackerRefusesAConfigOutOfItsFieldsBounds) {
+  TrackerConfig c;
+  c.huber_geometric = 0.0;
+  EXPECT_INPUT_ERROR(Tracker{c}, "odometry tracker config: huber_geometric must be positive (got 0)");
+  c = {};
+  c.iterations[2] = 0;
+  EXPECT_INPUT_ERROR(Tracker{c}, "odometry tracker config: iterations[2] must be at least 1 (got 0)");
+  c.levels = 2;
+  EXPECT_NO_THROW(Tracker{c});
+  c = {};
+  c.residual_scale.huber_k = -1.0;  // pipeline.experimental.residual_scale
+  EXPECT_INPUT_ERROR(Tracker{c}, "odometry tracker config.residual_scale: huber_k must be positive (got -1)");
 }
 
 TEST_F(TrackerTest, WideSearchRejectsBadConfig) {

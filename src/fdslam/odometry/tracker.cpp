@@ -16,6 +16,7 @@
 #include "fdslam/core/se3.hpp"
 #include "fdslam/odometry/linearize.hpp"
 #include "fdslam/odometry/motion.hpp"
+#include "fdslam/odometry/tracker_fields.hpp"
 
 namespace fdslam::odometry {
 namespace {
@@ -282,40 +283,11 @@ TrackingResult run_track(const TrackerConfig& config, const std::vector<ModelLev
 }  // namespace
 
 void TrackerConfig::validate() const {
-  auto fail = [](const std::string& what) { throw InputError("odometry tracker config: " + what); };
-  if (levels < 1 || levels > kMaxLevels) fail("levels must be in 1.." + std::to_string(kMaxLevels));
-  for (int l = 0; l < levels; ++l)
-    if (iterations[l] < 1) fail("iterations must be >= 1 on every used level");
-  if (!(geometric_weight >= 0.0) || !(photometric_weight >= 0.0)) fail("term weights must be >= 0");
-  if (geometric_weight == 0.0 && photometric_weight == 0.0)
-    fail("geometric and photometric weight are both 0");
-  if (!(huber_geometric > 0.0) || !(huber_photometric > 0.0)) fail("Huber scales must be > 0");
-  if (!(max_correspondence_distance > 0.0) || !(coarse_distance_factor >= 1.0))
-    fail("max_correspondence_distance must be > 0 and coarse_distance_factor >= 1");
-  if (!(photometric_level_factor > 0.0 && photometric_level_factor <= 1.0))
-    fail("photometric_level_factor must be in (0, 1]");
-  if (!(max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 180.0))
-    fail("max_normal_angle_deg must be in (0, 180]");
-  if (!(coarse_normal_angle_factor >= 1.0) || !std::isfinite(coarse_normal_angle_factor))
-    fail("coarse_normal_angle_factor must be >= 1");
-  if (!(normal_spread_factor > 0.0) || !std::isfinite(normal_spread_factor))
-    fail("normal_spread_factor must be > 0");
-  if (!(max_widened_normal_angle_deg > 0.0 && max_widened_normal_angle_deg <= 180.0))
-    fail("max_widened_normal_angle_deg must be in (0, 180]");
-  if (!(inverse_depth_power >= 0.0)) fail("inverse_depth_power must be >= 0");
-  if (!(photometric_inverse_depth_power >= 0.0)) fail("photometric_inverse_depth_power must be >= 0");
-  if (!(residual_scale.huber_k > 0.0) || !std::isfinite(residual_scale.huber_k))
-    fail("residual_scale.huber_k must be > 0");
-  if (!(residual_scale.min_geometric > 0.0) || !(residual_scale.min_photometric > 0.0))
-    fail("residual_scale.min_geometric and min_photometric must be > 0");
+  validate_fields("odometry tracker config", *this, [](auto& io, TrackerConfig& c) { visit_all(io, c); });
 }
 
 void WideSearchConfig::validate() const {
-  auto fail = [](const std::string& what) { throw InputError("odometry wide search config: " + what); };
-  if (!(translation_step > 0.0) || !std::isfinite(translation_step)) fail("translation_step must be > 0");
-  if (!(rotation_step_deg > 0.0) || !(rotation_step_deg < 90.0)) fail("rotation_step_deg must be in (0, 90)");
-  if (rings < 1 || rings > 10) fail("rings must be in 1..10");
-  if (!(gate_factor >= 1.0) || !std::isfinite(gate_factor)) fail("gate_factor must be >= 1");
+  validate_fields("odometry wide search config", *this);
 }
 
 std::string to_string(LostReason reason) {
