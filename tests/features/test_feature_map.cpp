@@ -184,15 +184,16 @@ TEST(FeatureMap, RejectsBadInput) {
   EXPECT_THROW(FeatureMap(PinholeCamera{}, bad), InputError);
 }
 
-// Each bad value is refused with a message that names the field and the config it sits in.
+// Each bad value is refused with a message that names the config, the field by its key and the value.
 TEST(FeatureMap, ConfigValidationNamesTheField) {
   EXPECT_NO_THROW(FeatureMapConfig{}.validate("backend"));
   FeatureMapConfig c;
   c.association.coarse.max_hamming = 300;
-  EXPECT_INPUT_ERROR(c.validate("backend"), "backend.association (coarse pass): max_hamming");
+  EXPECT_INPUT_ERROR(c.validate("backend"),
+                     "backend.association: coarse_max_hamming must be in [0, 256] (got 300)");
   c = {};
   c.association.fine.radius_px = 0.0;
-  EXPECT_INPUT_ERROR(c.validate("backend"), "fine pass): radius_px");
+  EXPECT_INPUT_ERROR(c.validate("backend"), "backend.association: fine_radius_px must be positive");
   c = {};
   c.association.neighbour_max_angle_deg = 200.0;
   EXPECT_INPUT_ERROR(c.validate("backend"), "neighbour_max_angle_deg");
@@ -214,16 +215,16 @@ TEST(OrbFeatures, ConfigValidationNamesTheField) {
   };
   OrbConfig c;
   c.scale_factor = 1.0f;
-  EXPECT_EQ(message(c), "backend.orb: scale_factor must be > 1");
+  EXPECT_EQ(message(c), "backend.orb: scale_factor must be > 1 (got 1)");
   c = {};
   c.levels = 0;
-  EXPECT_EQ(message(c), "backend.orb: levels must be in 1..32");
+  EXPECT_EQ(message(c), "backend.orb: levels must be in [1, 32] (got 0)");
   c = {};
   c.fast_threshold = 0;
-  EXPECT_EQ(message(c), "backend.orb: fast_threshold must be in 1..255");
+  EXPECT_EQ(message(c), "backend.orb: fast_threshold must be in [1, 255] (got 0)");
   c = {};
   c.num_features = 0;
-  EXPECT_EQ(message(c), "backend.orb: num_features must be >= 1");
+  EXPECT_EQ(message(c), "backend.orb: num_features must be at least 1 (got 0)");
   // extract_features refuses it too, rather than leaving it to OpenCV's assertions.
   const cv::Mat rgb(48, 64, CV_8UC3, cv::Scalar::all(0)), points(48, 64, CV_32FC3, cv::Scalar::all(1));
   EXPECT_THROW(extract_features(rgb, points, c), InputError);

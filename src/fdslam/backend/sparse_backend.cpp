@@ -1,9 +1,9 @@
 #include "fdslam/backend/sparse_backend.hpp"
 
-#include <cmath>
 #include <exception>
 #include <string>
 
+#include "fdslam/backend/backend_fields.hpp"
 #include "fdslam/backend/local_problem.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/timer.hpp"
@@ -11,15 +11,7 @@
 namespace fdslam::backend {
 
 void SparseBackendConfig::validate() const {
-  ba.validate();
-  orb.validate("backend.orb");
-  map.validate("backend");
-  if (local_window < 1) throw InputError("backend.local_window must be at least 1");
-  if (!(feature_sigma_scale > 0.0) || !std::isfinite(feature_sigma_scale))
-    throw InputError("backend.feature_sigma_scale must be positive and finite (got " +
-                     std::to_string(feature_sigma_scale) + ")");
-  if (!(odometry_sigma_translation > 0.0) || !(odometry_sigma_rotation > 0.0))
-    throw InputError("backend.odometry_sigma_translation and odometry_sigma_rotation must be positive");
+  validate_fields("backend", *this);
 }
 
 namespace {

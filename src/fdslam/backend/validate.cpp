@@ -2,6 +2,7 @@
 #include <cmath>
 #include <string>
 
+#include "fdslam/backend/backend_fields.hpp"
 #include "fdslam/backend/bundle_adjustment.hpp"
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
@@ -84,14 +85,7 @@ void validate(const BaProblem& p) {
 }
 
 void BaConfig::validate() const {
-  auto bad = [](const std::string& what) { throw InputError("bundle adjustment config: " + what); };
-  if (!(huber_mono > 0.0) || !(huber_rgbd > 0.0)) bad("Huber thresholds must be > 0");
-  if (!(depth_sigma_factor > 0.0) || !std::isfinite(depth_sigma_factor))
-    bad("depth_sigma_factor must be > 0");
-  if (max_iterations < 1 || refine_iterations < 0) bad("max_iterations must be >= 1, refine_iterations >= 0");
-  if (num_threads < 1) bad("num_threads must be >= 1");
-  if (!(chi2_outlier_mono > 0.0) || !(chi2_outlier_rgbd > 0.0)) bad("chi2 thresholds must be > 0");
-  if (dense_schur_max_keyframes < 0) bad("dense_schur_max_keyframes must be >= 0");
+  validate_fields("bundle adjustment config", *this);
 }
 
 }  // namespace fdslam::backend

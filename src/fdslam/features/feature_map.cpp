@@ -8,6 +8,7 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/features/feature_fields.hpp"
 #include "fdslam/features/keypoint_grid.hpp"
 
 namespace fdslam::features {
@@ -31,41 +32,10 @@ double viewing_angle(const Pose& a, const Pose& b) {
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
-bool positive(double x) {
-  return x > 0.0 && std::isfinite(x);
-}
-
-void check_search(const SearchPass& s, const std::string& what) {
-  if (!positive(s.radius_px)) throw InputError(what + ": radius_px must be > 0");
-  if (s.max_hamming < 0 || s.max_hamming > 256) throw InputError(what + ": max_hamming must be in 0..256");
-  if (!(s.max_ratio > 0.0 && s.max_ratio <= 1.0)) throw InputError(what + ": max_ratio must be in (0, 1]");
-}
-
-void check_refinement(const RefinementConfig& r, const std::string& what) {
-  if (r.rounds < 1 || r.iterations < 1) throw InputError(what + ": rounds and iterations must be >= 1");
-  if (!positive(r.chi2_mono) || !positive(r.chi2_rgbd))
-    throw InputError(what + ": chi2 thresholds must be > 0");
-  if (!positive(r.depth_sigma_factor)) throw InputError(what + ": depth_sigma_factor must be > 0");
-  if (r.min_inliers < 1) throw InputError(what + ": min_inliers must be >= 1");
-}
-
 }  // namespace
 
 void FeatureMapConfig::validate(const std::string& what) const {
-  const AssociationConfig& a = association;
-  check_search(a.coarse, what + ".association (coarse pass)");
-  check_search(a.fine, what + ".association (fine pass)");
-  if (!positive(a.max_point_distance) || !positive(a.neighbour_radius))
-    throw InputError(what + ".association: max_point_distance and neighbour_radius must be > 0");
-  if (a.max_neighbours < 0) throw InputError(what + ".association: max_neighbours must be >= 0");
-  if (!(a.neighbour_max_angle_deg > 0.0 && a.neighbour_max_angle_deg <= 180.0))
-    throw InputError(what + ".association: neighbour_max_angle_deg must be in (0, 180]");
-  check_search(loop_fusion.search, what + ".loop_fusion");
-  if (!positive(loop_fusion.max_point_distance) || loop_fusion.neighbours < 0)
-    throw InputError(what + ".loop_fusion: max_point_distance must be > 0 and neighbours >= 0");
-  check_refinement(refinement, what + ".refinement");
-  if (culling.min_visible < 1 || !(culling.min_found_ratio >= 0.0 && culling.min_found_ratio <= 1.0))
-    throw InputError(what + ".culling: min_visible must be >= 1 and min_found_ratio in [0, 1]");
+  validate_fields(what, *this);
 }
 
 FeatureMap::FeatureMap(const PinholeCamera& camera, const FeatureMapConfig& config)

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/features/feature_fields.hpp"
 
 namespace fdslam::features {
 
@@ -72,13 +73,7 @@ int hamming(const cv::Mat& a, const cv::Mat& b) {
 }
 
 void OrbConfig::validate(const std::string& what) const {
-  const auto fail = [&](const std::string& problem) { throw InputError(what + ": " + problem); };
-  if (num_features < 1) fail("num_features must be >= 1");
-  if (!(scale_factor > 1.0f) || !std::isfinite(scale_factor)) fail("scale_factor must be > 1");
-  if (levels < 1 || levels > 32) fail("levels must be in 1..32");
-  if (fast_threshold < 1 || fast_threshold > 255) fail("fast_threshold must be in 1..255");
-  if (edge_threshold < 0) fail("edge_threshold must be >= 0");
-  if (!(max_depth_spread > 0.0) || !std::isfinite(max_depth_spread)) fail("max_depth_spread must be > 0");
+  validate_fields(what, *this);
 }
 
 KeyframeFeatures extract_features(const cv::Mat& rgb, const cv::Mat& points, const OrbConfig& config) {
