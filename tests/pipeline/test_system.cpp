@@ -552,7 +552,7 @@ TEST(System, BadConfigIsAnInputError) {
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
   c = PipelineConfig{};
   c.verification.min_inlier_fraction = 1.5;  // a fraction above 1
-  expect_error_naming(c, "verification.min_inlier_fraction");
+  expect_error_naming(c, "pipeline.verification: min_inlier_fraction");
   c = PipelineConfig{};
   c.loops.sigma_rotation = 0.0;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
@@ -564,7 +564,7 @@ TEST(System, BadConfigIsAnInputError) {
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);
   c = PipelineConfig{};
   c.submaps.handover_min_coverage = 1.5;  // a coverage above 1
-  expect_error_naming(c, "submaps.handover_min_coverage");
+  expect_error_naming(c, "pipeline.submaps: handover_min_coverage");
   c = PipelineConfig{};
   c.submaps.handover_frames = -1;
   EXPECT_THROW(System(c, PinholeCamera{}), InputError);

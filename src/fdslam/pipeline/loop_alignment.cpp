@@ -1,29 +1,16 @@
 #include "fdslam/pipeline/loop_alignment.hpp"
 
 #include <cassert>
-#include <cmath>
 
 #include <fmt/format.h>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/pipeline/pipeline_fields.hpp"
 
 namespace fdslam::pipeline {
 
 void LoopAlignmentConfig::validate() const {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(max_distance)) throw InputError("loops.max_distance must be positive");
-  if (!positive(max_angle_deg) || max_angle_deg > 180.0)
-    throw InputError("loops.max_angle_deg must be in (0, 180]");
-  if (!positive(sigma_translation) || !positive(sigma_rotation))
-    throw InputError("loops.sigma_translation and loops.sigma_rotation must be positive");
-  if (!(robust_scale >= 0.0) || !std::isfinite(robust_scale))
-    throw InputError("loops.robust_scale must be >= 0 (0: no robust loss)");
-  const OdometryBound& b = odometry;
-  for (const double v : {b.translation, b.translation_per_metre, b.rotation_deg, b.rotation_deg_per_metre})
-    if (!(v >= 0.0) || !std::isfinite(v)) throw InputError("loops.odometry_bound: every bound must be >= 0");
-  if (inject.every < 0 || !(inject.translation >= 0.0) || !(inject.rotation_deg >= 0.0))
-    throw InputError("experimental.inject_loops: every, translation and rotation_deg must be >= 0");
+  validate_fields("loops", *this, [](auto& io, LoopAlignmentConfig& c) { visit_all(io, c); });
 }
 
 std::pair<double, double> Chain::drift(int a, int b) const {

@@ -7,11 +7,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "fdslam/core/error.hpp"
+#include "fdslam/pipeline/pipeline_fields.hpp"
 
 namespace fdslam::pipeline {
 
@@ -39,9 +39,7 @@ bool ready(const std::future<void>& f) {
 }  // namespace
 
 void MapMemoryConfig::validate() const {
-  if (!std::isfinite(budget_mb) || budget_mb < 0.0)
-    throw InputError("map_memory.budget_mb must be >= 0 (0: never spill to disk)");
-  if (keep_recent < 0) throw InputError("map_memory.keep_recent must be >= 0");
+  validate_fields("map_memory", *this);
 }
 
 std::size_t current_rss_bytes() {

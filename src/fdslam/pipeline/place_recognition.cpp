@@ -1,22 +1,18 @@
 #include "fdslam/pipeline/place_recognition.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
+#include "fdslam/pipeline/pipeline_fields.hpp"
 #include "fdslam/place/learned_method.hpp"
 #include "fdslam/registration/keypoints.hpp"
 
 namespace fdslam::pipeline {
 
 void PlaceRecognitionConfig::validate() const {
-  if (candidates < 1) throw InputError("place_recognition.candidates must be at least 1");
-  if (skip_recent < 1) throw InputError("place_recognition.skip_recent must be at least 1");
-  if (min_inliers < 3) throw InputError("place_recognition.min_inliers must be at least 3");
-  if (!(inlier_threshold > 0.0) || !std::isfinite(inlier_threshold))
-    throw InputError("place_recognition.inlier_threshold must be positive");
+  validate_fields("place_recognition", *this);
 }
 
 namespace {

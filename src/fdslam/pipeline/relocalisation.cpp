@@ -1,18 +1,14 @@
 #include "fdslam/pipeline/relocalisation.hpp"
 
 #include <algorithm>
-#include <cmath>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/pipeline/pipeline_fields.hpp"
 
 namespace fdslam::pipeline {
 
 void RelocalisationConfig::validate() const {
-  if (every_frames < 1) throw InputError("relocalisation.every_frames must be at least 1");
-  if (min_inliers < 3) throw InputError("relocalisation.min_inliers must be at least 3");
-  if (verify_candidates < 1) throw InputError("relocalisation.verify_candidates must be at least 1");
-  motion.validate("relocalisation");
+  validate_fields("relocalisation", *this);
 }
 
 std::optional<Relocalisation> relocalise_frame(const registration::Keypoints3d& frame_orb,

@@ -7,9 +7,9 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
 #include "fdslam/core/timer.hpp"
+#include "fdslam/pipeline/pipeline_fields.hpp"
 
 namespace fdslam::pipeline {
 
@@ -146,29 +146,11 @@ std::string AlignmentCheck::why_not() const {
 }
 
 void MotionLimits::validate(const std::string& what) const {
-  for (const double v : {max_speed, max_turn_rate_deg, jump_translation, jump_rotation_deg})
-    if (!(v >= 0.0) || !std::isfinite(v))
-      throw InputError(what + ".max_speed, max_turn_rate_deg and jump_* must be >= 0");
+  validate_fields(what, *this);
 }
 
 void VerificationConfig::validate() const {
-  if (!(min_inlier_fraction > 0.0) || min_inlier_fraction > 1.0)
-    throw InputError("verification.min_inlier_fraction must be in (0, 1]");
-  if (!(agree_translation > 0.0) || !(agree_rotation_deg > 0.0))
-    throw InputError("verification.agree_translation and agree_rotation_deg must be positive");
-  if (!(free_space_margin_per_m2 >= 0.0) || !std::isfinite(free_space_margin_per_m2))
-    throw InputError("verification.free_space_margin_per_m2 must be >= 0");
-  if (!(agree_distance > 0.0) || !(free_space_margin > 0.0) || !std::isfinite(agree_distance) ||
-      !std::isfinite(free_space_margin))
-    throw InputError("verification.agree_distance and free_space_margin must be positive");
-  for (const double f : {min_agreement, max_free_space_violation, max_volume_violation})
-    if (!(f >= 0.0 && f <= 1.0))
-      throw InputError(
-          "verification.min_agreement, max_free_space_violation and max_volume_violation must be in [0, 1]");
-  if (!(unlinked_factor > 0.0 && unlinked_factor <= 1.0))
-    throw InputError("verification.unlinked_factor must be in (0, 1]");
-  if (!(max_sigma_translation > 0.0) || !(max_sigma_rotation_deg > 0.0))
-    throw InputError("verification.max_sigma_translation and max_sigma_rotation_deg must be positive");
+  validate_fields("verification", *this);
 }
 
 AlignmentVerifier::AlignmentVerifier(const odometry::TrackerConfig& tracker,
