@@ -14,6 +14,7 @@
 #include "fdslam/sim/render.hpp"
 #include "fdslam/sim/sequence.hpp"
 #include "fdslam/sim/trajectory.hpp"
+#include "input_error.hpp"
 #include "test_data.hpp"
 
 namespace fdslam::sim {
@@ -175,6 +176,21 @@ TEST(Sequence, RejectsBadInput) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("file/seq"), std::string::npos) << e.what();
   }
+}
+
+// The scene's own section is checked when the scene is drawn from it, and only then.
+TEST(Sequence, ChecksTheSceneSectionItUses) {
+  SynthConfig config;
+  config.random.wall_band = 0.1;
+  config.building.door_width = 0.5;
+  EXPECT_NO_THROW(config.validate());
+  config.scene = SceneKind::Random;
+  EXPECT_INPUT_ERROR(config.validate(), "synth.random: wall_band must be > 0.2 (got 0.1)");
+  config.scene = SceneKind::Building;
+  EXPECT_INPUT_ERROR(config.validate(), "synth.building: door_width must be at least 1 (got 0.5)");
+  config.building = {};
+  config.blackout_begin = 4;
+  EXPECT_INPUT_ERROR(config.validate(), "synth: blackout_end and blackout_begin must make a range [4, 0)");
 }
 
 }  // namespace

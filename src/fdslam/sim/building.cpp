@@ -6,6 +6,7 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/sim/random_materials.hpp"
+#include "fdslam/sim/synth_fields.hpp"
 #include "fdslam/sim/trajectory.hpp"
 
 namespace fdslam::sim {
@@ -13,7 +14,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr int kSamplesPerSegment = 400;
-constexpr double kCameraInset = 1.1;  // m: the circle in a room keeps this far from its side walls
 
 /// A wall segment from a to b (floor plane, axis-aligned) as a solid box of the building's height.
 void add_wall(Scene& s, const BuildingConfig& c, const Vec2& a, const Vec2& b, Draw& paint) {
@@ -115,19 +115,7 @@ void walk_to(std::vector<PathPoint>& path, const BuildingConfig& c, int i, doubl
 }  // namespace
 
 void BuildingConfig::validate(const std::string& what) const {
-  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (rooms_per_side < 1) throw InputError(what + ".rooms_per_side must be at least 1");
-  if (!positive(wall_thickness) || !positive(height) || height < 2.0)
-    throw InputError(what + ": the height must be at least 2 m and the walls thicker than 0");
-  if (!positive(room_width) || !positive(room_depth) || room_width < 2.0 * kCameraInset + 1.0 ||
-      room_depth < 2.0 * kCameraInset + 1.0)
-    throw InputError(what + ": rooms must be at least " + std::to_string(2.0 * kCameraInset + 1.0) +
-                     " m wide and deep (the camera circles inside them)");
-  if (!positive(corridor_width) || corridor_width < 1.6)
-    throw InputError(what + ".corridor_width must be at least 1.6 m");
-  if (!positive(door_width) || door_width < 1.0 || door_width > room_width - 0.5)
-    throw InputError(what + ".door_width must be in [1, room_width - 0.5] m");
-  if (!positive(max_step)) throw InputError(what + ".max_step must be positive");
+  validate_fields(what, *this);
 }
 
 Building make_building(std::uint64_t seed, const BuildingConfig& c) {

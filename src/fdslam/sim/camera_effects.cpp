@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/sim/noise_model.hpp"
+#include "fdslam/sim/synth_fields.hpp"
 
 namespace fdslam::sim {
 namespace {
@@ -31,13 +31,7 @@ CameraEffects CameraEffects::typical() {
 }
 
 void CameraEffects::validate(const std::string& what) const {
-  auto fail = [&](const std::string& m) { throw InputError(what + ": camera effects: " + m); };
-  if (!(exposure_amplitude >= 0.0) || !std::isfinite(exposure_amplitude))
-    fail("exposure_amplitude must be >= 0");
-  if (!(white_balance_amplitude >= 0.0) || !std::isfinite(white_balance_amplitude))
-    fail("white_balance_amplitude must be >= 0");
-  if (!(vignetting >= 0.0 && vignetting < 1.0)) fail("vignetting must be in [0, 1)");
-  if (!(exposure_period > 0.0) || !std::isfinite(exposure_period)) fail("exposure_period must be > 0");
+  validate_fields(what, *this);
 }
 
 Vec3 channel_gains(const CameraEffects& e, std::uint64_t seed, double t) {

@@ -6,18 +6,16 @@
 #include <random>
 #include <vector>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/core/name_table.hpp"
 #include "fdslam/sim/random_materials.hpp"
 #include "fdslam/sim/scene.hpp"
+#include "fdslam/sim/synth_fields.hpp"
 
 namespace fdslam::sim {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-/// Room the small loops and the height wobble of LoopShape take beyond its base ellipse (m).
-constexpr double kLoopExcursion = 0.2;
 
 /// Footprints in the floor plane, as circles, so that objects do not intersect.
 struct Footprint {
@@ -131,19 +129,7 @@ Texturing parse_texturing(const std::string& name) {
 }
 
 void RandomSceneConfig::validate(const std::string& what) const {
-  if (!(min_extent > 0.0 && min_extent <= max_extent))
-    throw InputError(what + ": need 0 < min_extent <= max_extent");
-  if (!(min_height >= 2.0 && min_height <= max_height))
-    throw InputError(what + ": need 2 m <= min_height <= max_height (the camera flies at 1.3-1.5 m)");
-  if (min_wall_objects < 0 || min_wall_objects > max_wall_objects)
-    throw InputError(what + ": need 0 <= min_wall_objects <= max_wall_objects");
-  if (!(wall_band > 0.2) || !(clearance > 0.0))
-    throw InputError(what + ": wall_band must exceed 0.2 m, clearance 0");
-  // The loop's semi-axes (below) must leave the camera room to move.
-  if (0.5 * min_extent - wall_band - clearance - kLoopExcursion < 0.5)
-    throw InputError(what + ": rooms of " + std::to_string(min_extent) +
-                     " m leave no room for the camera loop "
-                     "(need min_extent >= 2 (wall_band + clearance + 0.7 m))");
+  validate_fields(what, *this);
 }
 
 SceneAndLoop make_random_scene(std::uint64_t seed, const RandomSceneConfig& c) {
