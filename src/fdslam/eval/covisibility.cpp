@@ -6,6 +6,7 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/rgbd_frame.hpp"
+#include "fdslam/eval/eval_fields.hpp"
 
 namespace fdslam::eval {
 
@@ -20,9 +21,7 @@ void check_depth(const cv::Mat& depth, const PinholeCamera& camera, const char* 
 }  // namespace
 
 void CovisibilityConfig::validate(const std::string& what) const {
-  if (!(alpha > 0.0 && alpha <= 1.0)) throw InputError(what + ": alpha must be in (0, 1]");
-  if (!(depth_tolerance > 0.0)) throw InputError(what + ": depth_tolerance must be positive (m)");
-  if (cell < 1) throw InputError(what + ": cell must be at least 1 pixel");
+  validate_fields(what, *this);
 }
 
 Covisibility covisibility(const cv::Mat& depth_reference, const cv::Mat& depth_source,

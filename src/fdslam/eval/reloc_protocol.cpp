@@ -1,22 +1,16 @@
 #include "fdslam/eval/reloc_protocol.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <random>
 
-#include "fdslam/core/error.hpp"
 #include "fdslam/core/se3.hpp"
+#include "fdslam/eval/eval_fields.hpp"
 #include "fdslam/eval/stats.hpp"
 
 namespace fdslam::eval {
 
 void RelocProtocol::validate(const std::string& what) const {
-  if (!(min_rotation >= 0.0) || !(min_translation >= 0.0))
-    throw InputError(what + ": the selection thresholds must be >= 0");
-  if (!(success_rotation > 0.0) || !(success_translation > 0.0))
-    throw InputError(what + ": the success thresholds must be positive");
-  if (max_pairs < 1) throw InputError(what + ": at least one pair must be drawn");
-  covisibility.validate(what + ".covisibility");
+  validate_fields(what, *this);
 }
 
 std::vector<std::size_t> select_frames(const std::vector<Pose>& poses, const RelocProtocol& protocol) {

@@ -9,6 +9,7 @@
 
 #include "fdslam/core/error.hpp"
 #include "fdslam/place/internal/descriptor_net.hpp"
+#include "fdslam/place/place_fields.hpp"
 
 namespace fdslam::place {
 
@@ -298,19 +299,7 @@ std::string shape(const torch::Tensor& t) {
 }  // namespace
 
 void NetConfig::validate(const std::string& what) const {
-  const auto positive = [&](int v, const char* name) {
-    if (v < 1) throw InputError(what + ": net." + name + " must be at least 1");
-  };
-  positive(k_local, "k_local");
-  positive(local_dim, "local_dim");
-  positive(keypoints, "keypoints");
-  positive(k_global, "k_global");
-  positive(global_hidden, "global_hidden");
-  positive(vlad_dim, "vlad_dim");
-  positive(clusters, "clusters");
-  positive(global_dim, "global_dim");
-  if (!(nms_radius >= 0.0f)) throw InputError(what + ": net.nms_radius must be >= 0 (m)");
-  if (!(offset_scale > 0.0f)) throw InputError(what + ": net.offset_scale must be positive (m)");
+  validate_fields(what, *this);
 }
 
 DescriptorModel::DescriptorModel(const NetConfig& config, std::uint64_t seed) {

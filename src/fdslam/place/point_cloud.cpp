@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <numeric>
 
-#include "fdslam/core/error.hpp"
+#include "fdslam/place/place_fields.hpp"
 
 namespace fdslam::place {
 
@@ -124,12 +124,7 @@ ColouredCloud average_per_leaf(const ColouredCloud& dense, double leaf) {
 }  // namespace
 
 void CloudConfig::validate(const std::string& what) const {
-  if (max_points < 1) throw InputError(what + ": max_points must be at least 1");
-  if (min_points > max_points)
-    throw InputError(what + ": min_points (" + std::to_string(min_points) + ") exceeds max_points (" +
-                     std::to_string(max_points) + ")");
-  if (!(min_leaf > 0.0) || !std::isfinite(min_leaf))
-    throw InputError(what + ": min_leaf must be a positive length in metres");
+  validate_fields(what, *this);
 }
 
 CloudExtraction downsample(const ColouredCloud& dense, const CloudConfig& config) {

@@ -9,6 +9,7 @@
 #include "fdslam/io/ply.hpp"
 #include "fdslam/io/text_parse.hpp"
 #include "fdslam/map/tsdf_volume.hpp"
+#include "fdslam/place_eval/place_eval_fields.hpp"
 
 namespace fdslam::eval {
 
@@ -32,8 +33,7 @@ nlohmann::json pose_json(const Pose& T) {
 }  // namespace
 
 void FragmentConfig::validate(const std::string& what) const {
-  if (frames_per_fragment < 1) throw InputError(what + ": frames_per_fragment must be at least 1");
-  cloud.validate(what + ".cloud");
+  validate_fields(what, *this);
 }
 
 void add_fragments(const io::Dataset& dataset, const std::string& name, const std::string& out_dir,

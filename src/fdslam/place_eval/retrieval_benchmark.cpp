@@ -7,12 +7,12 @@
 #include "fdslam/core/timer.hpp"
 #include "fdslam/eval/stats.hpp"
 #include "fdslam/place/global_index.hpp"
+#include "fdslam/place_eval/place_eval_fields.hpp"
 
 namespace fdslam::eval {
 
 void RetrievalConfig::validate(const std::string& what) const {
-  if (!(alpha > 0.0 && alpha <= 1.0)) throw InputError(what + ": alpha must be in (0, 1]");
-  if (timing_size < 1) throw InputError(what + ": timing_size must be at least 1");
+  validate_fields(what, *this);
 }
 
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "fdslam/core/error.hpp"
+#include "fdslam/registration/registration_fields.hpp"
 
 namespace fdslam::registration {
 
@@ -52,13 +52,7 @@ void Correspondences::append(const Correspondences& other) {
 }
 
 void RansacConfig::validate(const std::string& what) const {
-  if (!(inlier_threshold > 0.0)) throw InputError(what + ": inlier_threshold must be positive (m)");
-  if (max_iterations < 1) throw InputError(what + ": max_iterations must be at least 1");
-  if (!(confidence > 0.0 && confidence < 1.0)) throw InputError(what + ": confidence must be in (0, 1)");
-  if (!(edge_length_ratio >= 0.0 && edge_length_ratio < 1.0))
-    throw InputError(what + ": edge_length_ratio must be in [0, 1)");
-  if (!(min_sample_spread >= 0.0)) throw InputError(what + ": min_sample_spread must be >= 0 (m)");
-  if (min_inliers < 3) throw InputError(what + ": min_inliers must be at least 3");
+  validate_fields(what, *this);
 }
 
 Pose fit_rigid(const Correspondences& c, const std::vector<std::size_t>& indices) {

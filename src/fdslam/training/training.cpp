@@ -9,35 +9,14 @@
 #include "fdslam/core/error.hpp"
 #include "fdslam/core/timer.hpp"
 #include "fdslam/training/internal/training_parts.hpp"
+#include "fdslam/training/training_fields.hpp"
 
 namespace fdslam::place {
 
 using namespace training_internal;  // NOLINT: the loop is written in its parts' terms
 
 void TrainConfig::validate(const std::string& what) const {
-  net.validate(what + ".net");
-  const auto at_least = [&](double v, double min, const char* name) {
-    if (!(v >= min)) throw InputError(what + ": " + name + " must be at least " + std::to_string(min));
-  };
-  at_least(local.epochs, 0, "local.epochs");
-  at_least(local.pairs_per_batch, 1, "local.pairs_per_batch");
-  at_least(local.steps_per_epoch, 0, "local.steps_per_epoch");
-  at_least(global.steps_per_epoch, 0, "global.steps_per_epoch");
-  at_least(local.anchors, 2, "local.anchors");
-  at_least(local.positive_radius, 1e-6, "local.positive_radius");
-  if (!(local.negative_radius > local.positive_radius))
-    throw InputError(what + ": local.negative_radius must exceed local.positive_radius");
-  if (!(local.min_overlap >= 0 && local.min_overlap <= local.max_overlap))
-    throw InputError(what + ": local.min_overlap must be in [0, local.max_overlap]");
-  at_least(local.learning_rate, 1e-12, "local.learning_rate");
-  at_least(global.epochs, 0, "global.epochs");
-  at_least(global.positives, 1, "global.positives");
-  at_least(global.negatives, 1, "global.negatives");
-  at_least(global.same_sequence_negatives, 0, "global.same_sequence_negatives");
-  if (!(global.negative_overlap <= global.positive_overlap))
-    throw InputError(what + ": global.negative_overlap must not exceed global.positive_overlap");
-  at_least(global.learning_rate, 1e-12, "global.learning_rate");
-  at_least(weight_decay, 0, "weight_decay");
+  validate_fields(what, *this);
 }
 
 namespace {
