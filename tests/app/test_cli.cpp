@@ -131,7 +131,10 @@ TEST(Cli, BackEndAndModelRefreshFieldsAreRead) {
   EXPECT_EQ(c.pipeline.backend.map.association.fine.max_hamming, 80);
   EXPECT_EQ(c.pipeline.backend.map.culling.min_visible, 3);
   EXPECT_EQ(c.pipeline.backend.ba.chi2_outlier_rgbd, 9.5);
-  const AppConfig bad = parse_config("pipeline:\n  backend:\n    orb:\n      scale_factor: 0.9\n", "test");
+  EXPECT_INPUT_ERROR(parse_config("pipeline:\n  backend:\n    orb:\n      scale_factor: 0.9\n", "test"),
+                     "test: 'pipeline.backend.orb.scale_factor' must be > 1 (got 0.9)");
+  AppConfig bad;
+  bad.pipeline.backend.orb.scale_factor = 0.9f;
   EXPECT_INPUT_ERROR(bad.pipeline.validate(), "backend.orb: scale_factor must be > 1");
 }
 
