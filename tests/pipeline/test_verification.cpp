@@ -198,7 +198,7 @@ TEST(Verification, DepthNoiseAndMixedPixelsAreNotViolationsButASurfaceInTheAirIs
   };
   const auto quarter = [cols](int u, int) { return u < cols / 4; };
   const VerificationConfig& c = t.verifier.config();
-  const auto noise = [&c](float z) { return 0.9 * (c.free_space_margin + c.free_space_margin_per_m2 * z * z); };
+  const auto noise = [&c](float z) { return 0.9 * c.free_space_margin_at(double(z)); };
   const auto far = [](float) { return 0.5; };
   // Every third pixel of every third row: a sparse, noisy subset whose 4-neighbours are all on the surface.
   const AlignmentScores noisy = scores(pulled(t.kf_b, noise, [](int u, int v) { return u % 3 == 0 && v % 3 == 0; }));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 
@@ -54,10 +55,9 @@ float nearest_depth(const SurfaceImage& image, int u, int v) {
   return z_min;
 }
 
-/// The target volume observed q as free space: the normalised TSDF saturated (more than the truncation in
-/// front of an observed surface).
-bool observed_free(const map::TsdfVolume& volume, const Eigen::Vector3f& q) {
-  const auto sample = volume.sample(q);
+/// A sample of the target volume observed as free space: the normalised TSDF saturated (more than the
+/// truncation in front of an observed surface).
+bool observed_free(const std::optional<map::VoxelSample>& sample) {
   return sample && sample->weight > 0.0f && sample->tsdf >= 0.99f;
 }
 
@@ -71,8 +71,6 @@ WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, cons
   const Eigen::Matrix3f R = T_target_view.rotation().cast<float>();
   const Eigen::Vector3f t = T_target_view.translation().cast<float>();
   const float agree_distance = static_cast<float>(c.agree_distance);
-  const float margin = static_cast<float>(c.free_space_margin);
-  const float margin_per_m2 = static_cast<float>(c.free_space_margin_per_m2);
   for (int v = 0; v < view.points.rows; v += kStep) {
     for (int u = 0; u < view.points.cols; u += kStep) {
       const cv::Vec3f& pv = view.points.at<cv::Vec3f>(v, u);
@@ -87,22 +85,24 @@ WayCounts count_way(const SurfaceImage& view, const SurfaceImage& rendered, cons
         const float distance = std::abs((pv - pr).dot(nr));
         if (distance < agree_distance && nv.dot(nr) >= cos_gate) ++n.agree;
       }
-      const float view_margin = margin + margin_per_m2 * p.z() * p.z();  // margin(z) at the view's depth
+      const float view_margin = c.free_space_margin_at(p.z());  // margin(z_v)
+      // An edge is a jump of margin(z_v), not the pyramid's one-surface test (kernels::depth_jump_threshold,
+      // 3 sigma of the noise): what is left out is what a one-pixel slip could turn into a violation.
       if (depth_edge(view, u, v, p.z(), view_margin)) continue;  // counted in Eq. (2) only
-      const Eigen::Vector3f q = R * p + t;  // in the target frame
+      const Eigen::Vector3f Rp = R * p, q = Rp + t;              // q in the target frame
       if (keyframe && q.z() > 0.0f) {
         const Vec2 uv = keyframe->camera.project(q.cast<double>());
         const int ku = static_cast<int>(std::lround(uv.x())), kv = static_cast<int>(std::lround(uv.y()));
         if (ku >= 0 && kv >= 0 && ku < keyframe->points.cols && kv < keyframe->points.rows) {
           if (const float z = nearest_depth(*keyframe, ku, kv); z > 0.0f) {
             ++n.seen;
-            n.in_front += q.z() < z - (margin + margin_per_m2 * z * z) ? 1 : 0;
+            n.in_front += q.z() < z - c.free_space_margin_at(z) ? 1 : 0;
           }
         }
       }
       if (const auto sample = volume.sample(q); sample && sample->weight > 0.0f) {
         ++n.observed;
-        n.in_free += sample->tsdf >= 0.99f && observed_free(volume, q + (R * p).normalized() * view_margin);
+        n.in_free += observed_free(sample) && observed_free(volume.sample(q + Rp.normalized() * view_margin));
       }
     }
   }

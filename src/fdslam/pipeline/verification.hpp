@@ -82,6 +82,11 @@ struct VerificationConfig {
   /// m per m^2: the margin grows with the measured depth z as free_space_margin + this * z^2, 3 sigmas of
   /// a structured-light sensor's depth noise (Khoshelham and Elberink 2012: sigma_z = 1.43e-3 z^2).
   double free_space_margin_per_m2 = 0.0043;
+  /// margin(z) = free_space_margin + free_space_margin_per_m2 z^2 (m) at depth z (m), in z's precision.
+  template <class T>
+  T free_space_margin_at(T z) const {
+    return static_cast<T>(free_space_margin) + static_cast<T>(free_space_margin_per_m2) * z * z;
+  }
   double max_free_space_violation = 0.05;  ///< Eq. (3), each way
   double max_volume_violation = 0.05;      ///< Eq. (4), each way
   double max_sigma_translation = 0.02;     ///< m, worst direction of the final alignment
