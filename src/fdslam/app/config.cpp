@@ -66,8 +66,7 @@ class Reader {
   }
   template <class T>
   void optional(const std::string& key, std::optional<T>& value) {
-    known_.insert(key);
-    if (const YAML::Node n = get(key); n && !n.IsNull()) value = as<T>(n, key);
+    if (T v{}; read(key, v)) value = std::move(v);
   }
   template <class T>
   void optional(const std::string& key, std::optional<T>& value, const Bound& bound) {
@@ -128,7 +127,7 @@ class Reader {
   }
   template <class T>
   void keep(const std::string& key, const T& value, const Bound& bound) const {
-    if (!bound.admits(value)) fail(join(path_, key), bound.words() + " (got " + value_text(value) + ")");
+    if (!bound.admits(value)) fail(join(path_, key), refusal(bound, value));
   }
   template <class T>
   T as(const YAML::Node& n, const std::string& key) const {

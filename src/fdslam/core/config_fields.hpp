@@ -114,6 +114,12 @@ std::string value_text(T v) {
     return value_text(static_cast<unsigned long long>(v));
 }
 
+/// What `bound` says of a value it refuses: "must be positive (got -1)".
+template <class T>
+std::string refusal(const Bound& bound, T value) {
+  return bound.words() + " (got " + value_text(value) + ")";
+}
+
 /// A message from its parts, numbers as value_text writes them: text("got ", 3, " < ", 0.5) is "got 3 < 0.5".
 template <class... Parts>
 std::string text(const Parts&... parts) {
@@ -139,7 +145,7 @@ class Validator {
   void field(const std::string&, const T&) {}
   template <class T>
   void field(const std::string& key, const T& value, const Bound& bound) const {
-    if (!bound.admits(value)) fail(key, bound.words() + " (got " + value_text(value) + ")");
+    if (!bound.admits(value)) fail(key, refusal(bound, value));
   }
   template <class T>
   void optional(const std::string&, const std::optional<T>&) {}
@@ -175,7 +181,7 @@ class Validator {
 /// A value no file sets (another field's copy) that must still keep a bound: checked, never read or written.
 template <class Io, class T>
 void internal(Io& io, const std::string& key, const T& value, const Bound& bound) {
-  io.check(bound.admits(value), key, bound.words() + " (got " + value_text(value) + ")");
+  io.check(bound.admits(value), key, refusal(bound, value));
 }
 
 /// Checks `config` against the bounds that `visit_fields(io, config)` declares; `what` names it in the
