@@ -11,21 +11,20 @@ verification fails it. Prints one markdown row: true / false accepted at each li
 a false candidate (the first false acceptance) and the candidates closest to it on either side.
 """
 import argparse
-import glob
-import json
 import os
 import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from hard_cases_table import rows as runs  # noqa: E402  (the run folders' stats.json, by name)
 
 LIMITS = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.075, 0.1, 0.15, 0.2, 0.35]
 
 
 def candidates(folder, exclude):
-    for path in sorted(glob.glob(os.path.join(folder, "*", "stats.json"))):
-        run = os.path.basename(os.path.dirname(path))
+    for run, stats in runs(folder, None):
         if exclude and re.search(exclude, run):
             continue
-        with open(path) as f:
-            stats = json.load(f)
         lists = [stats.get("loops", {}).get("candidates", []), stats.get("relocalisation_candidates") or []]
         for entries in lists:
             for c in entries:
@@ -42,6 +41,9 @@ def main():
     parser.add_argument("folders", nargs="+")
     parser.add_argument("--exclude", default="identical", help="runs to leave out (regex; default: identical)")
     args = parser.parse_args()
+    for folder in args.folders:
+        if not os.path.isdir(folder):
+            raise SystemExit(f"verification_pr: {folder} is not a folder (run scripts/hard_cases.sh first)")
     rows = [r for folder in args.folders for r in candidates(folder, args.exclude)]
     if not rows:
         raise SystemExit("verification_pr: no candidate with scores under " + ", ".join(args.folders))
